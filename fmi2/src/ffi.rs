@@ -1,0 +1,938 @@
+//! The C shell: the only place with `unsafe` in the workspace.
+//!
+//! Every function here converts the host's raw pointers into Rust values (checking for NULL),
+//! runs the safe implementation in [`crate::instance`] under `catch_unwind` so that a panic never
+//! crosses the C ABI, logs any error through the host's logger, and returns the status code.
+//! [`export_fmi2!`](crate::export_fmi2) emits the `extern "C"` fmi2* symbols of an FMU's cdylib,
+//! each forwarding to the generic function of the same name here.
+
+use std::ffi::{CStr, CString, c_char};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::ptr;
+
+use crate::instance::{CallResult, Fmi2Error, Instance, Logger, Status, StatusKind};
+use crate::schema::{Capabilities, LogCategory};
+use crate::sys::*;
+use crate::{Log, Model};
+
+/// Tag stored in every instance, checked on every call to catch pointers that are not ours.
+const MAGIC: u64 = u64::from_be_bytes(*b"oculomot");
+
+/// What fmi2Instantiate hands out as fmi2Component.
+struct Handle<M: Model> {
+    magic: u64,
+    instance: Instance<M>,
+}
+
+fn status_code(status: Status) -> fmi2Status {
+    match status {
+        Status::Ok => fmi2Status_fmi2OK,
+        Status::Warning => fmi2Status_fmi2Warning,
+        Status::Discard => fmi2Status_fmi2Discard,
+        Status::Error => fmi2Status_fmi2Error,
+        Status::Fatal => fmi2Status_fmi2Fatal,
+    }
+}
+
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    if let Some(s) = payload.downcast_ref::<&str>() {
+        (*s).to_owned()
+    } else if let Some(s) = payload.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "unknown panic".to_owned()
+    }
+}
+
+/// Owned copy of a C string from the host (the host may free it after the call).
+///
+/// # Safety
+/// `p` is NULL or points to a NUL-terminated string valid for the duration of the call.
+unsafe fn owned_string(p: *const c_char) -> Option<String> {
+    if p.is_null() {
+        None
+    } else {
+        // SAFETY: non-NULL and NUL-terminated per this function's contract.
+        Some(unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned())
+    }
+}
+
+/// A slice of `n` elements at `p`, or the NULL-pointer error naming `argument`.
+///
+/// # Safety
+/// If `n > 0` and `p` is non-NULL, `p` points to `n` initialized elements valid for the call.
+unsafe fn slice<'a, T>(
+    p: *const T,
+    n: usize,
+    function: &'static str,
+    argument: &'static str,
+) -> CallResult<&'a [T]> {
+    if n == 0 {
+        Ok(&[])
+    } else if p.is_null() {
+        Err(Fmi2Error::NullPointer { function, argument })
+    } else {
+        // SAFETY: non-NULL with n elements per this function's contract.
+        Ok(unsafe { std::slice::from_raw_parts(p, n) })
+    }
+}
+
+/// Mutable variant of [`slice`].
+///
+/// # Safety
+/// If `n > 0` and `p` is non-NULL, `p` points to `n` writable elements, not aliased, valid for
+/// the call.
+unsafe fn slice_mut<'a, T>(
+    p: *mut T,
+    n: usize,
+    function: &'static str,
+    argument: &'static str,
+) -> CallResult<&'a mut [T]> {
+    if n == 0 {
+        Ok(&mut [])
+    } else if p.is_null() {
+        Err(Fmi2Error::NullPointer { function, argument })
+    } else {
+        // SAFETY: non-NULL, writable and unaliased per this function's contract.
+        Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
+    }
+}
+
+/// Writes through an output pointer, or reports it NULL.
+///
+/// # Safety
+/// `p` is NULL or valid for a write of `T`.
+unsafe fn write_out<T>(
+    p: *mut T,
+    value: T,
+    function: &'static str,
+    argument: &'static str,
+) -> CallResult<()> {
+    if p.is_null() {
+        return Err(Fmi2Error::NullPointer { function, argument });
+    }
+    // SAFETY: non-NULL and writable per this function's contract.
+    unsafe { p.write(value) };
+    Ok(())
+}
+
+/// The instance behind `c`, if `c` is one of ours.
+///
+/// # Safety
+/// `c` is NULL or a pointer returned by [`instantiate`] for the same `M` and not yet freed.
+unsafe fn handle<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Handle<M>> {
+    if c.is_null() {
+        return None;
+    }
+    // SAFETY: per this function's contract, c came from Box::into_raw(Box<Handle<M>>) in
+    // `instantiate` and the host calls one function of an instance at a time (FMI 2.0 §2.1.5),
+    // so no other reference to it exists during this call. The magic tag rejects most stray
+    // pointers (a best effort: a pointer that is not ours at all cannot be detected reliably).
+    let handle = unsafe { &mut *c.cast::<Handle<M>>() };
+    (handle.magic == MAGIC).then_some(handle)
+}
+
+/// Runs `body` on the instance behind `c`, catching panics and logging errors.
+///
+/// # Safety
+/// As for [`handle`].
+unsafe fn call<M: Model>(
+    c: fmi2Component,
+    function: &'static str,
+    arguments: impl FnOnce() -> String,
+    body: impl FnOnce(&mut Instance<M>) -> CallResult,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    let Some(handle) = (unsafe { handle::<M>(c) }) else {
+        // Without a valid instance there is no logger to report through.
+        return fmi2Status_fmi2Error;
+    };
+    let instance = &mut handle.instance;
+    if instance.logger().enabled(LogCategory::Calls) {
+        instance.logger().log(
+            Status::Ok,
+            LogCategory::Calls,
+            &format!("{function}({})", arguments()),
+        );
+    }
+    match catch_unwind(AssertUnwindSafe(|| body(instance))) {
+        Ok(Ok(status)) => status_code(status),
+        Ok(Err(error)) => {
+            instance
+                .logger()
+                .log(error.status(), error.category(), &error.to_string());
+            status_code(error.status())
+        }
+        Err(payload) => {
+            instance.enter_error_state();
+            let error = Fmi2Error::Internal {
+                function,
+                message: panic_message(payload.as_ref()),
+            };
+            instance
+                .logger()
+                .log(Status::Error, LogCategory::StatusError, &error.to_string());
+            fmi2Status_fmi2Error
+        }
+    }
+}
+
+/// A message sink around the host's logger callback.
+fn host_sink(callbacks: fmi2CallbackFunctions, instance_name: &str) -> Option<crate::instance::Sink> {
+    let logger = callbacks.logger?;
+    let environment = callbacks.componentEnvironment;
+    let name = CString::new(instance_name.replace('\0', " ")).unwrap_or_default();
+    Some(Box::new(move |status, category, message| {
+        let category = CString::new(category.name()).unwrap_or_default();
+        let message = CString::new(message.replace('\0', " ")).unwrap_or_default();
+        // SAFETY: `logger` is the host's callback from fmi2Instantiate, valid for the instance's
+        // lifetime (FMI 2.0 §2.1.5); every string is a live NUL-terminated CString, and the
+        // message is passed through "%s" so that '%' in it is never interpreted.
+        unsafe {
+            logger(
+                environment,
+                name.as_ptr(),
+                status_code(status),
+                category.as_ptr(),
+                c"%s".as_ptr(),
+                message.as_ptr(),
+            );
+        }
+    }))
+}
+
+/// fmi2GetTypesPlatform.
+pub fn get_types_platform<M: Model>() -> fmi2String {
+    c"default".as_ptr()
+}
+
+/// fmi2GetVersion.
+pub fn get_version<M: Model>() -> fmi2String {
+    c"2.0".as_ptr()
+}
+
+/// fmi2Instantiate: checks the arguments, copies every string and the callback struct.
+///
+/// # Safety
+/// Pointers are NULL or valid as the FMI 2.0 standard describes for fmi2Instantiate.
+pub unsafe fn instantiate<M: Model>(
+    instance_name: fmi2String,
+    fmu_type: fmi2Type,
+    guid: fmi2String,
+    _resource_location: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    _visible: fmi2Boolean,
+    logging_on: fmi2Boolean,
+) -> fmi2Component {
+    if functions.is_null() {
+        // No logger to report through.
+        return ptr::null_mut();
+    }
+    // SAFETY: non-NULL and valid per the contract; copied because the host may free it.
+    let callbacks = unsafe { *functions };
+    // SAFETY: NULL or NUL-terminated per the contract.
+    let name = unsafe { owned_string(instance_name) };
+    // SAFETY: as above.
+    let given_guid = unsafe { owned_string(guid) };
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        let shown_name = name.clone().unwrap_or_else(|| "<NULL>".to_owned());
+        let logger = Logger::new(host_sink(callbacks, &shown_name), logging_on != 0);
+        let refuse = |reason: String| {
+            logger.log(
+                Status::Error,
+                LogCategory::StatusError,
+                &format!("fmi2Instantiate: {reason}; no instance created"),
+            );
+            None
+        };
+        let info = M::info();
+        let Some(name) = name.filter(|n| !n.is_empty()) else {
+            return refuse("instanceName is NULL or empty".to_owned());
+        };
+        if fmu_type != fmi2Type_fmi2CoSimulation {
+            return refuse(format!(
+                "fmuType {fmu_type} requested, but {} supports fmi2CoSimulation only",
+                info.model_identifier
+            ));
+        }
+        match given_guid {
+            None => return refuse("fmuGUID is NULL".to_owned()),
+            Some(g) if g != info.guid => {
+                return refuse(format!(
+                    "fmuGUID \"{g}\" does not match this binary's \"{}\" \
+                     (modelDescription.xml and binary are from different builds)",
+                    info.guid
+                ));
+            }
+            Some(_) => {}
+        }
+        Some(Box::new(Handle {
+            magic: MAGIC,
+            instance: Instance::<M>::new(name, logger),
+        }))
+    }));
+    match result {
+        Ok(Some(handle)) => Box::into_raw(handle).cast(),
+        _ => ptr::null_mut(),
+    }
+}
+
+/// fmi2FreeInstance.
+///
+/// # Safety
+/// `c` is NULL or an instance from [`instantiate`] not yet freed; it is invalid afterwards.
+pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
+    // SAFETY: forwarded contract.
+    if let Some(handle) = unsafe { handle::<M>(c) } {
+        handle.magic = 0;
+        handle.instance.logger().event("instance freed");
+        // SAFETY: c came from Box::into_raw in `instantiate` and is freed exactly once (the magic
+        // tag was just cleared, so a second call is refused).
+        drop(unsafe { Box::from_raw(c.cast::<Handle<M>>()) });
+    }
+}
+
+/// fmi2SetDebugLogging.
+///
+/// # Safety
+/// As the FMI 2.0 standard describes; `categories` holds `n` C strings when `n > 0`.
+pub unsafe fn set_debug_logging<M: Model>(
+    c: fmi2Component,
+    on: fmi2Boolean,
+    n: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
+    const F: &str = "fmi2SetDebugLogging";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            F,
+            || format!("loggingOn={on}, nCategories={n}"),
+            |instance| {
+                let pointers = slice(categories, n, F, "categories")?;
+                let mut names = Vec::with_capacity(n);
+                for p in pointers {
+                    names.push(owned_string(*p).ok_or(Fmi2Error::NullPointer {
+                        function: F,
+                        argument: "categories[i]",
+                    })?);
+                }
+                let names: Vec<&str> = names.iter().map(String::as_str).collect();
+                instance.set_debug_logging(on != 0, &names)
+            },
+        )
+    }
+}
+
+/// fmi2SetupExperiment.
+///
+/// # Safety
+/// As for [`handle`].
+pub unsafe fn setup_experiment<M: Model>(
+    c: fmi2Component,
+    tolerance_defined: fmi2Boolean,
+    tolerance: fmi2Real,
+    start_time: fmi2Real,
+    stop_time_defined: fmi2Boolean,
+    stop_time: fmi2Real,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            "fmi2SetupExperiment",
+            || {
+                format!(
+                    "toleranceDefined={tolerance_defined}, tolerance={tolerance}, \
+                     startTime={start_time}, stopTimeDefined={stop_time_defined}, stopTime={stop_time}"
+                )
+            },
+            |instance| {
+                instance.setup_experiment(start_time, (stop_time_defined != 0).then_some(stop_time))
+            },
+        )
+    }
+}
+
+macro_rules! simple_call {
+    ($(#[$doc:meta])* $name:ident, $fmi:literal, $method:ident) => {
+        $(#[$doc])*
+        ///
+        /// # Safety
+        /// `c` is NULL or a live instance from [`instantiate`].
+        pub unsafe fn $name<M: Model>(c: fmi2Component) -> fmi2Status {
+            // SAFETY: forwarded contract.
+            unsafe { call::<M>(c, $fmi, String::new, |instance| instance.$method()) }
+        }
+    };
+}
+
+simple_call!(
+    /// fmi2EnterInitializationMode.
+    enter_initialization_mode,
+    "fmi2EnterInitializationMode",
+    enter_initialization_mode
+);
+simple_call!(
+    /// fmi2ExitInitializationMode.
+    exit_initialization_mode,
+    "fmi2ExitInitializationMode",
+    exit_initialization_mode
+);
+simple_call!(
+    /// fmi2Terminate.
+    terminate,
+    "fmi2Terminate",
+    terminate
+);
+simple_call!(
+    /// fmi2Reset.
+    reset,
+    "fmi2Reset",
+    reset
+);
+simple_call!(
+    /// fmi2CancelStep.
+    cancel_step,
+    "fmi2CancelStep",
+    cancel_step
+);
+
+/// fmi2GetReal.
+///
+/// # Safety
+/// As the FMI 2.0 standard describes: `vr` and `value` hold `nvr` elements.
+pub unsafe fn get_real<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    const F: &str = "fmi2GetReal";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            F,
+            || format!("nvr={nvr}"),
+            |instance| {
+                let vrs = slice(vr, nvr, F, "vr")?;
+                let values = slice_mut(value, nvr, F, "value")?;
+                instance.get_real(vrs, values)
+            },
+        )
+    }
+}
+
+/// fmi2SetReal.
+///
+/// # Safety
+/// As the FMI 2.0 standard describes: `vr` and `value` hold `nvr` elements.
+pub unsafe fn set_real<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    const F: &str = "fmi2SetReal";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            F,
+            || {
+                let vrs = slice(vr, nvr, F, "vr").unwrap_or_default();
+                let values = slice(value, nvr, F, "value").unwrap_or_default();
+                format!("vr={vrs:?}, value={values:?}")
+            },
+            |instance| {
+                let vrs = slice(vr, nvr, F, "vr")?;
+                let values = slice(value, nvr, F, "value")?;
+                instance.set_real(vrs, values)
+            },
+        )
+    }
+}
+
+macro_rules! non_real_call {
+    ($name:ident, $fmi:literal, $setter:expr, $value:ty) => {
+        #[doc = concat!($fmi, ": this FMU has no variables of this type.")]
+        ///
+        /// # Safety
+        /// As the FMI 2.0 standard describes: `vr` and `value` hold `nvr` elements.
+        pub unsafe fn $name<M: Model>(
+            c: fmi2Component,
+            vr: *const fmi2ValueReference,
+            nvr: usize,
+            value: $value,
+        ) -> fmi2Status {
+            // SAFETY: forwarded contract.
+            unsafe {
+                call::<M>(
+                    c,
+                    $fmi,
+                    || format!("nvr={nvr}"),
+                    |instance| {
+                        let vrs = slice(vr, nvr, $fmi, "vr")?;
+                        slice(value, nvr, $fmi, "value")?;
+                        instance.non_real_access($fmi, $setter, vrs)
+                    },
+                )
+            }
+        }
+    };
+}
+
+non_real_call!(get_integer, "fmi2GetInteger", false, *mut fmi2Integer);
+non_real_call!(get_boolean, "fmi2GetBoolean", false, *mut fmi2Boolean);
+non_real_call!(get_string, "fmi2GetString", false, *mut fmi2String);
+non_real_call!(set_integer, "fmi2SetInteger", true, *const fmi2Integer);
+non_real_call!(set_boolean, "fmi2SetBoolean", true, *const fmi2Boolean);
+non_real_call!(set_string, "fmi2SetString", true, *const fmi2String);
+
+/// fmi2DoStep.
+///
+/// # Safety
+/// As for [`handle`].
+pub unsafe fn do_step<M: Model>(
+    c: fmi2Component,
+    current_communication_point: fmi2Real,
+    communication_step_size: fmi2Real,
+    _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            "fmi2DoStep",
+            || format!("currentCommunicationPoint={current_communication_point}, communicationStepSize={communication_step_size}"),
+            |instance| instance.do_step(current_communication_point, communication_step_size),
+        )
+    }
+}
+
+#[allow(non_upper_case_globals)]
+fn status_kind(kind: fmi2StatusKind, function: &'static str) -> CallResult<StatusKind> {
+    match kind {
+        fmi2StatusKind_fmi2DoStepStatus => Ok(StatusKind::DoStepStatus),
+        fmi2StatusKind_fmi2PendingStatus => Ok(StatusKind::PendingStatus),
+        fmi2StatusKind_fmi2LastSuccessfulTime => Ok(StatusKind::LastSuccessfulTime),
+        fmi2StatusKind_fmi2Terminated => Ok(StatusKind::Terminated),
+        other => Err(Fmi2Error::InvalidArgument {
+            function,
+            reason: format!("unknown fmi2StatusKind {other}"),
+        }),
+    }
+}
+
+/// fmi2GetStatus.
+///
+/// # Safety
+/// `value` is NULL or writable.
+pub unsafe fn get_status<M: Model>(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Status,
+) -> fmi2Status {
+    const F: &str = "fmi2GetStatus";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            F,
+            || format!("s={kind}"),
+            |instance| {
+                let status = instance.get_status(status_kind(kind, F)?)?;
+                write_out(value, status_code(status), F, "value")?;
+                Ok(Status::Ok)
+            },
+        )
+    }
+}
+
+/// fmi2GetRealStatus.
+///
+/// # Safety
+/// `value` is NULL or writable.
+pub unsafe fn get_real_status<M: Model>(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    const F: &str = "fmi2GetRealStatus";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            F,
+            || format!("s={kind}"),
+            |instance| {
+                let real = instance.get_real_status(status_kind(kind, F)?)?;
+                write_out(value, real, F, "value")?;
+                Ok(Status::Ok)
+            },
+        )
+    }
+}
+
+/// fmi2GetIntegerStatus.
+///
+/// # Safety
+/// `value` is NULL or writable.
+pub unsafe fn get_integer_status<M: Model>(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    const F: &str = "fmi2GetIntegerStatus";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            F,
+            || format!("s={kind}"),
+            |instance| {
+                let integer = instance.get_integer_status(status_kind(kind, F)?)?;
+                write_out(value, integer, F, "value")?;
+                Ok(Status::Ok)
+            },
+        )
+    }
+}
+
+/// fmi2GetBooleanStatus.
+///
+/// # Safety
+/// `value` is NULL or writable.
+pub unsafe fn get_boolean_status<M: Model>(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    const F: &str = "fmi2GetBooleanStatus";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            F,
+            || format!("s={kind}"),
+            |instance| {
+                let flag = instance.get_boolean_status(status_kind(kind, F)?)?;
+                write_out(value, fmi2Boolean::from(flag), F, "value")?;
+                Ok(Status::Ok)
+            },
+        )
+    }
+}
+
+/// fmi2GetStringStatus.
+///
+/// # Safety
+/// As for [`handle`].
+pub unsafe fn get_string_status<M: Model>(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    _value: *mut fmi2String,
+) -> fmi2Status {
+    const F: &str = "fmi2GetStringStatus";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            F,
+            || format!("s={kind}"),
+            |instance| {
+                instance.get_string_status(status_kind(kind, F)?)?;
+                Ok(Status::Ok)
+            },
+        )
+    }
+}
+
+/// fmi2SetRealInputDerivatives.
+///
+/// # Safety
+/// As for [`handle`].
+pub unsafe fn set_real_input_derivatives<M: Model>(
+    c: fmi2Component,
+    _vr: *const fmi2ValueReference,
+    nvr: usize,
+    _order: *const fmi2Integer,
+    _value: *const fmi2Real,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            "fmi2SetRealInputDerivatives",
+            || format!("nvr={nvr}"),
+            |instance| instance.set_real_input_derivatives(),
+        )
+    }
+}
+
+/// fmi2GetRealOutputDerivatives.
+///
+/// # Safety
+/// As for [`handle`].
+pub unsafe fn get_real_output_derivatives<M: Model>(
+    c: fmi2Component,
+    _vr: *const fmi2ValueReference,
+    nvr: usize,
+    _order: *const fmi2Integer,
+    _value: *mut fmi2Real,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            "fmi2GetRealOutputDerivatives",
+            || format!("nvr={nvr}"),
+            |instance| instance.get_real_output_derivatives(),
+        )
+    }
+}
+
+/// A function whose capability flag is false: refused with a logged reason.
+///
+/// # Safety
+/// As for [`handle`].
+unsafe fn unsupported<M: Model>(
+    c: fmi2Component,
+    function: &'static str,
+    reason: &'static str,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(c, function, String::new, |_| {
+            Err(Fmi2Error::Unsupported { function, reason })
+        })
+    }
+}
+
+const NO_FMU_STATE: &str = "canGetAndSetFMUstate=\"false\"";
+const NO_SERIALIZATION: &str = "canSerializeFMUstate=\"false\"";
+const _: () = assert!(!Capabilities::GET_AND_SET_FMU_STATE && !Capabilities::SERIALIZE_FMU_STATE);
+
+/// fmi2GetFMUstate (not supported yet).
+///
+/// # Safety
+/// As for [`handle`].
+pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, _state: *mut fmi2FMUstate) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { unsupported::<M>(c, "fmi2GetFMUstate", NO_FMU_STATE) }
+}
+
+/// fmi2SetFMUstate (not supported yet).
+///
+/// # Safety
+/// As for [`handle`].
+pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, _state: fmi2FMUstate) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { unsupported::<M>(c, "fmi2SetFMUstate", NO_FMU_STATE) }
+}
+
+/// fmi2FreeFMUstate (not supported yet).
+///
+/// # Safety
+/// As for [`handle`].
+pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, _state: *mut fmi2FMUstate) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { unsupported::<M>(c, "fmi2FreeFMUstate", NO_FMU_STATE) }
+}
+
+/// fmi2SerializedFMUstateSize (not supported yet).
+///
+/// # Safety
+/// As for [`handle`].
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: fmi2Component,
+    _state: fmi2FMUstate,
+    _size: *mut usize,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { unsupported::<M>(c, "fmi2SerializedFMUstateSize", NO_SERIALIZATION) }
+}
+
+/// fmi2SerializeFMUstate (not supported yet).
+///
+/// # Safety
+/// As for [`handle`].
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    _state: fmi2FMUstate,
+    _bytes: *mut fmi2Byte,
+    _size: usize,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { unsupported::<M>(c, "fmi2SerializeFMUstate", NO_SERIALIZATION) }
+}
+
+/// fmi2DeSerializeFMUstate (not supported yet).
+///
+/// # Safety
+/// As for [`handle`].
+pub unsafe fn de_serialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    _bytes: *const fmi2Byte,
+    _size: usize,
+    _state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { unsupported::<M>(c, "fmi2DeSerializeFMUstate", NO_SERIALIZATION) }
+}
+
+/// fmi2GetDirectionalDerivative (not supported yet).
+///
+/// # Safety
+/// As for [`handle`].
+pub unsafe fn get_directional_derivative<M: Model>(
+    c: fmi2Component,
+    _unknowns: *const fmi2ValueReference,
+    _n_unknowns: usize,
+    _knowns: *const fmi2ValueReference,
+    _n_knowns: usize,
+    _dv_known: *const fmi2Real,
+    _dv_unknown: *mut fmi2Real,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        unsupported::<M>(
+            c,
+            "fmi2GetDirectionalDerivative",
+            "providesDirectionalDerivative=\"false\"",
+        )
+    }
+}
+
+/// Emits the FMI 2.0 co-simulation C API of an FMU for the model type given, once per cdylib.
+///
+/// Each symbol forwards to the function of the same name in [`crate::ffi`], and a `const` line
+/// per symbol makes the compiler check its signature against the standard's header (through the
+/// `fmi2*TYPE` aliases of fmi-sys).
+#[macro_export]
+macro_rules! export_fmi2 {
+    ($model:ty) => {
+        #[doc(hidden)]
+        pub type __Fmi2ExportedModel = $model;
+
+        /// The FMI 2.0 C API of this FMU (generated by `fmi2::export_fmi2!`).
+        pub mod fmi2_exports {
+            use $crate::sys::*;
+            type M = super::__Fmi2ExportedModel;
+            $crate::export_fmi2!(@fns
+                fmi2GetTypesPlatform, fmi2GetTypesPlatformTYPE, get_types_platform, () -> fmi2String;
+                fmi2GetVersion, fmi2GetVersionTYPE, get_version, () -> fmi2String;
+                fmi2SetDebugLogging, fmi2SetDebugLoggingTYPE, set_debug_logging,
+                    (c: fmi2Component, on: fmi2Boolean, n: usize, cats: *const fmi2String) -> fmi2Status;
+                fmi2Instantiate, fmi2InstantiateTYPE, instantiate,
+                    (name: fmi2String, kind: fmi2Type, guid: fmi2String, resources: fmi2String,
+                     functions: *const fmi2CallbackFunctions, visible: fmi2Boolean,
+                     logging: fmi2Boolean) -> fmi2Component;
+                fmi2FreeInstance, fmi2FreeInstanceTYPE, free_instance, (c: fmi2Component) -> ();
+                fmi2SetupExperiment, fmi2SetupExperimentTYPE, setup_experiment,
+                    (c: fmi2Component, tol_defined: fmi2Boolean, tol: fmi2Real, start: fmi2Real,
+                     stop_defined: fmi2Boolean, stop: fmi2Real) -> fmi2Status;
+                fmi2EnterInitializationMode, fmi2EnterInitializationModeTYPE,
+                    enter_initialization_mode, (c: fmi2Component) -> fmi2Status;
+                fmi2ExitInitializationMode, fmi2ExitInitializationModeTYPE,
+                    exit_initialization_mode, (c: fmi2Component) -> fmi2Status;
+                fmi2Terminate, fmi2TerminateTYPE, terminate, (c: fmi2Component) -> fmi2Status;
+                fmi2Reset, fmi2ResetTYPE, reset, (c: fmi2Component) -> fmi2Status;
+                fmi2GetReal, fmi2GetRealTYPE, get_real,
+                    (c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Real) -> fmi2Status;
+                fmi2GetInteger, fmi2GetIntegerTYPE, get_integer,
+                    (c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Integer) -> fmi2Status;
+                fmi2GetBoolean, fmi2GetBooleanTYPE, get_boolean,
+                    (c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Boolean) -> fmi2Status;
+                fmi2GetString, fmi2GetStringTYPE, get_string,
+                    (c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2String) -> fmi2Status;
+                fmi2SetReal, fmi2SetRealTYPE, set_real,
+                    (c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Real) -> fmi2Status;
+                fmi2SetInteger, fmi2SetIntegerTYPE, set_integer,
+                    (c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Integer) -> fmi2Status;
+                fmi2SetBoolean, fmi2SetBooleanTYPE, set_boolean,
+                    (c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Boolean) -> fmi2Status;
+                fmi2SetString, fmi2SetStringTYPE, set_string,
+                    (c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2String) -> fmi2Status;
+                fmi2GetFMUstate, fmi2GetFMUstateTYPE, get_fmu_state,
+                    (c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status;
+                fmi2SetFMUstate, fmi2SetFMUstateTYPE, set_fmu_state,
+                    (c: fmi2Component, s: fmi2FMUstate) -> fmi2Status;
+                fmi2FreeFMUstate, fmi2FreeFMUstateTYPE, free_fmu_state,
+                    (c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status;
+                fmi2SerializedFMUstateSize, fmi2SerializedFMUstateSizeTYPE, serialized_fmu_state_size,
+                    (c: fmi2Component, s: fmi2FMUstate, size: *mut usize) -> fmi2Status;
+                fmi2SerializeFMUstate, fmi2SerializeFMUstateTYPE, serialize_fmu_state,
+                    (c: fmi2Component, s: fmi2FMUstate, bytes: *mut fmi2Byte, size: usize) -> fmi2Status;
+                fmi2DeSerializeFMUstate, fmi2DeSerializeFMUstateTYPE, de_serialize_fmu_state,
+                    (c: fmi2Component, bytes: *const fmi2Byte, size: usize, s: *mut fmi2FMUstate) -> fmi2Status;
+                fmi2GetDirectionalDerivative, fmi2GetDirectionalDerivativeTYPE, get_directional_derivative,
+                    (c: fmi2Component, unknowns: *const fmi2ValueReference, n_unknowns: usize,
+                     knowns: *const fmi2ValueReference, n_knowns: usize, dv_known: *const fmi2Real,
+                     dv_unknown: *mut fmi2Real) -> fmi2Status;
+                fmi2SetRealInputDerivatives, fmi2SetRealInputDerivativesTYPE, set_real_input_derivatives,
+                    (c: fmi2Component, vr: *const fmi2ValueReference, n: usize, order: *const fmi2Integer,
+                     v: *const fmi2Real) -> fmi2Status;
+                fmi2GetRealOutputDerivatives, fmi2GetRealOutputDerivativesTYPE, get_real_output_derivatives,
+                    (c: fmi2Component, vr: *const fmi2ValueReference, n: usize, order: *const fmi2Integer,
+                     v: *mut fmi2Real) -> fmi2Status;
+                fmi2DoStep, fmi2DoStepTYPE, do_step,
+                    (c: fmi2Component, t: fmi2Real, h: fmi2Real, no_prior: fmi2Boolean) -> fmi2Status;
+                fmi2CancelStep, fmi2CancelStepTYPE, cancel_step, (c: fmi2Component) -> fmi2Status;
+                fmi2GetStatus, fmi2GetStatusTYPE, get_status,
+                    (c: fmi2Component, s: fmi2StatusKind, v: *mut fmi2Status) -> fmi2Status;
+                fmi2GetRealStatus, fmi2GetRealStatusTYPE, get_real_status,
+                    (c: fmi2Component, s: fmi2StatusKind, v: *mut fmi2Real) -> fmi2Status;
+                fmi2GetIntegerStatus, fmi2GetIntegerStatusTYPE, get_integer_status,
+                    (c: fmi2Component, s: fmi2StatusKind, v: *mut fmi2Integer) -> fmi2Status;
+                fmi2GetBooleanStatus, fmi2GetBooleanStatusTYPE, get_boolean_status,
+                    (c: fmi2Component, s: fmi2StatusKind, v: *mut fmi2Boolean) -> fmi2Status;
+                fmi2GetStringStatus, fmi2GetStringStatusTYPE, get_string_status,
+                    (c: fmi2Component, s: fmi2StatusKind, v: *mut fmi2String) -> fmi2Status;
+            );
+        }
+    };
+    (@fns $($name:ident, $ty:ident, $imp:ident, ($($arg:ident : $argty:ty),* $(,)?) -> $ret:ty;)*) => {
+        $(
+            #[doc = concat!("FMI 2.0 `", stringify!($name), "`: forwards to `fmi2::ffi::", stringify!($imp), "`.")]
+            ///
+            /// # Safety
+            /// The caller keeps the FMI 2.0 contract of this function.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn $name($($arg: $argty),*) -> $ret {
+                // SAFETY: the arguments are forwarded unchanged under the same contract.
+                #[allow(unused_unsafe)]
+                unsafe { $crate::ffi::$imp::<M>($($arg),*) }
+            }
+            const _: $ty = Some($name);
+        )*
+    };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn status_codes_match_the_header() {
+        assert_eq!(status_code(Status::Ok), 0);
+        assert_eq!(status_code(Status::Warning), 1);
+        assert_eq!(status_code(Status::Discard), 2);
+        assert_eq!(status_code(Status::Error), 3);
+        assert_eq!(status_code(Status::Fatal), 4);
+    }
+
+    #[test]
+    fn panic_messages_are_extracted() {
+        let payload = catch_unwind(|| panic!("boom {}", 1)).unwrap_err();
+        assert_eq!(panic_message(payload.as_ref()), "boom 1");
+    }
+
+    #[test]
+    fn log_trait_is_object_safe() {
+        fn takes(_: &dyn Log) {}
+        takes(&Logger::new(None, false));
+    }
+}

@@ -1,0 +1,675 @@
+//! One FMU instance: the FMI 2.0 co-simulation state machine and the safe implementation of every
+//! fmi2* function. Nothing here is `unsafe`; the C shell in [`crate::ffi`] converts pointers to
+//! slices and strings, and status codes back.
+
+use crate::schema::{Causality, LogCategory, Variability};
+use crate::{Log, Model, Outcome};
+
+/// Status of a call, as fmi2Status.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Status {
+    /// fmi2OK.
+    Ok,
+    /// fmi2Warning.
+    Warning,
+    /// fmi2Discard.
+    Discard,
+    /// fmi2Error.
+    Error,
+    /// fmi2Fatal.
+    Fatal,
+}
+
+/// The states of the FMI 2.0 co-simulation state machine (FMI 2.0 §4.2.4) that this crate uses.
+///
+/// fmi2DoStep never returns fmi2Pending (steps are synchronous), so stepInProgress and
+/// stepCanceled are never entered; a discarded step restores the state before it, so the
+/// instance stays in `StepComplete` at the same communication point (see the README).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Phase {
+    /// After fmi2Instantiate or fmi2Reset.
+    Instantiated,
+    /// Between fmi2EnterInitializationMode and fmi2ExitInitializationMode.
+    InitializationMode,
+    /// Initialized; at a communication point.
+    StepComplete,
+    /// After fmi2Terminate.
+    Terminated,
+    /// After an internal error (a caught panic): only reads, fmi2Reset and fmi2FreeInstance.
+    Error,
+}
+
+impl Phase {
+    fn name(self) -> &'static str {
+        match self {
+            Phase::Instantiated => "instantiated",
+            Phase::InitializationMode => "initializationMode",
+            Phase::StepComplete => "stepComplete",
+            Phase::Terminated => "terminated",
+            Phase::Error => "error",
+        }
+    }
+}
+
+impl std::fmt::Display for Phase {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+use Phase::{Error as ErrorPhase, InitializationMode, Instantiated, StepComplete, Terminated};
+
+/// Phases in which each function may be called (the call-sequence table of FMI 2.0 §4.2.4).
+mod allowed {
+    use super::*;
+    pub const ALL: &[Phase] = &[
+        Instantiated,
+        InitializationMode,
+        StepComplete,
+        Terminated,
+        ErrorPhase,
+    ];
+    pub const SETUP_EXPERIMENT: &[Phase] = &[Instantiated];
+    pub const ENTER_INITIALIZATION: &[Phase] = &[Instantiated];
+    pub const EXIT_INITIALIZATION: &[Phase] = &[InitializationMode];
+    pub const TERMINATE: &[Phase] = &[StepComplete];
+    pub const GET: &[Phase] = &[InitializationMode, StepComplete, Terminated, ErrorPhase];
+    pub const SET: &[Phase] = &[Instantiated, InitializationMode, StepComplete];
+    pub const DO_STEP: &[Phase] = &[StepComplete];
+    pub const STATUS: &[Phase] = &[StepComplete, Terminated];
+    pub const OUTPUT_DERIVATIVES: &[Phase] = &[StepComplete, Terminated, ErrorPhase];
+    /// fmi2CancelStep is only legal while an asynchronous step is pending, which never happens.
+    pub const CANCEL_STEP: &[Phase] = &[];
+}
+
+/// Everything that can go wrong in a call, with what the host needs to know to fix it.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Fmi2Error {
+    /// A function called in a state where FMI 2.0 forbids it.
+    #[error("{function} may not be called in state {phase}")]
+    IllegalCall {
+        /// The fmi2 function.
+        function: &'static str,
+        /// The instance's state.
+        phase: Phase,
+    },
+    /// A value reference that the FMU does not have (for this type).
+    #[error("{function}: unknown value reference {value_reference} (see modelDescription.xml)")]
+    UnknownValueReference {
+        /// The fmi2 function.
+        function: &'static str,
+        /// The offending value reference.
+        value_reference: u32,
+    },
+    /// A variable that may not be set now (or never).
+    #[error("variable {name} ({causality}, {variability}) may not be set in state {phase}")]
+    NotSettable {
+        /// Variable name.
+        name: &'static str,
+        /// Its causality.
+        causality: &'static str,
+        /// Its variability.
+        variability: &'static str,
+        /// The instance's state.
+        phase: Phase,
+    },
+    /// A value outside a variable's admissible range (NaN and infinities included).
+    #[error("{name} = {value} rejected: it must be {rule}; nothing was changed")]
+    ValueRejected {
+        /// Variable name.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// The rule it breaks.
+        rule: String,
+    },
+    /// A required pointer argument was NULL.
+    #[error("{function}: argument {argument} is NULL")]
+    NullPointer {
+        /// The fmi2 function.
+        function: &'static str,
+        /// The argument name.
+        argument: &'static str,
+    },
+    /// Any other bad argument.
+    #[error("{function}: {reason}")]
+    InvalidArgument {
+        /// The fmi2 function.
+        function: &'static str,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A function whose capability flag is false in modelDescription.xml.
+    #[error("{function} is not supported by this FMU ({reason})")]
+    Unsupported {
+        /// The fmi2 function.
+        function: &'static str,
+        /// Which capability is off.
+        reason: &'static str,
+    },
+    /// The model refused to initialize.
+    #[error("initialization failed: {0}")]
+    Initialization(String),
+    /// The model could not compute a step; the state before it is kept.
+    #[error("step from t = {time} s by {step} s discarded, state at t = {time} s kept: {reason}")]
+    StepDiscarded {
+        /// Communication point.
+        time: f64,
+        /// Step size.
+        step: f64,
+        /// The model's reason.
+        reason: String,
+    },
+    /// A panic inside the FMU, caught at the C boundary.
+    #[error(
+        "internal error in {function} (a bug in the FMU, please report it): {message}; \
+         the instance is now in the error state (fmi2Reset or fmi2FreeInstance)"
+    )]
+    Internal {
+        /// The fmi2 function.
+        function: &'static str,
+        /// The panic message.
+        message: String,
+    },
+}
+
+impl Fmi2Error {
+    /// The status that the C function returns for this error.
+    pub fn status(&self) -> Status {
+        match self {
+            Fmi2Error::StepDiscarded { .. } => Status::Discard,
+            _ => Status::Error,
+        }
+    }
+
+    /// The log category the error is reported under.
+    pub fn category(&self) -> LogCategory {
+        match self {
+            Fmi2Error::StepDiscarded { .. } => LogCategory::StatusDiscard,
+            _ => LogCategory::StatusError,
+        }
+    }
+}
+
+/// Result of a safe fmi2 function.
+pub type CallResult<T = Status> = Result<T, Fmi2Error>;
+
+/// The host's message sink: a closure around the logger callback, set up by the C shell.
+pub type Sink = Box<dyn Fn(Status, LogCategory, &str)>;
+
+/// Message delivery, filtered by the categories the host enabled.
+pub struct Logger {
+    sink: Option<Sink>,
+    enabled: [bool; LogCategory::ALL.len()],
+}
+
+impl Logger {
+    /// A logger delivering to `sink` (none: silent), debug categories on if `debug_logging`.
+    pub fn new(sink: Option<Sink>, debug_logging: bool) -> Self {
+        let mut logger = Logger {
+            sink,
+            enabled: [false; LogCategory::ALL.len()],
+        };
+        for category in LogCategory::ALL {
+            logger.enabled[category as usize] = category.on_by_default() || debug_logging;
+        }
+        logger
+    }
+
+    /// Whether messages of `category` are delivered.
+    pub fn enabled(&self, category: LogCategory) -> bool {
+        self.sink.is_some() && self.enabled[category as usize]
+    }
+
+    /// Delivers `message` if its category is on.
+    pub fn log(&self, status: Status, category: LogCategory, message: &str) {
+        if let Some(sink) = &self.sink
+            && self.enabled[category as usize]
+        {
+            sink(status, category, message);
+        }
+    }
+
+    /// fmi2SetDebugLogging: with no names, every debug category (logEvents, logCalls) follows
+    /// `on`; with names, exactly the named categories do (status categories included).
+    pub fn set_debug_logging(&mut self, on: bool, names: &[&str]) -> CallResult {
+        if names.is_empty() {
+            for category in LogCategory::ALL {
+                if !category.on_by_default() {
+                    self.enabled[category as usize] = on;
+                }
+            }
+            return Ok(Status::Ok);
+        }
+        let mut categories = Vec::with_capacity(names.len());
+        for name in names {
+            let category =
+                LogCategory::from_name(name).ok_or_else(|| Fmi2Error::InvalidArgument {
+                    function: "fmi2SetDebugLogging",
+                    reason: format!(
+                        "unknown log category \"{name}\" (declared: {})",
+                        LogCategory::ALL.map(LogCategory::name).join(", ")
+                    ),
+                })?;
+            categories.push(category);
+        }
+        for category in categories {
+            self.enabled[category as usize] = on;
+        }
+        Ok(Status::Ok)
+    }
+}
+
+impl Log for Logger {
+    fn warning(&self, message: &str) {
+        self.log(Status::Warning, LogCategory::StatusWarning, message);
+    }
+
+    fn event(&self, message: &str) {
+        self.log(Status::Ok, LogCategory::Events, message);
+    }
+}
+
+/// The whole simulation state of an instance in one plain struct: restoring it is a copy.
+#[derive(Clone)]
+struct Core<M> {
+    phase: Phase,
+    time: f64,
+    stop_time: Option<f64>,
+    model: M,
+    last_step_status: Status,
+}
+
+impl<M: Model> Core<M> {
+    fn new() -> Self {
+        Core {
+            phase: Instantiated,
+            time: 0.0,
+            stop_time: None,
+            model: M::new(),
+            last_step_status: Status::Ok,
+        }
+    }
+}
+
+/// Status kinds of fmi2Get*Status.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StatusKind {
+    /// fmi2DoStepStatus.
+    DoStepStatus,
+    /// fmi2PendingStatus.
+    PendingStatus,
+    /// fmi2LastSuccessfulTime.
+    LastSuccessfulTime,
+    /// fmi2Terminated.
+    Terminated,
+}
+
+/// Relative tolerance on time comparisons (communication point against the FMU's time, stop time).
+const TIME_TOLERANCE: f64 = 1e-9;
+
+fn times_match(a: f64, b: f64) -> bool {
+    (a - b).abs() <= TIME_TOLERANCE * a.abs().max(b.abs()).max(1.0)
+}
+
+/// One FMU instance.
+pub struct Instance<M: Model> {
+    name: String,
+    logger: Logger,
+    core: Core<M>,
+}
+
+impl<M: Model> Instance<M> {
+    /// A new instance named `name`, in state instantiated with start values.
+    pub fn new(name: String, logger: Logger) -> Self {
+        let instance = Instance {
+            name,
+            logger,
+            core: Core::new(),
+        };
+        instance.logger.event(&format!(
+            "instantiated \"{}\" ({} {})",
+            instance.name,
+            M::info().model_identifier,
+            M::info().guid
+        ));
+        instance
+    }
+
+    /// The instance name given to fmi2Instantiate.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The logger (for the C shell's own messages).
+    pub fn logger(&self) -> &Logger {
+        &self.logger
+    }
+
+    /// The current state of the state machine.
+    pub fn phase(&self) -> Phase {
+        self.core.phase
+    }
+
+    /// The FMU's current time, s.
+    pub fn time(&self) -> f64 {
+        self.core.time
+    }
+
+    /// The model (read-only, for tests and benchmarks).
+    pub fn model(&self) -> &M {
+        &self.core.model
+    }
+
+    fn require(&self, function: &'static str, phases: &[Phase]) -> CallResult<()> {
+        if phases.contains(&self.core.phase) {
+            Ok(())
+        } else {
+            Err(Fmi2Error::IllegalCall {
+                function,
+                phase: self.core.phase,
+            })
+        }
+    }
+
+    /// Puts the instance into the error state after an internal failure.
+    pub fn enter_error_state(&mut self) {
+        self.core.phase = ErrorPhase;
+    }
+
+    /// fmi2SetDebugLogging.
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> CallResult {
+        self.require("fmi2SetDebugLogging", allowed::ALL)?;
+        self.logger.set_debug_logging(on, categories)
+    }
+
+    /// fmi2SetupExperiment. The tolerance is accepted and ignored (fixed-step RK4).
+    pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> CallResult {
+        const F: &str = "fmi2SetupExperiment";
+        self.require(F, allowed::SETUP_EXPERIMENT)?;
+        if !start_time.is_finite() {
+            return Err(Fmi2Error::InvalidArgument {
+                function: F,
+                reason: format!("startTime = {start_time} is not finite"),
+            });
+        }
+        if let Some(stop) = stop_time
+            && !(stop.is_finite() && stop >= start_time)
+        {
+            return Err(Fmi2Error::InvalidArgument {
+                function: F,
+                reason: format!("stopTime = {stop} must be finite and >= startTime = {start_time}"),
+            });
+        }
+        self.core.time = start_time;
+        self.core.stop_time = stop_time;
+        Ok(Status::Ok)
+    }
+
+    /// fmi2EnterInitializationMode.
+    pub fn enter_initialization_mode(&mut self) -> CallResult {
+        self.require("fmi2EnterInitializationMode", allowed::ENTER_INITIALIZATION)?;
+        self.core.model.update_initial_values();
+        self.core.phase = InitializationMode;
+        self.logger.event("entered initialization mode");
+        Ok(Status::Ok)
+    }
+
+    /// fmi2ExitInitializationMode: the model fixes its initial state; on refusal the instance
+    /// stays in initialization mode so that the host can correct the parameters.
+    pub fn exit_initialization_mode(&mut self) -> CallResult {
+        self.require("fmi2ExitInitializationMode", allowed::EXIT_INITIALIZATION)?;
+        let mut model = self.core.model.clone();
+        let outcome = model
+            .exit_initialization(&self.logger)
+            .map_err(|e| Fmi2Error::Initialization(e.to_string()))?;
+        self.core.model = model;
+        self.core.phase = StepComplete;
+        self.logger.event(&format!(
+            "initialized at t = {} s; stepping",
+            self.core.time
+        ));
+        Ok(outcome_status(outcome))
+    }
+
+    /// fmi2Terminate.
+    pub fn terminate(&mut self) -> CallResult {
+        self.require("fmi2Terminate", allowed::TERMINATE)?;
+        self.core.phase = Terminated;
+        self.logger
+            .event(&format!("terminated at t = {} s", self.core.time));
+        Ok(Status::Ok)
+    }
+
+    /// fmi2Reset: back to the state after fmi2Instantiate, every variable at its start value.
+    pub fn reset(&mut self) -> CallResult {
+        self.require("fmi2Reset", allowed::ALL)?;
+        self.core = Core::new();
+        self.logger.event("reset to the instantiated state");
+        Ok(Status::Ok)
+    }
+
+    /// fmi2GetReal.
+    pub fn get_real(&self, vrs: &[u32], values: &mut [f64]) -> CallResult {
+        const F: &str = "fmi2GetReal";
+        self.require(F, allowed::GET)?;
+        let info = M::info();
+        for (vr, value) in vrs.iter().zip(values.iter_mut()) {
+            let variable = info
+                .variable(*vr)
+                .ok_or(Fmi2Error::UnknownValueReference {
+                    function: F,
+                    value_reference: *vr,
+                })?;
+            *value = (variable.get)(&self.core.model);
+        }
+        Ok(Status::Ok)
+    }
+
+    /// fmi2SetReal. All-or-nothing: every value is checked before any is applied.
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
+        const F: &str = "fmi2SetReal";
+        self.require(F, allowed::SET)?;
+        let info = M::info();
+        let phase = self.core.phase;
+        let mut setters = Vec::with_capacity(vrs.len());
+        for (vr, value) in vrs.iter().zip(values) {
+            let variable = info
+                .variable(*vr)
+                .ok_or(Fmi2Error::UnknownValueReference {
+                    function: F,
+                    value_reference: *vr,
+                })?;
+            let settable_now = match phase {
+                Instantiated | InitializationMode => variable.start.is_some(),
+                _ => {
+                    variable.causality == Causality::Input
+                        || (variable.causality == Causality::Parameter
+                            && variable.variability == Variability::Tunable)
+                }
+            };
+            let set = match (variable.set, settable_now) {
+                (Some(set), true) => set,
+                _ => {
+                    return Err(Fmi2Error::NotSettable {
+                        name: variable.name,
+                        causality: variable.causality.as_str(),
+                        variability: variable.variability.as_str(),
+                        phase,
+                    });
+                }
+            };
+            if !variable.bound.admits(*value) {
+                return Err(Fmi2Error::ValueRejected {
+                    name: variable.name,
+                    value: *value,
+                    rule: variable.bound.describe(),
+                });
+            }
+            setters.push((variable, set, *value));
+        }
+        for (variable, set, value) in setters {
+            set(&mut self.core.model, value);
+            if variable.causality == Causality::Parameter {
+                self.logger
+                    .event(&format!("parameter {} = {value}", variable.name));
+            }
+        }
+        if matches!(phase, Instantiated | InitializationMode) {
+            self.core.model.update_initial_values();
+        }
+        Ok(Status::Ok)
+    }
+
+    /// fmi2GetInteger, fmi2GetBoolean, fmi2GetString, fmi2SetInteger, fmi2SetBoolean,
+    /// fmi2SetString: this crate's FMUs have Real variables only, so any value reference is
+    /// unknown; an empty request is fine in the states where the function is legal.
+    pub fn non_real_access(&self, function: &'static str, setter: bool, vrs: &[u32]) -> CallResult {
+        self.require(function, if setter { allowed::SET } else { allowed::GET })?;
+        match vrs.first() {
+            None => Ok(Status::Ok),
+            Some(vr) => Err(Fmi2Error::UnknownValueReference {
+                function,
+                value_reference: *vr,
+            }),
+        }
+    }
+
+    /// fmi2DoStep: integrates one communication step on a copy of the model and keeps it only if
+    /// the model succeeds.
+    pub fn do_step(&mut self, current_time: f64, step: f64) -> CallResult {
+        const F: &str = "fmi2DoStep";
+        self.require(F, allowed::DO_STEP)?;
+        let invalid = |reason: String| Fmi2Error::InvalidArgument {
+            function: F,
+            reason,
+        };
+        if !(step.is_finite() && step > 0.0) {
+            return Err(invalid(format!(
+                "communicationStepSize = {step} must be finite and > 0"
+            )));
+        }
+        if !current_time.is_finite() || !times_match(current_time, self.core.time) {
+            return Err(invalid(format!(
+                "currentCommunicationPoint = {current_time} s is not the FMU's time {} s \
+                 (steps must be contiguous)",
+                self.core.time
+            )));
+        }
+        let end = current_time + step;
+        if let Some(stop) = self.core.stop_time
+            && end > stop
+            && !times_match(end, stop)
+        {
+            return Err(invalid(format!(
+                "the step would end at {end} s, beyond the stopTime {stop} s of fmi2SetupExperiment"
+            )));
+        }
+        let mut model = self.core.model.clone();
+        match model.do_step(current_time, step, &self.logger) {
+            Ok(outcome) => {
+                self.core.model = model;
+                self.core.time = end;
+                self.core.last_step_status = outcome_status(outcome);
+                Ok(self.core.last_step_status)
+            }
+            Err(e) => {
+                self.core.last_step_status = Status::Discard;
+                Err(Fmi2Error::StepDiscarded {
+                    time: current_time,
+                    step,
+                    reason: e.to_string(),
+                })
+            }
+        }
+    }
+
+    /// fmi2CancelStep: legal only while a step is pending, which never happens here.
+    pub fn cancel_step(&self) -> CallResult {
+        self.require("fmi2CancelStep", allowed::CANCEL_STEP)?;
+        Ok(Status::Ok)
+    }
+
+    fn require_status(&self, function: &'static str) -> CallResult<()> {
+        self.require(function, allowed::STATUS)
+    }
+
+    fn no_such_status(function: &'static str, kind: StatusKind) -> Fmi2Error {
+        Fmi2Error::InvalidArgument {
+            function,
+            reason: format!(
+                "{kind:?} is not available: it is defined only after fmi2DoStep returned \
+                 fmi2Pending, and this FMU's steps are synchronous"
+            ),
+        }
+    }
+
+    /// fmi2GetStatus: no status kind applies (no asynchronous steps).
+    pub fn get_status(&self, kind: StatusKind) -> CallResult<Status> {
+        const F: &str = "fmi2GetStatus";
+        self.require_status(F)?;
+        Err(Self::no_such_status(F, kind))
+    }
+
+    /// fmi2GetRealStatus: fmi2LastSuccessfulTime is the FMU's time (a discarded step leaves it at
+    /// the communication point where the step started).
+    pub fn get_real_status(&self, kind: StatusKind) -> CallResult<f64> {
+        const F: &str = "fmi2GetRealStatus";
+        self.require_status(F)?;
+        match kind {
+            StatusKind::LastSuccessfulTime => Ok(self.core.time),
+            _ => Err(Self::no_such_status(F, kind)),
+        }
+    }
+
+    /// fmi2GetIntegerStatus: no integer status kinds exist in FMI 2.0.
+    pub fn get_integer_status(&self, kind: StatusKind) -> CallResult<i32> {
+        const F: &str = "fmi2GetIntegerStatus";
+        self.require_status(F)?;
+        Err(Self::no_such_status(F, kind))
+    }
+
+    /// fmi2GetBooleanStatus: fmi2Terminated is false (the FMU never asks to stop).
+    pub fn get_boolean_status(&self, kind: StatusKind) -> CallResult<bool> {
+        const F: &str = "fmi2GetBooleanStatus";
+        self.require_status(F)?;
+        match kind {
+            StatusKind::Terminated => Ok(false),
+            _ => Err(Self::no_such_status(F, kind)),
+        }
+    }
+
+    /// fmi2GetStringStatus: fmi2PendingStatus only exists while a step is pending.
+    pub fn get_string_status(&self, kind: StatusKind) -> CallResult<()> {
+        const F: &str = "fmi2GetStringStatus";
+        self.require_status(F)?;
+        Err(Self::no_such_status(F, kind))
+    }
+
+    /// fmi2SetRealInputDerivatives: canInterpolateInputs is false.
+    pub fn set_real_input_derivatives(&self) -> CallResult {
+        const F: &str = "fmi2SetRealInputDerivatives";
+        self.require(F, allowed::SET)?;
+        Err(Fmi2Error::Unsupported {
+            function: F,
+            reason: "canInterpolateInputs=\"false\": inputs are held constant over each step",
+        })
+    }
+
+    /// fmi2GetRealOutputDerivatives: maxOutputDerivativeOrder is 0.
+    pub fn get_real_output_derivatives(&self) -> CallResult {
+        const F: &str = "fmi2GetRealOutputDerivatives";
+        self.require(F, allowed::OUTPUT_DERIVATIVES)?;
+        Err(Fmi2Error::Unsupported {
+            function: F,
+            reason: "maxOutputDerivativeOrder=\"0\"",
+        })
+    }
+}
+
+fn outcome_status(outcome: Outcome) -> Status {
+    match outcome {
+        Outcome::Ok => Status::Ok,
+        Outcome::Warning => Status::Warning,
+    }
+}

@@ -1,0 +1,244 @@
+//! modelDescription.xml, written with quick-xml from an FMU's [`ModelInfo`].
+//!
+//! The output is deterministic (no generation date), so the committed copy under
+//! `modelDescription/` can be compared byte for byte with what the variable table gives.
+
+use std::io;
+
+use quick_xml::Writer;
+use quick_xml::events::{BytesDecl, Event};
+
+use crate::schema::{Capabilities, Causality, Initial, LogCategory, ModelInfo};
+
+/// Name of the tool written into `generationTool`.
+pub const GENERATION_TOOL: &str = concat!("oculomotor-fmu fmi2 ", env!("CARGO_PKG_VERSION"));
+
+fn flag(value: bool) -> &'static str {
+    if value { "true" } else { "false" }
+}
+
+/// Formats a real for XML so that it reads back to the same f64 (Rust's shortest round-trip).
+fn real(value: f64) -> String {
+    format!("{value:?}")
+}
+
+/// The 1-based indices (in ModelVariables order) of the variables `keep` selects.
+fn indices<M>(info: &ModelInfo<M>, keep: impl Fn(&crate::Variable<M>) -> bool) -> Vec<usize> {
+    info.variables
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| keep(v))
+        .map(|(i, _)| i + 1)
+        .collect()
+}
+
+/// Renders the complete modelDescription.xml of `info`.
+pub fn model_description<M>(info: &ModelInfo<M>) -> String {
+    let mut writer = Writer::new_with_indent(Vec::new(), b' ', 2);
+    write_document(&mut writer, info).expect("writing to a Vec cannot fail");
+    let mut text = String::from_utf8(writer.into_inner()).expect("quick-xml writes UTF-8");
+    text.push('\n');
+    text
+}
+
+fn write_document<M>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result<()> {
+    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
+    w.create_element("fmiModelDescription")
+        .with_attributes([
+            ("fmiVersion", "2.0"),
+            ("modelName", info.model_name),
+            ("guid", info.guid),
+            ("description", info.description),
+            ("version", info.version),
+            ("license", info.license),
+            ("generationTool", GENERATION_TOOL),
+            ("variableNamingConvention", "flat"),
+            ("numberOfEventIndicators", "0"),
+        ])
+        .write_inner_content(|w| {
+            write_co_simulation(w, info)?;
+            write_units(w, info)?;
+            write_types(w, info)?;
+            write_log_categories(w)?;
+            let experiment = info.default_experiment;
+            w.create_element("DefaultExperiment")
+                .with_attributes([
+                    ("startTime", real(experiment.start_time).as_str()),
+                    ("stopTime", real(experiment.stop_time).as_str()),
+                    ("stepSize", real(experiment.step_size).as_str()),
+                ])
+                .write_empty()?;
+            write_variables(w, info)?;
+            write_structure(w, info)
+        })?;
+    Ok(())
+}
+
+fn write_co_simulation<M>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result<()> {
+    let max_order = Capabilities::MAX_OUTPUT_DERIVATIVE_ORDER.to_string();
+    w.create_element("CoSimulation")
+        .with_attributes([
+            ("modelIdentifier", info.model_identifier),
+            ("needsExecutionTool", "false"),
+            (
+                "canHandleVariableCommunicationStepSize",
+                flag(Capabilities::VARIABLE_STEP),
+            ),
+            ("canInterpolateInputs", flag(Capabilities::INTERPOLATE_INPUTS)),
+            ("maxOutputDerivativeOrder", max_order.as_str()),
+            ("canRunAsynchronuously", "false"),
+            ("canBeInstantiatedOnlyOncePerProcess", "false"),
+            ("canNotUseMemoryManagementFunctions", "true"),
+            (
+                "canGetAndSetFMUstate",
+                flag(Capabilities::GET_AND_SET_FMU_STATE),
+            ),
+            ("canSerializeFMUstate", flag(Capabilities::SERIALIZE_FMU_STATE)),
+            (
+                "providesDirectionalDerivative",
+                flag(Capabilities::DIRECTIONAL_DERIVATIVE),
+            ),
+        ])
+        .write_empty()?;
+    Ok(())
+}
+
+fn write_units<M>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result<()> {
+    w.create_element("UnitDefinitions")
+        .write_inner_content(|w| {
+            for unit in info.units {
+                w.create_element("Unit")
+                    .with_attribute(("name", unit.name))
+                    .write_inner_content(|w| {
+                        let mut base = w.create_element("BaseUnit");
+                        for (name, exponent) in
+                            [("kg", unit.kg), ("m", unit.m), ("s", unit.s), ("rad", unit.rad)]
+                        {
+                            if exponent != 0 {
+                                base = base.with_attribute((name, exponent.to_string().as_str()));
+                            }
+                        }
+                        if unit.factor != 1.0 {
+                            base = base.with_attribute(("factor", real(unit.factor).as_str()));
+                        }
+                        base.write_empty()?;
+                        Ok(())
+                    })?;
+            }
+            Ok(())
+        })?;
+    Ok(())
+}
+
+fn write_types<M>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result<()> {
+    w.create_element("TypeDefinitions")
+        .write_inner_content(|w| {
+            for simple_type in info.types {
+                w.create_element("SimpleType")
+                    .with_attribute(("name", simple_type.name))
+                    .write_inner_content(|w| {
+                        w.create_element("Real")
+                            .with_attributes([
+                                ("quantity", simple_type.quantity),
+                                ("unit", simple_type.unit),
+                            ])
+                            .write_empty()?;
+                        Ok(())
+                    })?;
+            }
+            Ok(())
+        })?;
+    Ok(())
+}
+
+fn write_log_categories(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
+    w.create_element("LogCategories")
+        .write_inner_content(|w| {
+            for category in LogCategory::ALL {
+                w.create_element("Category")
+                    .with_attributes([
+                        ("name", category.name()),
+                        ("description", category.description()),
+                    ])
+                    .write_empty()?;
+            }
+            Ok(())
+        })?;
+    Ok(())
+}
+
+fn write_variables<M>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result<()> {
+    w.create_element("ModelVariables")
+        .write_inner_content(|w| {
+            for (index, variable) in info.variables.iter().enumerate() {
+                w.write_event(Event::Comment(quick_xml::events::BytesText::new(&format!(
+                    " index {} ",
+                    index + 1
+                ))))?;
+                let vr = variable.value_reference.to_string();
+                let mut element = w.create_element("ScalarVariable").with_attributes([
+                    ("name", variable.name),
+                    ("valueReference", vr.as_str()),
+                    ("description", variable.description),
+                    ("causality", variable.causality.as_str()),
+                    ("variability", variable.variability.as_str()),
+                ]);
+                if let Some(initial) = variable.initial {
+                    element = element.with_attribute(("initial", initial.as_str()));
+                }
+                element.write_inner_content(|w| {
+                    let unit = info
+                        .types
+                        .iter()
+                        .find(|t| t.name == variable.declared_type)
+                        .map(|t| t.unit)
+                        .unwrap_or("");
+                    let mut real_element = w
+                        .create_element("Real")
+                        .with_attribute(("declaredType", variable.declared_type))
+                        .with_attribute(("unit", unit));
+                    if let Some(start) = variable.start {
+                        real_element = real_element.with_attribute(("start", real(start).as_str()));
+                    }
+                    let (min, max) = variable.bound.xml_limits();
+                    if let Some(min) = min {
+                        real_element = real_element.with_attribute(("min", real(min).as_str()));
+                    }
+                    if let Some(max) = max {
+                        real_element = real_element.with_attribute(("max", real(max).as_str()));
+                    }
+                    real_element.write_empty()?;
+                    Ok(())
+                })?;
+            }
+            Ok(())
+        })?;
+    Ok(())
+}
+
+fn write_unknowns(w: &mut Writer<Vec<u8>>, element: &str, indices: &[usize]) -> io::Result<()> {
+    w.create_element(element).write_inner_content(|w| {
+        for index in indices {
+            w.create_element("Unknown")
+                .with_attribute(("index", index.to_string().as_str()))
+                .write_empty()?;
+        }
+        Ok(())
+    })?;
+    Ok(())
+}
+
+fn write_structure<M>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result<()> {
+    let outputs = indices(info, |v| v.causality == Causality::Output);
+    // Outputs, calculated parameters and anything else computed during initialization.
+    let initial_unknowns = indices(info, |v| {
+        v.causality == Causality::Output
+            || v.causality == Causality::CalculatedParameter
+            || (v.causality != Causality::Local && v.initial == Some(Initial::Calculated))
+    });
+    w.create_element("ModelStructure").write_inner_content(|w| {
+        write_unknowns(w, "Outputs", &outputs)?;
+        write_unknowns(w, "InitialUnknowns", &initial_unknowns)
+    })?;
+    Ok(())
+}

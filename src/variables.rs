@@ -1,0 +1,234 @@
+//! The plant's variable table: the one place where each FMU variable (name, value reference,
+//! causality, unit, start value, admissible range, and how it maps onto [`Plant`]) is declared.
+//! Getters, setters, start values, range checks and modelDescription.xml all derive from it.
+
+use fmi2::{
+    Bound, Causality, DefaultExperiment, Initial, ModelInfo, SimpleType, Unit, Variability,
+    Variable,
+};
+
+use crate::model::Parameters;
+use crate::{Plant, SolverSettings};
+
+/// GUID of this build of the interface; change it whenever the variable table changes.
+pub const GUID: &str = "{8f0c5d2e-4a7b-4e1f-9c36-2b5e7d1a0f44}";
+
+/// gram-force in newton.
+const GF: f64 = 0.009_806_65;
+/// degree in radian.
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+const fn unit(name: &'static str, kg: i32, m: i32, s: i32, rad: i32, factor: f64) -> Unit {
+    Unit {
+        name,
+        kg,
+        m,
+        s,
+        rad,
+        factor,
+    }
+}
+
+/// UnitDefinitions. Lengths of the muscle–tendon paths are in degree-equivalents (model.md §1),
+/// so they share the unit deg.
+pub static UNITS: [Unit; 12] = [
+    unit("1", 0, 0, 0, 0, 1.0),
+    unit("s", 0, 0, 1, 0, 1.0),
+    unit("deg", 0, 0, 0, 1, DEG),
+    unit("deg/s", 0, 0, -1, 1, DEG),
+    unit("1/deg", 0, 0, 0, -1, 1.0 / DEG),
+    unit("s/deg", 0, 0, 1, -1, 1.0 / DEG),
+    unit("gf", 1, 1, -2, 0, GF),
+    unit("gf/deg", 1, 1, -2, -1, GF / DEG),
+    unit("gf.s/deg", 1, 1, -1, -1, GF / DEG),
+    unit("gf.s2/deg", 1, 1, 0, -1, GF / DEG),
+    unit("gf2", 2, 2, -4, 0, GF * GF),
+    unit("gf2/deg2", 2, 2, -4, -2, GF * GF / (DEG * DEG)),
+];
+
+const fn simple(name: &'static str, quantity: &'static str, unit: &'static str) -> SimpleType {
+    SimpleType {
+        name,
+        quantity,
+        unit,
+    }
+}
+
+/// TypeDefinitions: one type per recurring quantity.
+pub static TYPES: [SimpleType; 14] = [
+    simple("Angle", "Angle", "deg"),
+    simple("AngularVelocity", "AngularVelocity", "deg/s"),
+    simple("Force", "Force", "gf"),
+    simple("Time", "Time", "s"),
+    simple("Inertia", "MomentOfInertia", "gf.s2/deg"),
+    simple("Damping", "RotationalDampingConstant", "gf.s/deg"),
+    simple("Stiffness", "RotationalSpringConstant", "gf/deg"),
+    simple("ForceSquared", "ForceSquared", "gf2"),
+    simple("ForceSquaredPerAngleSquared", "ForceSquaredPerAngleSquared", "gf2/deg2"),
+    simple("PerAngle", "PerAngle", "1/deg"),
+    simple("Dimensionless", "Dimensionless", "1"),
+    simple("InverseAngularVelocity", "InverseAngularVelocity", "s/deg"),
+    simple("NodeDisplacement", "Angle", "deg"),
+    simple("NodeVelocity", "AngularVelocity", "deg/s"),
+];
+
+/// An output (initial calculated) read from the plant.
+macro_rules! output {
+    ($name:literal, $vr:literal, $ty:literal, $desc:literal, |$p:ident| $get:expr) => {
+        Variable {
+            name: $name,
+            value_reference: $vr,
+            description: $desc,
+            causality: Causality::Output,
+            variability: Variability::Continuous,
+            initial: Some(Initial::Calculated),
+            declared_type: $ty,
+            start: None,
+            bound: Bound::Finite,
+            get: |$p: &Plant| $get,
+            set: None,
+        }
+    };
+}
+
+/// A local (inspection only) state read from the plant.
+macro_rules! local {
+    ($name:literal, $vr:literal, $ty:literal, $desc:literal, |$p:ident| $get:expr) => {
+        Variable {
+            causality: Causality::Local,
+            ..output!($name, $vr, $ty, $desc, |$p| $get)
+        }
+    };
+}
+
+/// A neural-drive input.
+macro_rules! input {
+    ($name:literal, $vr:literal, $desc:literal, $field:ident) => {
+        Variable {
+            name: $name,
+            value_reference: $vr,
+            description: $desc,
+            causality: Causality::Input,
+            variability: Variability::Continuous,
+            initial: None,
+            declared_type: "Force",
+            start: Some(Parameters::ADOPTED.primary_drive),
+            bound: Bound::Finite,
+            get: |p: &Plant| p.drives.$field,
+            set: Some(|p: &mut Plant, v| p.drives.$field = v),
+        }
+    };
+}
+
+/// A parameter stored at `$group.$path` of [`Plant`], whose start value is the same path of
+/// `$defaults` (the physics' adopted constants, or the solver defaults).
+macro_rules! parameter {
+    ($name:literal, $vr:literal, $ty:literal, $variability:ident, $bound:expr, $desc:literal,
+     $group:ident, $defaults:expr, $($path:ident).+) => {
+        Variable {
+            name: $name,
+            value_reference: $vr,
+            description: $desc,
+            causality: Causality::Parameter,
+            variability: Variability::$variability,
+            initial: Some(Initial::Exact),
+            declared_type: $ty,
+            start: Some($defaults.$($path).+),
+            bound: $bound,
+            get: |p: &Plant| p.$group.$($path).+,
+            set: Some(|p: &mut Plant, v| p.$group.$($path).+ = v),
+        }
+    };
+}
+
+/// A physical parameter of table 4.1 (model.md).
+macro_rules! physical {
+    ($name:literal, $vr:literal, $ty:literal, $variability:ident, $bound:expr, $desc:literal,
+     $($path:ident).+) => {
+        parameter!($name, $vr, $ty, $variability, $bound, $desc,
+                   parameters, Parameters::ADOPTED, $($path).+)
+    };
+}
+
+/// Number of variables.
+pub const VARIABLE_COUNT: usize = 34;
+
+/// ModelVariables, in document order.
+pub static VARIABLES: [Variable<Plant>; VARIABLE_COUNT] = [
+    output!("theta", 1, "Angle", "Eye angle (z1), positive towards muscle 1", |p| p.state.theta),
+    output!("theta_dot", 2, "AngularVelocity", "Eye angular velocity (z2)", |p| p
+        .state
+        .theta_dot),
+    output!("F_t1", 3, "Force", "Tendon tension of muscle 1 (z7)", |p| p
+        .state
+        .tendon_force1),
+    output!("F_t2", 4, "Force", "Tendon tension of muscle 2 (z8)", |p| p
+        .state
+        .tendon_force2),
+    output!("a1", 5, "Force", "Activation of muscle 1 (z9), in force units", |p| p
+        .state
+        .activation1),
+    output!("a2", 6, "Force", "Activation of muscle 2 (z10), in force units", |p| p
+        .state
+        .activation2),
+    input!("N1", 10, "Neural drive of muscle 1 (agonist of a positive saccade); negative values act as 0", muscle1),
+    input!("N2", 11, "Neural drive of muscle 2 (antagonist of a positive saccade); negative values act as 0", muscle2),
+    local!("s1", 20, "NodeDisplacement", "Muscle-tendon node 1 displacement in the +theta direction (z3), deg-equivalent", |p| p.state.node1),
+    local!("s1_dot", 21, "NodeVelocity", "Node 1 velocity (z4)", |p| p.state.node1_dot),
+    local!("s2", 22, "NodeDisplacement", "Muscle-tendon node 2 displacement in the +theta direction (z5), deg-equivalent", |p| p.state.node2),
+    local!("s2_dot", 23, "NodeVelocity", "Node 2 velocity (z6)", |p| p.state.node2_dot),
+    Variable {
+        name: "T0",
+        value_reference: 30,
+        description: "Tendon tension at the primary position, N0*F_l(-s0) + F_pe(-s0)",
+        causality: Causality::CalculatedParameter,
+        variability: Variability::Fixed,
+        initial: Some(Initial::Calculated),
+        declared_type: "Force",
+        start: None,
+        bound: Bound::Finite,
+        get: |p: &Plant| p.parameters.primary_tendon_force(),
+        set: None,
+    },
+    physical!("J", 100, "Inertia", Fixed, Bound::Positive, "Globe inertia J_g", globe_inertia),
+    physical!("B", 101, "Damping", Fixed, Bound::NonNegative, "Globe viscosity B_g", globe_damping),
+    physical!("K", 102, "Stiffness", Fixed, Bound::NonNegative, "Globe stiffness K_g", globe_stiffness),
+    physical!("Kt", 103, "Stiffness", Fixed, Bound::Positive, "Tendon (series elastic) stiffness K_t", tendon_stiffness),
+    physical!("M", 104, "Inertia", Fixed, Bound::Positive, "Muscle mass lumped at the node M_m", node_mass),
+    physical!("Bm", 105, "Damping", Fixed, Bound::NonNegative, "Passive muscle viscosity B_m", muscle_viscosity),
+    physical!("pe_a", 106, "Stiffness", Fixed, Bound::Finite, "F_pe(l) = pe_a*l + sqrt(pe_b*l^2 + pe_c): linear coefficient", passive_linear),
+    physical!("pe_b", 107, "ForceSquaredPerAngleSquared", Fixed, Bound::NonNegative, "F_pe: quadratic coefficient under the root", passive_quadratic),
+    physical!("pe_c", 108, "ForceSquared", Fixed, Bound::Positive, "F_pe: constant under the root (passive tension at reference length squared)", passive_constant),
+    physical!("fl_k", 109, "PerAngle", Fixed, Bound::Finite, "Active force-length slope: F_l(l) = 1 + fl_k*l", force_length_slope),
+    physical!("hill_A", 110, "Dimensionless", Fixed, Bound::NonNegative, "Hill constant A_H: F_v(v) = max(0, 1 - A_H*v/(b_H + v)) for shortening v >= 0", hill_a),
+    physical!("hill_b", 111, "AngularVelocity", Fixed, Bound::Positive, "Hill constant b_H", hill_b),
+    physical!("ecc_k", 112, "InverseAngularVelocity", Fixed, Bound::NonNegative, "Eccentric slope: F_v(v) = 1 + ecc_k*|v| for lengthening v < 0", eccentric_slope),
+    physical!("N0", 113, "Force", Fixed, Bound::NonNegative, "Drive and activation of both muscles at the primary position", primary_drive),
+    physical!("s0", 114, "NodeDisplacement", Fixed, Bound::Finite, "Shortening of both muscles at the primary position, deg-equivalent", primary_shortening),
+    physical!("tau1_act", 115, "Time", Tunable, Bound::Positive, "Muscle 1 activation time constant (drive above activation); seed: (11.7 - 0.2*A) ms for an A-degree saccade", muscle1_time_constants.activation),
+    physical!("tau1_deact", 116, "Time", Tunable, Bound::Positive, "Muscle 1 deactivation time constant (drive at or below activation)", muscle1_time_constants.deactivation),
+    physical!("tau2_act", 117, "Time", Tunable, Bound::Positive, "Muscle 2 activation time constant", muscle2_time_constants.activation),
+    physical!("tau2_deact", 118, "Time", Tunable, Bound::Positive, "Muscle 2 deactivation time constant", muscle2_time_constants.deactivation),
+    parameter!("theta_max", 119, "Angle", Fixed, Bound::Positive, "A step ending with |theta| above this is discarded (state kept)", solver, SolverSettings::DEFAULT, theta_max),
+    parameter!("rk4_substep", 120, "Time", Fixed, Bound::Positive, "Largest RK4 substep; each communication step uses ceil(h/rk4_substep) equal substeps", solver, SolverSettings::DEFAULT, rk4_substep),
+];
+
+/// Everything modelDescription.xml says about the plant.
+pub static INFO: ModelInfo<Plant> = ModelInfo {
+    model_name: "eye",
+    model_identifier: "eye",
+    guid: GUID,
+    description: "Nonlinear horizontal eye plant (Martin & Schovanec 1998, corrected): two Hill-type \
+                  recti with tendons and activation dynamics, globe with inertia, damping and \
+                  stiffness; 10 states, fixed-step RK4",
+    version: env!("CARGO_PKG_VERSION"),
+    license: "MIT OR Apache-2.0",
+    units: &UNITS,
+    types: &TYPES,
+    default_experiment: DefaultExperiment {
+        start_time: 0.0,
+        stop_time: 0.5,
+        step_size: 1e-3,
+    },
+    variables: &VARIABLES,
+};
