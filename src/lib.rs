@@ -127,7 +127,8 @@ impl fmi2::Model for Plant {
     fn do_step(&mut self, time: f64, step: f64, log: &dyn Log) -> Result<Outcome, PlantError> {
         self.advance(time, step)?;
         let state = &self.state;
-        if !self.negative_tendon_reported && (state.tendon_force1 < 0.0 || state.tendon_force2 < 0.0)
+        if !self.negative_tendon_reported
+            && (state.tendon_force1 < 0.0 || state.tendon_force2 < 0.0)
         {
             self.negative_tendon_reported = true;
             log.warning(&format!(

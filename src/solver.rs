@@ -177,7 +177,9 @@ mod tests {
     #[test]
     fn tendon_invariants_are_preserved_to_round_off() {
         let parameters = Parameters::ADOPTED;
-        let start = parameters.primary_equilibrium().tendon_invariants(&parameters);
+        let start = parameters
+            .primary_equilibrium()
+            .tendon_invariants(&parameters);
         let end = pulse_step_theta(1e-5, 0.3).tendon_invariants(&parameters);
         assert!((end.0 - start.0).abs() < 1e-10, "{start:?} -> {end:?}");
         assert!((end.1 - start.1).abs() < 1e-10, "{start:?} -> {end:?}");

@@ -64,7 +64,11 @@ pub static TYPES: [SimpleType; 14] = [
     simple("Damping", "RotationalDampingConstant", "gf.s/deg"),
     simple("Stiffness", "RotationalSpringConstant", "gf/deg"),
     simple("ForceSquared", "ForceSquared", "gf2"),
-    simple("ForceSquaredPerAngleSquared", "ForceSquaredPerAngleSquared", "gf2/deg2"),
+    simple(
+        "ForceSquaredPerAngleSquared",
+        "ForceSquaredPerAngleSquared",
+        "gf2/deg2",
+    ),
     simple("PerAngle", "PerAngle", "1/deg"),
     simple("Dimensionless", "Dimensionless", "1"),
     simple("InverseAngularVelocity", "InverseAngularVelocity", "s/deg"),
@@ -155,28 +159,72 @@ pub const VARIABLE_COUNT: usize = 34;
 
 /// ModelVariables, in document order.
 pub static VARIABLES: [Variable<Plant>; VARIABLE_COUNT] = [
-    output!("theta", 1, "Angle", "Eye angle (z1), positive towards muscle 1", |p| p.state.theta),
-    output!("theta_dot", 2, "AngularVelocity", "Eye angular velocity (z2)", |p| p
-        .state
-        .theta_dot),
+    output!(
+        "theta",
+        1,
+        "Angle",
+        "Eye angle (z1), positive towards muscle 1",
+        |p| p.state.theta
+    ),
+    output!(
+        "theta_dot",
+        2,
+        "AngularVelocity",
+        "Eye angular velocity (z2)",
+        |p| p.state.theta_dot
+    ),
     output!("F_t1", 3, "Force", "Tendon tension of muscle 1 (z7)", |p| p
         .state
         .tendon_force1),
     output!("F_t2", 4, "Force", "Tendon tension of muscle 2 (z8)", |p| p
         .state
         .tendon_force2),
-    output!("a1", 5, "Force", "Activation of muscle 1 (z9), in force units", |p| p
+    output!(
+        "a1",
+        5,
+        "Force",
+        "Activation of muscle 1 (z9), in force units",
+        |p| p.state.activation1
+    ),
+    output!(
+        "a2",
+        6,
+        "Force",
+        "Activation of muscle 2 (z10), in force units",
+        |p| p.state.activation2
+    ),
+    input!(
+        "N1",
+        10,
+        "Neural drive of muscle 1 (agonist of a positive saccade); negative values act as 0",
+        muscle1
+    ),
+    input!(
+        "N2",
+        11,
+        "Neural drive of muscle 2 (antagonist of a positive saccade); negative values act as 0",
+        muscle2
+    ),
+    local!(
+        "s1",
+        20,
+        "NodeDisplacement",
+        "Muscle-tendon node 1 displacement in the +theta direction (z3), deg-equivalent",
+        |p| p.state.node1
+    ),
+    local!("s1_dot", 21, "NodeVelocity", "Node 1 velocity (z4)", |p| p
         .state
-        .activation1),
-    output!("a2", 6, "Force", "Activation of muscle 2 (z10), in force units", |p| p
+        .node1_dot),
+    local!(
+        "s2",
+        22,
+        "NodeDisplacement",
+        "Muscle-tendon node 2 displacement in the +theta direction (z5), deg-equivalent",
+        |p| p.state.node2
+    ),
+    local!("s2_dot", 23, "NodeVelocity", "Node 2 velocity (z6)", |p| p
         .state
-        .activation2),
-    input!("N1", 10, "Neural drive of muscle 1 (agonist of a positive saccade); negative values act as 0", muscle1),
-    input!("N2", 11, "Neural drive of muscle 2 (antagonist of a positive saccade); negative values act as 0", muscle2),
-    local!("s1", 20, "NodeDisplacement", "Muscle-tendon node 1 displacement in the +theta direction (z3), deg-equivalent", |p| p.state.node1),
-    local!("s1_dot", 21, "NodeVelocity", "Node 1 velocity (z4)", |p| p.state.node1_dot),
-    local!("s2", 22, "NodeDisplacement", "Muscle-tendon node 2 displacement in the +theta direction (z5), deg-equivalent", |p| p.state.node2),
-    local!("s2_dot", 23, "NodeVelocity", "Node 2 velocity (z6)", |p| p.state.node2_dot),
+        .node2_dot),
     Variable {
         name: "T0",
         value_reference: 30,
@@ -190,27 +238,199 @@ pub static VARIABLES: [Variable<Plant>; VARIABLE_COUNT] = [
         get: |p: &Plant| p.parameters.primary_tendon_force(),
         set: None,
     },
-    physical!("J", 100, "Inertia", Fixed, Bound::Positive, "Globe inertia J_g", globe_inertia),
-    physical!("B", 101, "Damping", Fixed, Bound::NonNegative, "Globe viscosity B_g", globe_damping),
-    physical!("K", 102, "Stiffness", Fixed, Bound::NonNegative, "Globe stiffness K_g", globe_stiffness),
-    physical!("Kt", 103, "Stiffness", Fixed, Bound::Positive, "Tendon (series elastic) stiffness K_t", tendon_stiffness),
-    physical!("M", 104, "Inertia", Fixed, Bound::Positive, "Muscle mass lumped at the node M_m", node_mass),
-    physical!("Bm", 105, "Damping", Fixed, Bound::NonNegative, "Passive muscle viscosity B_m", muscle_viscosity),
-    physical!("pe_a", 106, "Stiffness", Fixed, Bound::Finite, "F_pe(l) = pe_a*l + sqrt(pe_b*l^2 + pe_c): linear coefficient", passive_linear),
-    physical!("pe_b", 107, "ForceSquaredPerAngleSquared", Fixed, Bound::NonNegative, "F_pe: quadratic coefficient under the root", passive_quadratic),
-    physical!("pe_c", 108, "ForceSquared", Fixed, Bound::Positive, "F_pe: constant under the root (passive tension at reference length squared)", passive_constant),
-    physical!("fl_k", 109, "PerAngle", Fixed, Bound::Finite, "Active force-length slope: F_l(l) = 1 + fl_k*l", force_length_slope),
-    physical!("hill_A", 110, "Dimensionless", Fixed, Bound::NonNegative, "Hill constant A_H: F_v(v) = max(0, 1 - A_H*v/(b_H + v)) for shortening v >= 0", hill_a),
-    physical!("hill_b", 111, "AngularVelocity", Fixed, Bound::Positive, "Hill constant b_H", hill_b),
-    physical!("ecc_k", 112, "InverseAngularVelocity", Fixed, Bound::NonNegative, "Eccentric slope: F_v(v) = 1 + ecc_k*|v| for lengthening v < 0", eccentric_slope),
-    physical!("N0", 113, "Force", Fixed, Bound::NonNegative, "Drive and activation of both muscles at the primary position", primary_drive),
-    physical!("s0", 114, "NodeDisplacement", Fixed, Bound::Finite, "Shortening of both muscles at the primary position, deg-equivalent", primary_shortening),
-    physical!("tau1_act", 115, "Time", Tunable, Bound::Positive, "Muscle 1 activation time constant (drive above activation); seed: (11.7 - 0.2*A) ms for an A-degree saccade", muscle1_time_constants.activation),
-    physical!("tau1_deact", 116, "Time", Tunable, Bound::Positive, "Muscle 1 deactivation time constant (drive at or below activation)", muscle1_time_constants.deactivation),
-    physical!("tau2_act", 117, "Time", Tunable, Bound::Positive, "Muscle 2 activation time constant", muscle2_time_constants.activation),
-    physical!("tau2_deact", 118, "Time", Tunable, Bound::Positive, "Muscle 2 deactivation time constant", muscle2_time_constants.deactivation),
-    parameter!("theta_max", 119, "Angle", Fixed, Bound::Positive, "A step ending with |theta| above this is discarded (state kept)", solver, SolverSettings::DEFAULT, theta_max),
-    parameter!("rk4_substep", 120, "Time", Fixed, Bound::Positive, "Largest RK4 substep; each communication step uses ceil(h/rk4_substep) equal substeps", solver, SolverSettings::DEFAULT, rk4_substep),
+    physical!(
+        "J",
+        100,
+        "Inertia",
+        Fixed,
+        Bound::Positive,
+        "Globe inertia J_g",
+        globe_inertia
+    ),
+    physical!(
+        "B",
+        101,
+        "Damping",
+        Fixed,
+        Bound::NonNegative,
+        "Globe viscosity B_g",
+        globe_damping
+    ),
+    physical!(
+        "K",
+        102,
+        "Stiffness",
+        Fixed,
+        Bound::NonNegative,
+        "Globe stiffness K_g",
+        globe_stiffness
+    ),
+    physical!(
+        "Kt",
+        103,
+        "Stiffness",
+        Fixed,
+        Bound::Positive,
+        "Tendon (series elastic) stiffness K_t",
+        tendon_stiffness
+    ),
+    physical!(
+        "M",
+        104,
+        "Inertia",
+        Fixed,
+        Bound::Positive,
+        "Muscle mass lumped at the node M_m",
+        node_mass
+    ),
+    physical!(
+        "Bm",
+        105,
+        "Damping",
+        Fixed,
+        Bound::NonNegative,
+        "Passive muscle viscosity B_m",
+        muscle_viscosity
+    ),
+    physical!(
+        "pe_a",
+        106,
+        "Stiffness",
+        Fixed,
+        Bound::Finite,
+        "F_pe(l) = pe_a*l + sqrt(pe_b*l^2 + pe_c): linear coefficient",
+        passive_linear
+    ),
+    physical!(
+        "pe_b",
+        107,
+        "ForceSquaredPerAngleSquared",
+        Fixed,
+        Bound::NonNegative,
+        "F_pe: quadratic coefficient under the root",
+        passive_quadratic
+    ),
+    physical!(
+        "pe_c",
+        108,
+        "ForceSquared",
+        Fixed,
+        Bound::Positive,
+        "F_pe: constant under the root (passive tension at reference length squared)",
+        passive_constant
+    ),
+    physical!(
+        "fl_k",
+        109,
+        "PerAngle",
+        Fixed,
+        Bound::Finite,
+        "Active force-length slope: F_l(l) = 1 + fl_k*l",
+        force_length_slope
+    ),
+    physical!(
+        "hill_A",
+        110,
+        "Dimensionless",
+        Fixed,
+        Bound::NonNegative,
+        "Hill constant A_H: F_v(v) = max(0, 1 - A_H*v/(b_H + v)) for shortening v >= 0",
+        hill_a
+    ),
+    physical!(
+        "hill_b",
+        111,
+        "AngularVelocity",
+        Fixed,
+        Bound::Positive,
+        "Hill constant b_H",
+        hill_b
+    ),
+    physical!(
+        "ecc_k",
+        112,
+        "InverseAngularVelocity",
+        Fixed,
+        Bound::NonNegative,
+        "Eccentric slope: F_v(v) = 1 + ecc_k*|v| for lengthening v < 0",
+        eccentric_slope
+    ),
+    physical!(
+        "N0",
+        113,
+        "Force",
+        Fixed,
+        Bound::NonNegative,
+        "Drive and activation of both muscles at the primary position",
+        primary_drive
+    ),
+    physical!(
+        "s0",
+        114,
+        "NodeDisplacement",
+        Fixed,
+        Bound::Finite,
+        "Shortening of both muscles at the primary position, deg-equivalent",
+        primary_shortening
+    ),
+    physical!(
+        "tau1_act",
+        115,
+        "Time",
+        Tunable,
+        Bound::Positive,
+        "Muscle 1 activation time constant (drive above activation); seed: (11.7 - 0.2*A) ms for an A-degree saccade",
+        muscle1_time_constants.activation
+    ),
+    physical!(
+        "tau1_deact",
+        116,
+        "Time",
+        Tunable,
+        Bound::Positive,
+        "Muscle 1 deactivation time constant (drive at or below activation)",
+        muscle1_time_constants.deactivation
+    ),
+    physical!(
+        "tau2_act",
+        117,
+        "Time",
+        Tunable,
+        Bound::Positive,
+        "Muscle 2 activation time constant",
+        muscle2_time_constants.activation
+    ),
+    physical!(
+        "tau2_deact",
+        118,
+        "Time",
+        Tunable,
+        Bound::Positive,
+        "Muscle 2 deactivation time constant",
+        muscle2_time_constants.deactivation
+    ),
+    parameter!(
+        "theta_max",
+        119,
+        "Angle",
+        Fixed,
+        Bound::Positive,
+        "A step ending with |theta| above this is discarded (state kept)",
+        solver,
+        SolverSettings::DEFAULT,
+        theta_max
+    ),
+    parameter!(
+        "rk4_substep",
+        120,
+        "Time",
+        Fixed,
+        Bound::Positive,
+        "Largest RK4 substep; each communication step uses ceil(h/rk4_substep) equal substeps",
+        solver,
+        SolverSettings::DEFAULT,
+        rk4_substep
+    ),
 ];
 
 /// Everything modelDescription.xml says about the plant.
@@ -232,3 +452,105 @@ pub static INFO: ModelInfo<Plant> = ModelInfo {
     },
     variables: &VARIABLES,
 };
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fmi2::Model;
+    use std::collections::HashSet;
+
+    #[test]
+    fn names_and_value_references_are_unique() {
+        let names: HashSet<_> = VARIABLES.iter().map(|v| v.name).collect();
+        let vrs: HashSet<_> = VARIABLES.iter().map(|v| v.value_reference).collect();
+        assert_eq!(names.len(), VARIABLES.len());
+        assert_eq!(vrs.len(), VARIABLES.len());
+    }
+
+    #[test]
+    fn start_values_are_what_a_new_plant_holds() {
+        let plant = Plant::new();
+        for v in VARIABLES.iter() {
+            let settable = matches!(v.causality, Causality::Input | Causality::Parameter);
+            assert_eq!(v.start.is_some(), settable, "{}", v.name);
+            assert_eq!(v.set.is_some(), settable, "{}", v.name);
+            if let Some(start) = v.start {
+                assert_eq!((v.get)(&plant), start, "{}", v.name);
+                assert!(v.bound.admits(start), "{}", v.name);
+            }
+        }
+    }
+
+    #[test]
+    fn setters_write_what_getters_read() {
+        for v in VARIABLES.iter() {
+            if let Some(set) = v.set {
+                let mut plant = Plant::new();
+                let value = v.start.unwrap() * 1.5 + 0.25;
+                set(&mut plant, value);
+                assert_eq!((v.get)(&plant), value, "{}", v.name);
+                // and nothing else changed
+                for other in VARIABLES
+                    .iter()
+                    .filter(|o| o.value_reference != v.value_reference)
+                {
+                    if other.set.is_some() {
+                        assert_eq!(
+                            (other.get)(&plant),
+                            other.start.unwrap(),
+                            "{} touched {}",
+                            v.name,
+                            other.name
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn every_declared_type_and_unit_exists() {
+        for v in VARIABLES.iter() {
+            let ty = TYPES.iter().find(|t| t.name == v.declared_type);
+            let ty = ty.unwrap_or_else(|| panic!("{}: no type {}", v.name, v.declared_type));
+            assert!(UNITS.iter().any(|u| u.name == ty.unit), "{}", ty.unit);
+        }
+    }
+
+    #[test]
+    fn the_table_names_every_parameter_of_model_md_table_4_1() {
+        for name in [
+            "J",
+            "B",
+            "K",
+            "Kt",
+            "M",
+            "Bm",
+            "pe_a",
+            "pe_b",
+            "pe_c",
+            "fl_k",
+            "hill_A",
+            "hill_b",
+            "ecc_k",
+            "N0",
+            "s0",
+            "tau1_act",
+            "tau1_deact",
+            "tau2_act",
+            "tau2_deact",
+            "theta_max",
+            "rk4_substep",
+            "N1",
+            "N2",
+            "theta",
+            "theta_dot",
+            "F_t1",
+            "F_t2",
+            "a1",
+            "a2",
+        ] {
+            assert!(INFO.variable_named(name).is_some(), "{name} missing");
+        }
+    }
+}

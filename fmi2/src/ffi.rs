@@ -178,7 +178,10 @@ unsafe fn call<M: Model>(
 }
 
 /// A message sink around the host's logger callback.
-fn host_sink(callbacks: fmi2CallbackFunctions, instance_name: &str) -> Option<crate::instance::Sink> {
+fn host_sink(
+    callbacks: fmi2CallbackFunctions,
+    instance_name: &str,
+) -> Option<crate::instance::Sink> {
     let logger = callbacks.logger?;
     let environment = callbacks.componentEnvironment;
     let name = CString::new(instance_name.replace('\0', " ")).unwrap_or_default();
@@ -506,7 +509,11 @@ pub unsafe fn do_step<M: Model>(
         call::<M>(
             c,
             "fmi2DoStep",
-            || format!("currentCommunicationPoint={current_communication_point}, communicationStepSize={communication_step_size}"),
+            || {
+                format!(
+                    "currentCommunicationPoint={current_communication_point}, communicationStepSize={communication_step_size}"
+                )
+            },
             |instance| instance.do_step(current_communication_point, communication_step_size),
         )
     }

@@ -455,12 +455,10 @@ impl<M: Model> Instance<M> {
         self.require(F, allowed::GET)?;
         let info = M::info();
         for (vr, value) in vrs.iter().zip(values.iter_mut()) {
-            let variable = info
-                .variable(*vr)
-                .ok_or(Fmi2Error::UnknownValueReference {
-                    function: F,
-                    value_reference: *vr,
-                })?;
+            let variable = info.variable(*vr).ok_or(Fmi2Error::UnknownValueReference {
+                function: F,
+                value_reference: *vr,
+            })?;
             *value = (variable.get)(&self.core.model);
         }
         Ok(Status::Ok)
@@ -474,12 +472,10 @@ impl<M: Model> Instance<M> {
         let phase = self.core.phase;
         let mut setters = Vec::with_capacity(vrs.len());
         for (vr, value) in vrs.iter().zip(values) {
-            let variable = info
-                .variable(*vr)
-                .ok_or(Fmi2Error::UnknownValueReference {
-                    function: F,
-                    value_reference: *vr,
-                })?;
+            let variable = info.variable(*vr).ok_or(Fmi2Error::UnknownValueReference {
+                function: F,
+                value_reference: *vr,
+            })?;
             let settable_now = match phase {
                 Instantiated | InitializationMode => variable.start.is_some(),
                 _ => {

@@ -258,11 +258,17 @@ impl LogCategory {
     /// Description in the XML.
     pub fn description(self) -> &'static str {
         match self {
-            LogCategory::Events => "Life cycle: initialization, termination, reset, tunable parameter changes",
+            LogCategory::Events => {
+                "Life cycle: initialization, termination, reset, tunable parameter changes"
+            }
             LogCategory::Calls => "Every fmi2 function call with its arguments",
             LogCategory::StatusWarning => "Warnings, e.g. a tendon force turning negative",
-            LogCategory::StatusDiscard => "Discarded steps: numerical blow-up or non-physiological state; the state before the step is kept",
-            LogCategory::StatusError => "Errors: bad arguments, illegal calls, rejected values, internal errors",
+            LogCategory::StatusDiscard => {
+                "Discarded steps: numerical blow-up or non-physiological state; the state before the step is kept"
+            }
+            LogCategory::StatusError => {
+                "Errors: bad arguments, illegal calls, rejected values, internal errors"
+            }
         }
     }
 

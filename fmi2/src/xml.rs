@@ -84,7 +84,10 @@ fn write_co_simulation<M>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::R
                 "canHandleVariableCommunicationStepSize",
                 flag(Capabilities::VARIABLE_STEP),
             ),
-            ("canInterpolateInputs", flag(Capabilities::INTERPOLATE_INPUTS)),
+            (
+                "canInterpolateInputs",
+                flag(Capabilities::INTERPOLATE_INPUTS),
+            ),
             ("maxOutputDerivativeOrder", max_order.as_str()),
             ("canRunAsynchronuously", "false"),
             ("canBeInstantiatedOnlyOncePerProcess", "false"),
@@ -93,7 +96,10 @@ fn write_co_simulation<M>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::R
                 "canGetAndSetFMUstate",
                 flag(Capabilities::GET_AND_SET_FMU_STATE),
             ),
-            ("canSerializeFMUstate", flag(Capabilities::SERIALIZE_FMU_STATE)),
+            (
+                "canSerializeFMUstate",
+                flag(Capabilities::SERIALIZE_FMU_STATE),
+            ),
             (
                 "providesDirectionalDerivative",
                 flag(Capabilities::DIRECTIONAL_DERIVATIVE),
@@ -111,9 +117,12 @@ fn write_units<M>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result<()
                     .with_attribute(("name", unit.name))
                     .write_inner_content(|w| {
                         let mut base = w.create_element("BaseUnit");
-                        for (name, exponent) in
-                            [("kg", unit.kg), ("m", unit.m), ("s", unit.s), ("rad", unit.rad)]
-                        {
+                        for (name, exponent) in [
+                            ("kg", unit.kg),
+                            ("m", unit.m),
+                            ("s", unit.s),
+                            ("rad", unit.rad),
+                        ] {
                             if exponent != 0 {
                                 base = base.with_attribute((name, exponent.to_string().as_str()));
                             }
@@ -152,18 +161,17 @@ fn write_types<M>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result<()
 }
 
 fn write_log_categories(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
-    w.create_element("LogCategories")
-        .write_inner_content(|w| {
-            for category in LogCategory::ALL {
-                w.create_element("Category")
-                    .with_attributes([
-                        ("name", category.name()),
-                        ("description", category.description()),
-                    ])
-                    .write_empty()?;
-            }
-            Ok(())
-        })?;
+    w.create_element("LogCategories").write_inner_content(|w| {
+        for category in LogCategory::ALL {
+            w.create_element("Category")
+                .with_attributes([
+                    ("name", category.name()),
+                    ("description", category.description()),
+                ])
+                .write_empty()?;
+        }
+        Ok(())
+    })?;
     Ok(())
 }
 
@@ -236,9 +244,10 @@ fn write_structure<M>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Resul
             || v.causality == Causality::CalculatedParameter
             || (v.causality != Causality::Local && v.initial == Some(Initial::Calculated))
     });
-    w.create_element("ModelStructure").write_inner_content(|w| {
-        write_unknowns(w, "Outputs", &outputs)?;
-        write_unknowns(w, "InitialUnknowns", &initial_unknowns)
-    })?;
+    w.create_element("ModelStructure")
+        .write_inner_content(|w| {
+            write_unknowns(w, "Outputs", &outputs)?;
+            write_unknowns(w, "InitialUnknowns", &initial_unknowns)
+        })?;
     Ok(())
 }

@@ -315,8 +315,16 @@ pub fn derivative(parameters: &Parameters, state: &PlantState, drives: &Drives) 
     let (muscle_force1, muscle_force2) = muscle_forces(parameters, state);
     let drive1 = drives.muscle1.max(0.0);
     let drive2 = drives.muscle2.max(0.0);
-    let tau1 = time_constant(drive1, state.activation1, &parameters.muscle1_time_constants);
-    let tau2 = time_constant(drive2, state.activation2, &parameters.muscle2_time_constants);
+    let tau1 = time_constant(
+        drive1,
+        state.activation1,
+        &parameters.muscle1_time_constants,
+    );
+    let tau2 = time_constant(
+        drive2,
+        state.activation2,
+        &parameters.muscle2_time_constants,
+    );
     let kt = parameters.tendon_stiffness;
     PlantState {
         // S1, S2: the globe, J θ̈ + B θ̇ + K θ = F_t1 − F_t2.

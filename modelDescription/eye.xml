@@ -1,0 +1,251 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="eye" guid="{8f0c5d2e-4a7b-4e1f-9c36-2b5e7d1a0f44}" description="Nonlinear horizontal eye plant (Martin &amp; Schovanec 1998, corrected): two Hill-type recti with tendons and activation dynamics, globe with inertia, damping and stiffness; 10 states, fixed-step RK4" version="0.1.0" license="MIT OR Apache-2.0" generationTool="oculomotor-fmu fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="eye" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="false" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="1">
+      <BaseUnit/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="deg">
+      <BaseUnit rad="1" factor="0.017453292519943295"/>
+    </Unit>
+    <Unit name="deg/s">
+      <BaseUnit s="-1" rad="1" factor="0.017453292519943295"/>
+    </Unit>
+    <Unit name="1/deg">
+      <BaseUnit rad="-1" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="s/deg">
+      <BaseUnit s="1" rad="-1" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="gf">
+      <BaseUnit kg="1" m="1" s="-2" factor="0.00980665"/>
+    </Unit>
+    <Unit name="gf/deg">
+      <BaseUnit kg="1" m="1" s="-2" rad="-1" factor="0.5618796561619688"/>
+    </Unit>
+    <Unit name="gf.s/deg">
+      <BaseUnit kg="1" m="1" s="-1" rad="-1" factor="0.5618796561619688"/>
+    </Unit>
+    <Unit name="gf.s2/deg">
+      <BaseUnit kg="1" m="1" rad="-1" factor="0.5618796561619688"/>
+    </Unit>
+    <Unit name="gf2">
+      <BaseUnit kg="2" m="2" s="-4" factor="9.61703842225e-5"/>
+    </Unit>
+    <Unit name="gf2/deg2">
+      <BaseUnit kg="2" m="2" s="-4" rad="-2" factor="0.31570874800869225"/>
+    </Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="Angle">
+      <Real quantity="Angle" unit="deg"/>
+    </SimpleType>
+    <SimpleType name="AngularVelocity">
+      <Real quantity="AngularVelocity" unit="deg/s"/>
+    </SimpleType>
+    <SimpleType name="Force">
+      <Real quantity="Force" unit="gf"/>
+    </SimpleType>
+    <SimpleType name="Time">
+      <Real quantity="Time" unit="s"/>
+    </SimpleType>
+    <SimpleType name="Inertia">
+      <Real quantity="MomentOfInertia" unit="gf.s2/deg"/>
+    </SimpleType>
+    <SimpleType name="Damping">
+      <Real quantity="RotationalDampingConstant" unit="gf.s/deg"/>
+    </SimpleType>
+    <SimpleType name="Stiffness">
+      <Real quantity="RotationalSpringConstant" unit="gf/deg"/>
+    </SimpleType>
+    <SimpleType name="ForceSquared">
+      <Real quantity="ForceSquared" unit="gf2"/>
+    </SimpleType>
+    <SimpleType name="ForceSquaredPerAngleSquared">
+      <Real quantity="ForceSquaredPerAngleSquared" unit="gf2/deg2"/>
+    </SimpleType>
+    <SimpleType name="PerAngle">
+      <Real quantity="PerAngle" unit="1/deg"/>
+    </SimpleType>
+    <SimpleType name="Dimensionless">
+      <Real quantity="Dimensionless" unit="1"/>
+    </SimpleType>
+    <SimpleType name="InverseAngularVelocity">
+      <Real quantity="InverseAngularVelocity" unit="s/deg"/>
+    </SimpleType>
+    <SimpleType name="NodeDisplacement">
+      <Real quantity="Angle" unit="deg"/>
+    </SimpleType>
+    <SimpleType name="NodeVelocity">
+      <Real quantity="AngularVelocity" unit="deg/s"/>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Life cycle: initialization, termination, reset, tunable parameter changes"/>
+    <Category name="logCalls" description="Every fmi2 function call with its arguments"/>
+    <Category name="logStatusWarning" description="Warnings, e.g. a tendon force turning negative"/>
+    <Category name="logStatusDiscard" description="Discarded steps: numerical blow-up or non-physiological state; the state before the step is kept"/>
+    <Category name="logStatusError" description="Errors: bad arguments, illegal calls, rejected values, internal errors"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="0.5" stepSize="0.001"/>
+  <ModelVariables>
+    <!-- index 1 -->
+    <ScalarVariable name="theta" valueReference="1" description="Eye angle (z1), positive towards muscle 1" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Angle" unit="deg"/>
+    </ScalarVariable>
+    <!-- index 2 -->
+    <ScalarVariable name="theta_dot" valueReference="2" description="Eye angular velocity (z2)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="AngularVelocity" unit="deg/s"/>
+    </ScalarVariable>
+    <!-- index 3 -->
+    <ScalarVariable name="F_t1" valueReference="3" description="Tendon tension of muscle 1 (z7)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Force" unit="gf"/>
+    </ScalarVariable>
+    <!-- index 4 -->
+    <ScalarVariable name="F_t2" valueReference="4" description="Tendon tension of muscle 2 (z8)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Force" unit="gf"/>
+    </ScalarVariable>
+    <!-- index 5 -->
+    <ScalarVariable name="a1" valueReference="5" description="Activation of muscle 1 (z9), in force units" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Force" unit="gf"/>
+    </ScalarVariable>
+    <!-- index 6 -->
+    <ScalarVariable name="a2" valueReference="6" description="Activation of muscle 2 (z10), in force units" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Force" unit="gf"/>
+    </ScalarVariable>
+    <!-- index 7 -->
+    <ScalarVariable name="N1" valueReference="10" description="Neural drive of muscle 1 (agonist of a positive saccade); negative values act as 0" causality="input" variability="continuous">
+      <Real declaredType="Force" unit="gf" start="20.6"/>
+    </ScalarVariable>
+    <!-- index 8 -->
+    <ScalarVariable name="N2" valueReference="11" description="Neural drive of muscle 2 (antagonist of a positive saccade); negative values act as 0" causality="input" variability="continuous">
+      <Real declaredType="Force" unit="gf" start="20.6"/>
+    </ScalarVariable>
+    <!-- index 9 -->
+    <ScalarVariable name="s1" valueReference="20" description="Muscle-tendon node 1 displacement in the +theta direction (z3), deg-equivalent" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="NodeDisplacement" unit="deg"/>
+    </ScalarVariable>
+    <!-- index 10 -->
+    <ScalarVariable name="s1_dot" valueReference="21" description="Node 1 velocity (z4)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="NodeVelocity" unit="deg/s"/>
+    </ScalarVariable>
+    <!-- index 11 -->
+    <ScalarVariable name="s2" valueReference="22" description="Muscle-tendon node 2 displacement in the +theta direction (z5), deg-equivalent" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="NodeDisplacement" unit="deg"/>
+    </ScalarVariable>
+    <!-- index 12 -->
+    <ScalarVariable name="s2_dot" valueReference="23" description="Node 2 velocity (z6)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="NodeVelocity" unit="deg/s"/>
+    </ScalarVariable>
+    <!-- index 13 -->
+    <ScalarVariable name="T0" valueReference="30" description="Tendon tension at the primary position, N0*F_l(-s0) + F_pe(-s0)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real declaredType="Force" unit="gf"/>
+    </ScalarVariable>
+    <!-- index 14 -->
+    <ScalarVariable name="J" valueReference="100" description="Globe inertia J_g" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Inertia" unit="gf.s2/deg" start="4.3e-5" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 15 -->
+    <ScalarVariable name="B" valueReference="101" description="Globe viscosity B_g" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Damping" unit="gf.s/deg" start="0.06" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 16 -->
+    <ScalarVariable name="K" valueReference="102" description="Globe stiffness K_g" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Stiffness" unit="gf/deg" start="0.5" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 17 -->
+    <ScalarVariable name="Kt" valueReference="103" description="Tendon (series elastic) stiffness K_t" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Stiffness" unit="gf/deg" start="2.5" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 18 -->
+    <ScalarVariable name="M" valueReference="104" description="Muscle mass lumped at the node M_m" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Inertia" unit="gf.s2/deg" start="1e-5" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 19 -->
+    <ScalarVariable name="Bm" valueReference="105" description="Passive muscle viscosity B_m" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Damping" unit="gf.s/deg" start="0.02" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable name="pe_a" valueReference="106" description="F_pe(l) = pe_a*l + sqrt(pe_b*l^2 + pe_c): linear coefficient" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Stiffness" unit="gf/deg" start="1.23"/>
+    </ScalarVariable>
+    <!-- index 21 -->
+    <ScalarVariable name="pe_b" valueReference="107" description="F_pe: quadratic coefficient under the root" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="ForceSquaredPerAngleSquared" unit="gf2/deg2" start="0.0009" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable name="pe_c" valueReference="108" description="F_pe: constant under the root (passive tension at reference length squared)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="ForceSquared" unit="gf2" start="1.0" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 23 -->
+    <ScalarVariable name="fl_k" valueReference="109" description="Active force-length slope: F_l(l) = 1 + fl_k*l" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="PerAngle" unit="1/deg" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable name="hill_A" valueReference="110" description="Hill constant A_H: F_v(v) = max(0, 1 - A_H*v/(b_H + v)) for shortening v &gt;= 0" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Dimensionless" unit="1" start="1.25" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 25 -->
+    <ScalarVariable name="hill_b" valueReference="111" description="Hill constant b_H" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="AngularVelocity" unit="deg/s" start="1000.0" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 26 -->
+    <ScalarVariable name="ecc_k" valueReference="112" description="Eccentric slope: F_v(v) = 1 + ecc_k*|v| for lengthening v &lt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="InverseAngularVelocity" unit="s/deg" start="0.003" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 27 -->
+    <ScalarVariable name="N0" valueReference="113" description="Drive and activation of both muscles at the primary position" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Force" unit="gf" start="20.6" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 28 -->
+    <ScalarVariable name="s0" valueReference="114" description="Shortening of both muscles at the primary position, deg-equivalent" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="NodeDisplacement" unit="deg" start="5.6"/>
+    </ScalarVariable>
+    <!-- index 29 -->
+    <ScalarVariable name="tau1_act" valueReference="115" description="Muscle 1 activation time constant (drive above activation); seed: (11.7 - 0.2*A) ms for an A-degree saccade" causality="parameter" variability="tunable" initial="exact">
+      <Real declaredType="Time" unit="s" start="0.0097" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable name="tau1_deact" valueReference="116" description="Muscle 1 deactivation time constant (drive at or below activation)" causality="parameter" variability="tunable" initial="exact">
+      <Real declaredType="Time" unit="s" start="0.002" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 31 -->
+    <ScalarVariable name="tau2_act" valueReference="117" description="Muscle 2 activation time constant" causality="parameter" variability="tunable" initial="exact">
+      <Real declaredType="Time" unit="s" start="0.0019" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable name="tau2_deact" valueReference="118" description="Muscle 2 deactivation time constant" causality="parameter" variability="tunable" initial="exact">
+      <Real declaredType="Time" unit="s" start="0.0024" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 33 -->
+    <ScalarVariable name="theta_max" valueReference="119" description="A step ending with |theta| above this is discarded (state kept)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Angle" unit="deg" start="90.0" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 34 -->
+    <ScalarVariable name="rk4_substep" valueReference="120" description="Largest RK4 substep; each communication step uses ceil(h/rk4_substep) equal substeps" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Time" unit="s" start="1e-5" min="0.0"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="1"/>
+      <Unknown index="2"/>
+      <Unknown index="3"/>
+      <Unknown index="4"/>
+      <Unknown index="5"/>
+      <Unknown index="6"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="1"/>
+      <Unknown index="2"/>
+      <Unknown index="3"/>
+      <Unknown index="4"/>
+      <Unknown index="5"/>
+      <Unknown index="6"/>
+      <Unknown index="13"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

@@ -1,0 +1,36 @@
+//! The committed modelDescription/eye.xml must be exactly what the variable table generates.
+
+use std::path::Path;
+
+#[test]
+fn committed_model_description_matches_the_variable_table() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("modelDescription/eye.xml");
+    let committed = std::fs::read_to_string(&path).expect("modelDescription/eye.xml is committed");
+    let generated = fmi2::xml::model_description(<eye::Plant as fmi2::Model>::info());
+    assert!(
+        committed == generated,
+        "{} is stale: run `cargo run -p fmu-build -- --update-model-description` and commit it",
+        path.display()
+    );
+}
+
+#[test]
+fn every_variable_appears_once_with_its_value_reference_and_start() {
+    let generated = fmi2::xml::model_description(<eye::Plant as fmi2::Model>::info());
+    for variable in eye::variables::VARIABLES.iter() {
+        let needle = format!(
+            "name=\"{}\" valueReference=\"{}\"",
+            variable.name, variable.value_reference
+        );
+        assert_eq!(generated.matches(&needle).count(), 1, "{needle}");
+        if let Some(start) = variable.start {
+            let element_start = generated.find(&needle).unwrap();
+            let element = &generated[element_start..];
+            let element = &element[..element.find("</ScalarVariable>").unwrap()];
+            assert!(
+                element.contains(&format!("start=\"{start:?}\"")),
+                "{element}"
+            );
+        }
+    }
+}
