@@ -135,7 +135,7 @@ unsafe fn handle<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Handle<M>> {
 /// Runs `body` on the instance behind `c`, catching panics and logging errors.
 ///
 /// # Safety
-/// As for [`handle`].
+/// `c` is NULL or a live instance from [`instantiate`] (FMI 2.0 calling contract).
 unsafe fn call<M: Model>(
     c: fmi2Component,
     function: &'static str,
@@ -331,7 +331,7 @@ pub unsafe fn set_debug_logging<M: Model>(
 /// fmi2SetupExperiment.
 ///
 /// # Safety
-/// As for [`handle`].
+/// `c` is NULL or a live instance from [`instantiate`] (FMI 2.0 calling contract).
 pub unsafe fn setup_experiment<M: Model>(
     c: fmi2Component,
     tolerance_defined: fmi2Boolean,
@@ -363,7 +363,7 @@ macro_rules! simple_call {
         $(#[$doc])*
         ///
         /// # Safety
-        /// `c` is NULL or a live instance from [`instantiate`].
+        /// `c` is NULL or a live instance from [`instantiate`] (FMI 2.0 calling contract).
         pub unsafe fn $name<M: Model>(c: fmi2Component) -> fmi2Status {
             // SAFETY: forwarded contract.
             unsafe { call::<M>(c, $fmi, String::new, |instance| instance.$method()) }
@@ -497,7 +497,7 @@ non_real_call!(set_string, "fmi2SetString", true, *const fmi2String);
 /// fmi2DoStep.
 ///
 /// # Safety
-/// As for [`handle`].
+/// `c` is NULL or a live instance from [`instantiate`] (FMI 2.0 calling contract).
 pub unsafe fn do_step<M: Model>(
     c: fmi2Component,
     current_communication_point: fmi2Real,
@@ -636,7 +636,7 @@ pub unsafe fn get_boolean_status<M: Model>(
 /// fmi2GetStringStatus.
 ///
 /// # Safety
-/// As for [`handle`].
+/// `c` is NULL or a live instance from [`instantiate`] (FMI 2.0 calling contract).
 pub unsafe fn get_string_status<M: Model>(
     c: fmi2Component,
     kind: fmi2StatusKind,
@@ -660,7 +660,7 @@ pub unsafe fn get_string_status<M: Model>(
 /// fmi2SetRealInputDerivatives.
 ///
 /// # Safety
-/// As for [`handle`].
+/// `c` is NULL or a live instance from [`instantiate`] (FMI 2.0 calling contract).
 pub unsafe fn set_real_input_derivatives<M: Model>(
     c: fmi2Component,
     _vr: *const fmi2ValueReference,
@@ -682,7 +682,7 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
 /// fmi2GetRealOutputDerivatives.
 ///
 /// # Safety
-/// As for [`handle`].
+/// `c` is NULL or a live instance from [`instantiate`] (FMI 2.0 calling contract).
 pub unsafe fn get_real_output_derivatives<M: Model>(
     c: fmi2Component,
     _vr: *const fmi2ValueReference,
@@ -704,7 +704,7 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
 /// A function whose capability flag is false: refused with a logged reason.
 ///
 /// # Safety
-/// As for [`handle`].
+/// `c` is NULL or a live instance from [`instantiate`] (FMI 2.0 calling contract).
 unsafe fn unsupported<M: Model>(
     c: fmi2Component,
     function: &'static str,
@@ -725,7 +725,7 @@ const _: () = assert!(!Capabilities::GET_AND_SET_FMU_STATE && !Capabilities::SER
 /// fmi2GetFMUstate (not supported yet).
 ///
 /// # Safety
-/// As for [`handle`].
+/// `c` is NULL or a live instance from [`instantiate`] (FMI 2.0 calling contract).
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, _state: *mut fmi2FMUstate) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe { unsupported::<M>(c, "fmi2GetFMUstate", NO_FMU_STATE) }
@@ -734,7 +734,7 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, _state: *mut fmi2FMUstat
 /// fmi2SetFMUstate (not supported yet).
 ///
 /// # Safety
-/// As for [`handle`].
+/// `c` is NULL or a live instance from [`instantiate`] (FMI 2.0 calling contract).
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, _state: fmi2FMUstate) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe { unsupported::<M>(c, "fmi2SetFMUstate", NO_FMU_STATE) }
@@ -743,7 +743,7 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, _state: fmi2FMUstate) ->
 /// fmi2FreeFMUstate (not supported yet).
 ///
 /// # Safety
-/// As for [`handle`].
+/// `c` is NULL or a live instance from [`instantiate`] (FMI 2.0 calling contract).
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, _state: *mut fmi2FMUstate) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe { unsupported::<M>(c, "fmi2FreeFMUstate", NO_FMU_STATE) }
@@ -752,7 +752,7 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, _state: *mut fmi2FMUsta
 /// fmi2SerializedFMUstateSize (not supported yet).
 ///
 /// # Safety
-/// As for [`handle`].
+/// `c` is NULL or a live instance from [`instantiate`] (FMI 2.0 calling contract).
 pub unsafe fn serialized_fmu_state_size<M: Model>(
     c: fmi2Component,
     _state: fmi2FMUstate,
@@ -765,7 +765,7 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
 /// fmi2SerializeFMUstate (not supported yet).
 ///
 /// # Safety
-/// As for [`handle`].
+/// `c` is NULL or a live instance from [`instantiate`] (FMI 2.0 calling contract).
 pub unsafe fn serialize_fmu_state<M: Model>(
     c: fmi2Component,
     _state: fmi2FMUstate,
@@ -779,7 +779,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
 /// fmi2DeSerializeFMUstate (not supported yet).
 ///
 /// # Safety
-/// As for [`handle`].
+/// `c` is NULL or a live instance from [`instantiate`] (FMI 2.0 calling contract).
 pub unsafe fn de_serialize_fmu_state<M: Model>(
     c: fmi2Component,
     _bytes: *const fmi2Byte,
@@ -793,7 +793,7 @@ pub unsafe fn de_serialize_fmu_state<M: Model>(
 /// fmi2GetDirectionalDerivative (not supported yet).
 ///
 /// # Safety
-/// As for [`handle`].
+/// `c` is NULL or a live instance from [`instantiate`] (FMI 2.0 calling contract).
 pub unsafe fn get_directional_derivative<M: Model>(
     c: fmi2Component,
     _unknowns: *const fmi2ValueReference,

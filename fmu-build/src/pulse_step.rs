@@ -29,13 +29,21 @@ pub fn time_constants(amplitude: f64) -> (f64, f64, f64, f64) {
     ((11.7 - 0.2 * a) * 1e-3, 2.0e-3, 1.9e-3, 2.4e-3)
 }
 
+/// Rounds to 1e-9 (a nanosecond, a nanogram-force), so that sums such as 0.05 + 0.026 are written
+/// as the intended 0.076 and not 0.07600000000000001: an importer that matches times exactly
+/// would otherwise apply the switch one step late.
+fn tidy(value: f64) -> f64 {
+    (value * 1e9).round() / 1e9
+}
+
 /// An fmpy input file (`--input-file`) holding the drives piecewise constant until `stop`:
 /// each switch is written as two rows at the same time (old value, then new value), which fmpy
-/// reads as a discontinuity.
+/// reads as a discontinuity and applies the new value from the switch time on.
 pub fn input_csv(segments: &[(f64, f64, f64)], stop: f64) -> String {
     let mut csv = String::from("\"time\",\"N1\",\"N2\"\n");
     let mut previous: Option<(f64, f64)> = None;
     for &(time, n1, n2) in segments {
+        let (time, n1, n2) = (tidy(time), tidy(n1), tidy(n2));
         if let Some((p1, p2)) = previous {
             csv.push_str(&format!("{time:?},{p1:?},{p2:?}\n"));
         }
@@ -71,5 +79,7 @@ mod tests {
         assert_eq!(lines.len(), 1 + 1 + 2 * 3 + 1);
         assert_eq!(lines[2], "0.05,20.6,20.6");
         assert_eq!(lines[3], "0.05,165.0,0.5");
+        assert_eq!(lines[6], "0.076,44.1,0.5");
+        assert_eq!(lines[7], "0.076,44.1,13.2");
     }
 }

@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# System packages the build needs on a fresh machine: libclang for fmi-sys's bindgen.
+# Idempotent: does nothing when libclang is already there.
+set -euo pipefail
+
+have_libclang() {
+    ls /usr/lib/llvm-*/lib/libclang.so* /usr/lib/x86_64-linux-gnu/libclang*.so* >/dev/null 2>&1
+}
+
+if have_libclang; then
+    exit 0
+fi
+echo "installing libclang-dev (needed by bindgen in fmi-sys)"
+SUDO=""
+if [ "$(id -u)" != 0 ]; then SUDO="sudo"; fi
+$SUDO apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq libclang-dev >/dev/null
+have_libclang

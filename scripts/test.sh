@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Every test: formatting, lints and docs, the Rust unit and C-ABI tests, then the packaged FMUs
+# through fmpy (pytest). Does its own set-up on a fresh machine.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+step() { printf '\n=== %s\n' "$*"; }
+
+step "system packages"
+scripts/setup-system.sh
+step "cargo fmt --check"
+cargo fmt --all -- --check
+step "cargo clippy --all-targets -- -D warnings"
+cargo clippy --workspace --all-targets -q -- -D warnings
+step "cargo doc"
+RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps -q
+step "cargo test (unit tests of the physics, C-ABI tests of the built .so)"
+cargo test --workspace -q
+step "fmu-build (release cdylibs, modelDescription.xml check, .fmu archives)"
+cargo run --release -q -p fmu-build
+step "Python venv"
+scripts/setup-venv.sh
+step "pytest: the packaged FMUs through fmpy"
+.venv/bin/python -m pytest -q tests/python
