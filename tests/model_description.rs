@@ -34,3 +34,15 @@ fn every_variable_appears_once_with_its_value_reference_and_start() {
         }
     }
 }
+
+#[test]
+fn readme_variable_table_matches_the_variable_table() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md");
+    let readme = std::fs::read_to_string(&path).expect("README.md");
+    let table = fmi2::schema::markdown_table(<eye::Plant as fmi2::Model>::info());
+    assert!(
+        readme.contains(&table),
+        "README.md's variable table is stale; replace it with the output of \
+         `cargo run -q --bin eye-model-description -- --markdown`:\n{table}"
+    );
+}

@@ -301,3 +301,37 @@ impl Capabilities {
     /// `providesDirectionalDerivative`.
     pub const DIRECTIONAL_DERIVATIVE: bool = false;
 }
+
+/// The variable table as a Markdown table (for README files), generated so that the README and
+/// the FMU cannot disagree: a test compares the README's copy with this.
+pub fn markdown_table<M>(info: &ModelInfo<M>) -> String {
+    let mut table = String::from(
+        "| name | vr | causality | variability | unit | start | range | description |\n\
+         |---|---|---|---|---|---|---|---|\n",
+    );
+    for v in info.variables {
+        let unit = info
+            .types
+            .iter()
+            .find(|t| t.name == v.declared_type)
+            .map_or("", |t| t.unit);
+        let start = v.start.map(|s| format!("{s:?}")).unwrap_or_default();
+        let range = if v.set.is_some() {
+            v.bound.describe()
+        } else {
+            String::new()
+        };
+        table.push_str(&format!(
+            "| `{}` | {} | {} | {} | {} | {} | {} | {} |\n",
+            v.name,
+            v.value_reference,
+            v.causality.as_str(),
+            v.variability.as_str(),
+            unit,
+            start,
+            range,
+            v.description.replace('|', "\\|")
+        ));
+    }
+    table
+}
