@@ -1,6 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="eye" guid="{8f0c5d2e-4a7b-4e1f-9c36-2b5e7d1a0f44}" description="Nonlinear horizontal eye plant (Martin &amp; Schovanec 1998, corrected): two Hill-type recti with tendons and activation dynamics, globe with inertia, damping and stiffness; 10 states, fixed-step RK4" version="0.1.0" license="MIT OR Apache-2.0" generationTool="oculomotor-fmu fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
-  <CoSimulation modelIdentifier="eye" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="false" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>
+<fmiModelDescription fmiVersion="2.0" modelName="eye" guid="{8f0c5d2e-4a7b-4e1f-9c36-2b5e7d1a0f45}" description="Nonlinear horizontal eye plant (Martin &amp; Schovanec 1998, corrected): two Hill-type recti with tendons and activation dynamics, globe with inertia, damping and stiffness; 10 states, fixed-step RK4" version="0.1.0" license="MIT OR Apache-2.0" generationTool="oculomotor-fmu fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <ModelExchange modelIdentifier="eye" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
+  <CoSimulation modelIdentifier="eye" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="1">
       <BaseUnit/>
@@ -13,6 +14,12 @@
     </Unit>
     <Unit name="deg/s">
       <BaseUnit s="-1" rad="1" factor="0.017453292519943295"/>
+    </Unit>
+    <Unit name="deg/s2">
+      <BaseUnit s="-2" rad="1" factor="0.017453292519943295"/>
+    </Unit>
+    <Unit name="gf/s">
+      <BaseUnit kg="1" m="1" s="-3" factor="0.00980665"/>
     </Unit>
     <Unit name="1/deg">
       <BaseUnit rad="-1" factor="57.29577951308232"/>
@@ -82,6 +89,15 @@
     <SimpleType name="NodeVelocity">
       <Real quantity="AngularVelocity" unit="deg/s"/>
     </SimpleType>
+    <SimpleType name="AngularAcceleration">
+      <Real quantity="AngularAcceleration" unit="deg/s2"/>
+    </SimpleType>
+    <SimpleType name="NodeAcceleration">
+      <Real quantity="AngularAcceleration" unit="deg/s2"/>
+    </SimpleType>
+    <SimpleType name="ForceRate">
+      <Real quantity="ForceRate" unit="gf/s"/>
+    </SimpleType>
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Life cycle: initialization, termination, reset, tunable parameter changes"/>
@@ -145,88 +161,128 @@
       <Real declaredType="Force" unit="gf"/>
     </ScalarVariable>
     <!-- index 14 -->
+    <ScalarVariable name="der(theta)" valueReference="40" description="S1: d(theta)/dt" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="AngularVelocity" unit="deg/s" derivative="1"/>
+    </ScalarVariable>
+    <!-- index 15 -->
+    <ScalarVariable name="der(theta_dot)" valueReference="41" description="S2: d(theta_dot)/dt" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="AngularAcceleration" unit="deg/s2" derivative="2"/>
+    </ScalarVariable>
+    <!-- index 16 -->
+    <ScalarVariable name="der(s1)" valueReference="42" description="S3: d(s1)/dt" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="NodeVelocity" unit="deg/s" derivative="9"/>
+    </ScalarVariable>
+    <!-- index 17 -->
+    <ScalarVariable name="der(s1_dot)" valueReference="43" description="S4: d(s1_dot)/dt" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="NodeAcceleration" unit="deg/s2" derivative="10"/>
+    </ScalarVariable>
+    <!-- index 18 -->
+    <ScalarVariable name="der(s2)" valueReference="44" description="S5: d(s2)/dt" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="NodeVelocity" unit="deg/s" derivative="11"/>
+    </ScalarVariable>
+    <!-- index 19 -->
+    <ScalarVariable name="der(s2_dot)" valueReference="45" description="S6: d(s2_dot)/dt" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="NodeAcceleration" unit="deg/s2" derivative="12"/>
+    </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable name="der(F_t1)" valueReference="46" description="S7: d(F_t1)/dt" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="ForceRate" unit="gf/s" derivative="3"/>
+    </ScalarVariable>
+    <!-- index 21 -->
+    <ScalarVariable name="der(F_t2)" valueReference="47" description="S8: d(F_t2)/dt" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="ForceRate" unit="gf/s" derivative="4"/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable name="der(a1)" valueReference="48" description="S9: d(a1)/dt" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="ForceRate" unit="gf/s" derivative="5"/>
+    </ScalarVariable>
+    <!-- index 23 -->
+    <ScalarVariable name="der(a2)" valueReference="49" description="S10: d(a2)/dt" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="ForceRate" unit="gf/s" derivative="6"/>
+    </ScalarVariable>
+    <!-- index 24 -->
     <ScalarVariable name="J" valueReference="100" description="Globe inertia J_g" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Inertia" unit="gf.s2/deg" start="4.3e-5" min="0.0"/>
     </ScalarVariable>
-    <!-- index 15 -->
+    <!-- index 25 -->
     <ScalarVariable name="B" valueReference="101" description="Globe viscosity B_g" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Damping" unit="gf.s/deg" start="0.06" min="0.0"/>
     </ScalarVariable>
-    <!-- index 16 -->
+    <!-- index 26 -->
     <ScalarVariable name="K" valueReference="102" description="Globe stiffness K_g" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Stiffness" unit="gf/deg" start="0.5" min="0.0"/>
     </ScalarVariable>
-    <!-- index 17 -->
+    <!-- index 27 -->
     <ScalarVariable name="Kt" valueReference="103" description="Tendon (series elastic) stiffness K_t" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Stiffness" unit="gf/deg" start="2.5" min="0.0"/>
     </ScalarVariable>
-    <!-- index 18 -->
+    <!-- index 28 -->
     <ScalarVariable name="M" valueReference="104" description="Muscle mass lumped at the node M_m" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Inertia" unit="gf.s2/deg" start="1e-5" min="0.0"/>
     </ScalarVariable>
-    <!-- index 19 -->
+    <!-- index 29 -->
     <ScalarVariable name="Bm" valueReference="105" description="Passive muscle viscosity B_m" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Damping" unit="gf.s/deg" start="0.02" min="0.0"/>
     </ScalarVariable>
-    <!-- index 20 -->
+    <!-- index 30 -->
     <ScalarVariable name="pe_a" valueReference="106" description="F_pe(l) = pe_a*l + sqrt(pe_b*l^2 + pe_c): linear coefficient" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Stiffness" unit="gf/deg" start="1.23"/>
     </ScalarVariable>
-    <!-- index 21 -->
+    <!-- index 31 -->
     <ScalarVariable name="pe_b" valueReference="107" description="F_pe: quadratic coefficient under the root" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="ForceSquaredPerAngleSquared" unit="gf2/deg2" start="0.0009" min="0.0"/>
     </ScalarVariable>
-    <!-- index 22 -->
+    <!-- index 32 -->
     <ScalarVariable name="pe_c" valueReference="108" description="F_pe: constant under the root (passive tension at reference length squared)" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="ForceSquared" unit="gf2" start="1.0" min="0.0"/>
     </ScalarVariable>
-    <!-- index 23 -->
+    <!-- index 33 -->
     <ScalarVariable name="fl_k" valueReference="109" description="Active force-length slope: F_l(l) = 1 + fl_k*l" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="PerAngle" unit="1/deg" start="0.0"/>
     </ScalarVariable>
-    <!-- index 24 -->
+    <!-- index 34 -->
     <ScalarVariable name="hill_A" valueReference="110" description="Hill constant A_H: F_v(v) = max(0, 1 - A_H*v/(b_H + v)) for shortening v &gt;= 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Dimensionless" unit="1" start="1.25" min="0.0"/>
     </ScalarVariable>
-    <!-- index 25 -->
+    <!-- index 35 -->
     <ScalarVariable name="hill_b" valueReference="111" description="Hill constant b_H" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="AngularVelocity" unit="deg/s" start="1000.0" min="0.0"/>
     </ScalarVariable>
-    <!-- index 26 -->
+    <!-- index 36 -->
     <ScalarVariable name="ecc_k" valueReference="112" description="Eccentric slope: F_v(v) = 1 + ecc_k*|v| for lengthening v &lt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="InverseAngularVelocity" unit="s/deg" start="0.003" min="0.0"/>
     </ScalarVariable>
-    <!-- index 27 -->
+    <!-- index 37 -->
     <ScalarVariable name="N0" valueReference="113" description="Drive and activation of both muscles at the primary position" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Force" unit="gf" start="20.6" min="0.0"/>
     </ScalarVariable>
-    <!-- index 28 -->
+    <!-- index 38 -->
     <ScalarVariable name="s0" valueReference="114" description="Shortening of both muscles at the primary position, deg-equivalent" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="NodeDisplacement" unit="deg" start="5.6"/>
     </ScalarVariable>
-    <!-- index 29 -->
+    <!-- index 39 -->
     <ScalarVariable name="tau1_act" valueReference="115" description="Muscle 1 activation time constant (drive above activation); seed: (11.7 - 0.2*A) ms for an A-degree saccade" causality="parameter" variability="tunable" initial="exact">
       <Real declaredType="Time" unit="s" start="0.0097" min="0.0"/>
     </ScalarVariable>
-    <!-- index 30 -->
+    <!-- index 40 -->
     <ScalarVariable name="tau1_deact" valueReference="116" description="Muscle 1 deactivation time constant (drive at or below activation)" causality="parameter" variability="tunable" initial="exact">
       <Real declaredType="Time" unit="s" start="0.002" min="0.0"/>
     </ScalarVariable>
-    <!-- index 31 -->
+    <!-- index 41 -->
     <ScalarVariable name="tau2_act" valueReference="117" description="Muscle 2 activation time constant" causality="parameter" variability="tunable" initial="exact">
       <Real declaredType="Time" unit="s" start="0.0019" min="0.0"/>
     </ScalarVariable>
-    <!-- index 32 -->
+    <!-- index 42 -->
     <ScalarVariable name="tau2_deact" valueReference="118" description="Muscle 2 deactivation time constant" causality="parameter" variability="tunable" initial="exact">
       <Real declaredType="Time" unit="s" start="0.0024" min="0.0"/>
     </ScalarVariable>
-    <!-- index 33 -->
+    <!-- index 43 -->
     <ScalarVariable name="theta_max" valueReference="119" description="A step ending with |theta| above this is discarded (state kept)" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Angle" unit="deg" start="90.0" min="0.0"/>
     </ScalarVariable>
-    <!-- index 34 -->
+    <!-- index 44 -->
     <ScalarVariable name="rk4_substep" valueReference="120" description="Largest RK4 substep; each communication step uses ceil(h/rk4_substep) equal substeps" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Time" unit="s" start="1e-5" min="0.0"/>
+      <Real declaredType="Time" unit="s" start="1e-5" min="1e-8" max="0.01"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -238,6 +294,18 @@
       <Unknown index="5"/>
       <Unknown index="6"/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+      <Unknown index="16"/>
+      <Unknown index="17"/>
+      <Unknown index="18"/>
+      <Unknown index="19"/>
+      <Unknown index="20"/>
+      <Unknown index="21"/>
+      <Unknown index="22"/>
+      <Unknown index="23"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="1"/>
       <Unknown index="2"/>
@@ -245,7 +313,21 @@
       <Unknown index="4"/>
       <Unknown index="5"/>
       <Unknown index="6"/>
+      <Unknown index="9"/>
+      <Unknown index="10"/>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
       <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+      <Unknown index="16"/>
+      <Unknown index="17"/>
+      <Unknown index="18"/>
+      <Unknown index="19"/>
+      <Unknown index="20"/>
+      <Unknown index="21"/>
+      <Unknown index="22"/>
+      <Unknown index="23"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

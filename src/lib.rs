@@ -11,7 +11,7 @@ pub mod variables;
 
 use fmi2::{Log, ModelInfo, Outcome};
 
-use model::{Drives, Parameters, PlantState};
+use model::{Drives, Parameters, PlantState, STATE_COUNT};
 use solver::StepFailure;
 
 /// Settings of the integrator and of the step-failure check.
@@ -64,6 +64,29 @@ impl Plant {
     pub fn rest_stability_limit(&self) -> f64 {
         let p = &self.parameters;
         2.785 * p.node_mass / (p.muscle_viscosity + p.eccentric_slope * p.primary_drive)
+    }
+
+    /// The time derivative of the state at the current state and drives (S1–S10).
+    pub fn state_derivative(&self) -> PlantState {
+        model::derivative(&self.parameters, &self.state, &self.drives)
+    }
+
+    /// Reports the first negative tendon force of the run (model.md §2: warn once, carry on).
+    fn check_tendon_forces(&mut self, time: f64, log: &dyn Log) -> Outcome {
+        let state = &self.state;
+        if self.negative_tendon_reported
+            || (state.tendon_force1 >= 0.0 && state.tendon_force2 >= 0.0)
+        {
+            return Outcome::Ok;
+        }
+        self.negative_tendon_reported = true;
+        log.warning(&format!(
+            "t = {time} s: tendon force went negative (F_t1 = {} gf, F_t2 = {} gf): the tendon is \
+             in compression, a known limit of this model class (model.md §2); continuing \
+             without clamping. Reported once per run.",
+            state.tendon_force1, state.tendon_force2
+        ));
+        Outcome::Warning
     }
 
     /// Integrates one communication step in place (the FMI layer calls this on a copy).
@@ -126,22 +149,108 @@ impl fmi2::Model for Plant {
 
     fn do_step(&mut self, time: f64, step: f64, log: &dyn Log) -> Result<Outcome, PlantError> {
         self.advance(time, step)?;
-        let state = &self.state;
-        if !self.negative_tendon_reported
-            && (state.tendon_force1 < 0.0 || state.tendon_force2 < 0.0)
-        {
-            self.negative_tendon_reported = true;
-            log.warning(&format!(
-                "t = {} s: tendon force went negative (F_t1 = {} gf, F_t2 = {} gf): the tendon is \
-                 in compression, a known limit of this model class (model.md §2); continuing \
-                 without clamping. Reported once per run.",
-                time + step,
-                state.tendon_force1,
-                state.tendon_force2
-            ));
-            return Ok(Outcome::Warning);
+        Ok(self.check_tendon_forces(time + step, log))
+    }
+
+    const CONTINUOUS_STATES: &'static [fmi2::ContinuousState] = &variables::CONTINUOUS_STATES;
+
+    fn continuous_states(&self, x: &mut [f64]) {
+        x.copy_from_slice(&self.state.to_array());
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        let mut z = [0.0; STATE_COUNT];
+        z.copy_from_slice(x);
+        self.state = PlantState::from_array(z);
+    }
+
+    fn derivatives(&self, dx: &mut [f64]) {
+        dx.copy_from_slice(&self.state_derivative().to_array());
+    }
+
+    fn completed_integrator_step(&mut self, log: &dyn Log) -> Outcome {
+        self.check_tendon_forces(f64::NAN, log)
+    }
+
+    const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
+
+    /// From the analytic Jacobian ([`model::jacobian`]). Outputs and locals that are states have
+    /// ∂y/∂x = unit row and ∂y/∂u = 0 (no direct feedthrough); state derivatives take the rows of
+    /// the Jacobian.
+    fn directional_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), String> {
+        let (a, b) = model::jacobian::jacobian(&self.parameters, &self.state, &self.drives);
+        let state_index = |vr: u32| {
+            variables::CONTINUOUS_STATES
+                .iter()
+                .position(|s| s.state == vr)
+        };
+        let derivative_index = |vr: u32| {
+            variables::CONTINUOUS_STATES
+                .iter()
+                .position(|s| s.derivative == vr)
+        };
+        let input_index = |vr: u32| match vr {
+            10 => Some(0),
+            11 => Some(1),
+            _ => None,
+        };
+        for (unknown, result) in unknowns.iter().zip(out.iter_mut()) {
+            let mut sum = 0.0;
+            for (known, dv) in knowns.iter().zip(seed) {
+                let partial = match (derivative_index(*unknown), state_index(*unknown)) {
+                    (Some(row), _) => match (state_index(*known), input_index(*known)) {
+                        (Some(col), _) => a[row][col],
+                        (None, Some(col)) => b[row][col],
+                        _ => return Err(format!("value reference {known} is not a known")),
+                    },
+                    (None, Some(row)) => {
+                        if state_index(*known) == Some(row) {
+                            1.0
+                        } else {
+                            0.0
+                        }
+                    }
+                    _ => return Err(format!("value reference {unknown} is not an unknown")),
+                };
+                sum += partial * dv;
+            }
+            *result = sum;
         }
-        Ok(Outcome::Ok)
+        Ok(())
+    }
+
+    /// Every settable variable (table order), then the 10 states and the warn-once flag.
+    fn save(&self, out: &mut Vec<f64>) {
+        for variable in variables::VARIABLES.iter().filter(|v| v.set.is_some()) {
+            out.push((variable.get)(self));
+        }
+        out.extend_from_slice(&self.state.to_array());
+        out.push(if self.negative_tendon_reported {
+            1.0
+        } else {
+            0.0
+        });
+    }
+
+    fn load(&mut self, values: &[f64]) {
+        let mut values = values.iter().copied();
+        for variable in variables::VARIABLES.iter() {
+            if let Some(set) = variable.set {
+                set(self, values.next().expect("length checked by fmi2::state"));
+            }
+        }
+        let mut z = [0.0; STATE_COUNT];
+        for value in z.iter_mut() {
+            *value = values.next().expect("length checked by fmi2::state");
+        }
+        self.state = PlantState::from_array(z);
+        self.negative_tendon_reported = values.next() == Some(1.0);
     }
 }
 

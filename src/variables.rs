@@ -3,15 +3,15 @@
 //! Getters, setters, start values, range checks and modelDescription.xml all derive from it.
 
 use fmi2::{
-    Bound, Causality, DefaultExperiment, Initial, ModelInfo, SimpleType, Unit, Variability,
-    Variable,
+    Bound, Causality, ContinuousState, DefaultExperiment, Initial, ModelInfo, SimpleType, Unit,
+    Variability, Variable,
 };
 
 use crate::model::Parameters;
 use crate::{Plant, SolverSettings};
 
 /// GUID of this build of the interface; change it whenever the variable table changes.
-pub const GUID: &str = "{8f0c5d2e-4a7b-4e1f-9c36-2b5e7d1a0f44}";
+pub const GUID: &str = "{8f0c5d2e-4a7b-4e1f-9c36-2b5e7d1a0f45}";
 
 /// gram-force in newton.
 const GF: f64 = 0.009_806_65;
@@ -31,11 +31,13 @@ const fn unit(name: &'static str, kg: i32, m: i32, s: i32, rad: i32, factor: f64
 
 /// UnitDefinitions. Lengths of the muscle–tendon paths are in degree-equivalents (model.md §1),
 /// so they share the unit deg.
-pub static UNITS: [Unit; 12] = [
+pub static UNITS: [Unit; 14] = [
     unit("1", 0, 0, 0, 0, 1.0),
     unit("s", 0, 0, 1, 0, 1.0),
     unit("deg", 0, 0, 0, 1, DEG),
     unit("deg/s", 0, 0, -1, 1, DEG),
+    unit("deg/s2", 0, 0, -2, 1, DEG),
+    unit("gf/s", 1, 1, -3, 0, GF),
     unit("1/deg", 0, 0, 0, -1, 1.0 / DEG),
     unit("s/deg", 0, 0, 1, -1, 1.0 / DEG),
     unit("gf", 1, 1, -2, 0, GF),
@@ -55,7 +57,7 @@ const fn simple(name: &'static str, quantity: &'static str, unit: &'static str) 
 }
 
 /// TypeDefinitions: one type per recurring quantity.
-pub static TYPES: [SimpleType; 14] = [
+pub static TYPES: [SimpleType; 17] = [
     simple("Angle", "Angle", "deg"),
     simple("AngularVelocity", "AngularVelocity", "deg/s"),
     simple("Force", "Force", "gf"),
@@ -74,6 +76,9 @@ pub static TYPES: [SimpleType; 14] = [
     simple("InverseAngularVelocity", "InverseAngularVelocity", "s/deg"),
     simple("NodeDisplacement", "Angle", "deg"),
     simple("NodeVelocity", "AngularVelocity", "deg/s"),
+    simple("AngularAcceleration", "AngularAcceleration", "deg/s2"),
+    simple("NodeAcceleration", "AngularAcceleration", "deg/s2"),
+    simple("ForceRate", "ForceRate", "gf/s"),
 ];
 
 /// An output (initial calculated) read from the plant.
@@ -154,8 +159,27 @@ macro_rules! physical {
     };
 }
 
+/// The time derivative of a state (Model Exchange), computed from the current states and inputs.
+macro_rules! state_derivative {
+    ($name:literal, $vr:literal, $ty:literal, $desc:literal, $field:ident) => {
+        Variable {
+            name: $name,
+            value_reference: $vr,
+            description: $desc,
+            causality: Causality::Local,
+            variability: Variability::Continuous,
+            initial: Some(Initial::Calculated),
+            declared_type: $ty,
+            start: None,
+            bound: Bound::Finite,
+            get: |p: &Plant| p.state_derivative().$field,
+            set: None,
+        }
+    };
+}
+
 /// Number of variables.
-pub const VARIABLE_COUNT: usize = 34;
+pub const VARIABLE_COUNT: usize = 44;
 
 /// ModelVariables, in document order.
 pub static VARIABLES: [Variable<Plant>; VARIABLE_COUNT] = [
@@ -238,6 +262,52 @@ pub static VARIABLES: [Variable<Plant>; VARIABLE_COUNT] = [
         get: |p: &Plant| p.parameters.primary_tendon_force(),
         set: None,
     },
+    state_derivative!(
+        "der(theta)",
+        40,
+        "AngularVelocity",
+        "S1: d(theta)/dt",
+        theta
+    ),
+    state_derivative!(
+        "der(theta_dot)",
+        41,
+        "AngularAcceleration",
+        "S2: d(theta_dot)/dt",
+        theta_dot
+    ),
+    state_derivative!("der(s1)", 42, "NodeVelocity", "S3: d(s1)/dt", node1),
+    state_derivative!(
+        "der(s1_dot)",
+        43,
+        "NodeAcceleration",
+        "S4: d(s1_dot)/dt",
+        node1_dot
+    ),
+    state_derivative!("der(s2)", 44, "NodeVelocity", "S5: d(s2)/dt", node2),
+    state_derivative!(
+        "der(s2_dot)",
+        45,
+        "NodeAcceleration",
+        "S6: d(s2_dot)/dt",
+        node2_dot
+    ),
+    state_derivative!(
+        "der(F_t1)",
+        46,
+        "ForceRate",
+        "S7: d(F_t1)/dt",
+        tendon_force1
+    ),
+    state_derivative!(
+        "der(F_t2)",
+        47,
+        "ForceRate",
+        "S8: d(F_t2)/dt",
+        tendon_force2
+    ),
+    state_derivative!("der(a1)", 48, "ForceRate", "S9: d(a1)/dt", activation1),
+    state_derivative!("der(a2)", 49, "ForceRate", "S10: d(a2)/dt", activation2),
     physical!(
         "J",
         100,
@@ -425,12 +495,67 @@ pub static VARIABLES: [Variable<Plant>; VARIABLE_COUNT] = [
         120,
         "Time",
         Fixed,
-        Bound::Positive,
+        Bound::Range(1e-8, 1e-2),
         "Largest RK4 substep; each communication step uses ceil(h/rk4_substep) equal substeps",
         solver,
         SolverSettings::DEFAULT,
         rk4_substep
     ),
+];
+
+/// The continuous states z1..z10 (Model Exchange), with their derivative variables and nominal
+/// magnitudes (a 10-20 deg saccade: angles ~10 deg, velocities ~400 deg/s, forces ~20-100 gf).
+pub static CONTINUOUS_STATES: [ContinuousState; crate::model::STATE_COUNT] = [
+    ContinuousState {
+        state: 1,
+        derivative: 40,
+        nominal: 10.0,
+    },
+    ContinuousState {
+        state: 2,
+        derivative: 41,
+        nominal: 400.0,
+    },
+    ContinuousState {
+        state: 20,
+        derivative: 42,
+        nominal: 10.0,
+    },
+    ContinuousState {
+        state: 21,
+        derivative: 43,
+        nominal: 400.0,
+    },
+    ContinuousState {
+        state: 22,
+        derivative: 44,
+        nominal: 10.0,
+    },
+    ContinuousState {
+        state: 23,
+        derivative: 45,
+        nominal: 400.0,
+    },
+    ContinuousState {
+        state: 3,
+        derivative: 46,
+        nominal: 20.0,
+    },
+    ContinuousState {
+        state: 4,
+        derivative: 47,
+        nominal: 20.0,
+    },
+    ContinuousState {
+        state: 5,
+        derivative: 48,
+        nominal: 100.0,
+    },
+    ContinuousState {
+        state: 6,
+        derivative: 49,
+        nominal: 100.0,
+    },
 ];
 
 /// Everything modelDescription.xml says about the plant.

@@ -10,8 +10,9 @@ use std::ffi::{CStr, CString, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::ptr;
 
-use crate::instance::{CallResult, Fmi2Error, Instance, Logger, Status, StatusKind};
-use crate::schema::{Capabilities, LogCategory};
+use crate::instance::{CallResult, Fmi2Error, Instance, Interface, Logger, Status, StatusKind};
+use crate::schema::LogCategory;
+use crate::state::Snapshot;
 use crate::sys::*;
 use crate::{Log, Model};
 
@@ -218,6 +219,7 @@ pub fn get_version<M: Model>() -> fmi2String {
 ///
 /// # Safety
 /// Pointers are NULL or valid as the FMI 2.0 standard describes for fmi2Instantiate.
+#[allow(non_upper_case_globals)]
 pub unsafe fn instantiate<M: Model>(
     instance_name: fmi2String,
     fmu_type: fmi2Type,
@@ -252,12 +254,23 @@ pub unsafe fn instantiate<M: Model>(
         let Some(name) = name.filter(|n| !n.is_empty()) else {
             return refuse("instanceName is NULL or empty".to_owned());
         };
-        if fmu_type != fmi2Type_fmi2CoSimulation {
-            return refuse(format!(
-                "fmuType {fmu_type} requested, but {} supports fmi2CoSimulation only",
-                info.model_identifier
-            ));
-        }
+        let interface = match fmu_type {
+            fmi2Type_fmi2CoSimulation => Interface::CoSimulation,
+            fmi2Type_fmi2ModelExchange if !M::CONTINUOUS_STATES.is_empty() => {
+                Interface::ModelExchange
+            }
+            other => {
+                return refuse(format!(
+                    "fmuType {other} requested, but {} supports {}",
+                    info.model_identifier,
+                    if M::CONTINUOUS_STATES.is_empty() {
+                        "fmi2CoSimulation (1) only"
+                    } else {
+                        "fmi2ModelExchange (0) and fmi2CoSimulation (1)"
+                    }
+                ));
+            }
+        };
         match given_guid {
             None => return refuse("fmuGUID is NULL".to_owned()),
             Some(g) if g != info.guid => {
@@ -271,7 +284,7 @@ pub unsafe fn instantiate<M: Model>(
         }
         Some(Box::new(Handle {
             magic: MAGIC,
-            instance: Instance::<M>::new(name, logger),
+            instance: Instance::<M>::new(name, interface, logger),
         }))
     }));
     match result {
@@ -701,119 +714,416 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
     }
 }
 
-/// A function whose capability flag is false: refused with a logged reason.
+/// Tag stored in every FMU state handed to the host, checked when it comes back.
+const STATE_MAGIC: u64 = u64::from_be_bytes(*b"fmustate");
+
+/// What fmi2GetFMUstate hands out as fmi2FMUstate.
+struct StateHandle<M: Model> {
+    magic: u64,
+    snapshot: Snapshot<M>,
+}
+
+/// The FMU state behind `state`, if it is one of ours.
 ///
 /// # Safety
-/// `c` is NULL or a live instance from [`instantiate`] (FMI 2.0 calling contract).
-unsafe fn unsupported<M: Model>(
-    c: fmi2Component,
+/// `state` is NULL or a pointer from [`get_fmu_state`] / [`de_serialize_fmu_state`] for the same
+/// `M`, not yet freed.
+unsafe fn state_handle<'a, M: Model>(
+    state: fmi2FMUstate,
     function: &'static str,
-    reason: &'static str,
-) -> fmi2Status {
+) -> CallResult<&'a mut StateHandle<M>> {
+    let refuse = |reason: &str| Fmi2Error::BadFmuState {
+        function,
+        reason: reason.to_owned(),
+    };
+    if state.is_null() {
+        return Err(refuse("the FMU state pointer is NULL"));
+    }
+    // SAFETY: per the contract, state came from Box::into_raw(Box<StateHandle<M>>) below and the
+    // host does not use it concurrently; the tag rejects most stray pointers (best effort).
+    let handle = unsafe { &mut *state.cast::<StateHandle<M>>() };
+    if handle.magic != STATE_MAGIC {
+        return Err(refuse("not an FMU state of this FMU (or already freed)"));
+    }
+    Ok(handle)
+}
+
+/// Stores `snapshot` into `*state`: overwrites the FMU state already there if `*state` is one of
+/// ours (FMI 2.0 §2.1.8), else allocates a new one.
+///
+/// # Safety
+/// `state` is writable; `*state` is NULL or a live FMU state of this FMU.
+unsafe fn store_state<M: Model>(
+    state: *mut fmi2FMUstate,
+    snapshot: Snapshot<M>,
+    function: &'static str,
+) -> CallResult<()> {
+    if state.is_null() {
+        return Err(Fmi2Error::NullPointer {
+            function,
+            argument: "FMUstate",
+        });
+    }
+    // SAFETY: non-NULL and readable per the contract.
+    let existing = unsafe { *state };
+    if !existing.is_null() {
+        // SAFETY: forwarded contract.
+        let handle = unsafe { state_handle::<M>(existing, function) }?;
+        handle.snapshot = snapshot;
+        return Ok(());
+    }
+    let handle = Box::new(StateHandle {
+        magic: STATE_MAGIC,
+        snapshot,
+    });
+    // SAFETY: non-NULL and writable per the contract.
+    unsafe { state.write(Box::into_raw(handle).cast()) };
+    Ok(())
+}
+
+/// fmi2GetFMUstate.
+///
+/// # Safety
+/// `c` is NULL or a live instance from [`instantiate`]; `state` is writable and `*state` is NULL
+/// or a live FMU state of this FMU.
+pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    const F: &str = "fmi2GetFMUstate";
     // SAFETY: forwarded contract.
     unsafe {
-        call::<M>(c, function, String::new, |_| {
-            Err(Fmi2Error::Unsupported { function, reason })
+        call::<M>(c, F, String::new, |instance| {
+            store_state(state, instance.get_fmu_state()?, F)?;
+            Ok(Status::Ok)
         })
     }
 }
 
-const NO_FMU_STATE: &str = "canGetAndSetFMUstate=\"false\"";
-const NO_SERIALIZATION: &str = "canSerializeFMUstate=\"false\"";
-const _: () = assert!(!Capabilities::GET_AND_SET_FMU_STATE && !Capabilities::SERIALIZE_FMU_STATE);
-
-/// fmi2GetFMUstate (not supported yet).
+/// fmi2SetFMUstate.
 ///
 /// # Safety
-/// `c` is NULL or a live instance from [`instantiate`] (FMI 2.0 calling contract).
-pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, _state: *mut fmi2FMUstate) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe { unsupported::<M>(c, "fmi2GetFMUstate", NO_FMU_STATE) }
-}
-
-/// fmi2SetFMUstate (not supported yet).
-///
-/// # Safety
-/// `c` is NULL or a live instance from [`instantiate`] (FMI 2.0 calling contract).
-pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, _state: fmi2FMUstate) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe { unsupported::<M>(c, "fmi2SetFMUstate", NO_FMU_STATE) }
-}
-
-/// fmi2FreeFMUstate (not supported yet).
-///
-/// # Safety
-/// `c` is NULL or a live instance from [`instantiate`] (FMI 2.0 calling contract).
-pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, _state: *mut fmi2FMUstate) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe { unsupported::<M>(c, "fmi2FreeFMUstate", NO_FMU_STATE) }
-}
-
-/// fmi2SerializedFMUstateSize (not supported yet).
-///
-/// # Safety
-/// `c` is NULL or a live instance from [`instantiate`] (FMI 2.0 calling contract).
-pub unsafe fn serialized_fmu_state_size<M: Model>(
-    c: fmi2Component,
-    _state: fmi2FMUstate,
-    _size: *mut usize,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe { unsupported::<M>(c, "fmi2SerializedFMUstateSize", NO_SERIALIZATION) }
-}
-
-/// fmi2SerializeFMUstate (not supported yet).
-///
-/// # Safety
-/// `c` is NULL or a live instance from [`instantiate`] (FMI 2.0 calling contract).
-pub unsafe fn serialize_fmu_state<M: Model>(
-    c: fmi2Component,
-    _state: fmi2FMUstate,
-    _bytes: *mut fmi2Byte,
-    _size: usize,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe { unsupported::<M>(c, "fmi2SerializeFMUstate", NO_SERIALIZATION) }
-}
-
-/// fmi2DeSerializeFMUstate (not supported yet).
-///
-/// # Safety
-/// `c` is NULL or a live instance from [`instantiate`] (FMI 2.0 calling contract).
-pub unsafe fn de_serialize_fmu_state<M: Model>(
-    c: fmi2Component,
-    _bytes: *const fmi2Byte,
-    _size: usize,
-    _state: *mut fmi2FMUstate,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe { unsupported::<M>(c, "fmi2DeSerializeFMUstate", NO_SERIALIZATION) }
-}
-
-/// fmi2GetDirectionalDerivative (not supported yet).
-///
-/// # Safety
-/// `c` is NULL or a live instance from [`instantiate`] (FMI 2.0 calling contract).
-pub unsafe fn get_directional_derivative<M: Model>(
-    c: fmi2Component,
-    _unknowns: *const fmi2ValueReference,
-    _n_unknowns: usize,
-    _knowns: *const fmi2ValueReference,
-    _n_knowns: usize,
-    _dv_known: *const fmi2Real,
-    _dv_unknown: *mut fmi2Real,
-) -> fmi2Status {
+/// `c` is NULL or a live instance from [`instantiate`]; `state` is NULL or a live FMU state.
+pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+    const F: &str = "fmi2SetFMUstate";
     // SAFETY: forwarded contract.
     unsafe {
-        unsupported::<M>(
+        call::<M>(c, F, String::new, |instance| {
+            let handle = state_handle::<M>(state, F)?;
+            instance.set_fmu_state(&handle.snapshot)
+        })
+    }
+}
+
+/// fmi2FreeFMUstate: frees `*state` and sets it to NULL; a NULL `*state` is fine.
+///
+/// # Safety
+/// `c` is NULL or a live instance; `state` is NULL or writable with `*state` NULL or a live FMU
+/// state of this FMU, invalid afterwards.
+pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    const F: &str = "fmi2FreeFMUstate";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(c, F, String::new, |instance| {
+            instance.require_fmu_state_call(F)?;
+            if state.is_null() || (*state).is_null() {
+                return Ok(Status::Ok);
+            }
+            let handle = state_handle::<M>(*state, F)?;
+            handle.magic = 0;
+            // SAFETY: the pointer came from Box::into_raw in `store_state` and is freed once
+            // (its tag was just cleared).
+            drop(Box::from_raw((*state).cast::<StateHandle<M>>()));
+            state.write(ptr::null_mut());
+            Ok(Status::Ok)
+        })
+    }
+}
+
+/// fmi2SerializedFMUstateSize.
+///
+/// # Safety
+/// `c` is NULL or a live instance; `state` NULL or a live FMU state; `size` NULL or writable.
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
+    const F: &str = "fmi2SerializedFMUstateSize";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(c, F, String::new, |instance| {
+            instance.require_fmu_state_call(F)?;
+            let handle = state_handle::<M>(state, F)?;
+            write_out(size, handle.snapshot.serialize().len(), F, "size")?;
+            Ok(Status::Ok)
+        })
+    }
+}
+
+/// fmi2SerializeFMUstate: `size` must be at least fmi2SerializedFMUstateSize.
+///
+/// # Safety
+/// `c` is NULL or a live instance; `state` NULL or a live FMU state; `bytes` NULL or writable for
+/// `size` bytes.
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    bytes: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
+    const F: &str = "fmi2SerializeFMUstate";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
             c,
-            "fmi2GetDirectionalDerivative",
-            "providesDirectionalDerivative=\"false\"",
+            F,
+            || format!("size={size}"),
+            |instance| {
+                instance.require_fmu_state_call(F)?;
+                let handle = state_handle::<M>(state, F)?;
+                let serialized = handle.snapshot.serialize();
+                if size < serialized.len() {
+                    return Err(Fmi2Error::InvalidArgument {
+                        function: F,
+                        reason: format!(
+                            "size = {size} bytes, the state needs {} (fmi2SerializedFMUstateSize)",
+                            serialized.len()
+                        ),
+                    });
+                }
+                let out = slice_mut(bytes.cast::<u8>(), serialized.len(), F, "serializedState")?;
+                out.copy_from_slice(&serialized);
+                Ok(Status::Ok)
+            },
         )
     }
 }
 
-/// Emits the FMI 2.0 co-simulation C API of an FMU for the model type given, once per cdylib.
+/// fmi2DeSerializeFMUstate: checks the bytes (format, GUID, checksum) before building a state.
+///
+/// # Safety
+/// `c` is NULL or a live instance; `bytes` NULL or readable for `size` bytes; `state` writable
+/// with `*state` NULL or a live FMU state of this FMU.
+pub unsafe fn de_serialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    bytes: *const fmi2Byte,
+    size: usize,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    const F: &str = "fmi2DeSerializeFMUstate";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            F,
+            || format!("size={size}"),
+            |instance| {
+                let input = slice(bytes.cast::<u8>(), size, F, "serializedState")?;
+                let snapshot = instance.deserialize_fmu_state(input)?;
+                store_state(state, snapshot, F)?;
+                Ok(Status::Ok)
+            },
+        )
+    }
+}
+
+/// fmi2GetDirectionalDerivative.
+///
+/// # Safety
+/// `c` is NULL or a live instance; the arrays hold `n_unknowns` / `n_knowns` elements.
+pub unsafe fn get_directional_derivative<M: Model>(
+    c: fmi2Component,
+    unknowns: *const fmi2ValueReference,
+    n_unknowns: usize,
+    knowns: *const fmi2ValueReference,
+    n_knowns: usize,
+    dv_known: *const fmi2Real,
+    dv_unknown: *mut fmi2Real,
+) -> fmi2Status {
+    const F: &str = "fmi2GetDirectionalDerivative";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            F,
+            || format!("nUnknown={n_unknowns}, nKnown={n_knowns}"),
+            |instance| {
+                let unknowns = slice(unknowns, n_unknowns, F, "vUnknown_ref")?;
+                let knowns = slice(knowns, n_knowns, F, "vKnown_ref")?;
+                let seed = slice(dv_known, n_knowns, F, "dvKnown")?;
+                let out = slice_mut(dv_unknown, n_unknowns, F, "dvUnknown")?;
+                instance.get_directional_derivative(unknowns, knowns, seed, out)
+            },
+        )
+    }
+}
+
+simple_call!(
+    /// fmi2EnterEventMode (Model Exchange).
+    enter_event_mode,
+    "fmi2EnterEventMode",
+    enter_event_mode
+);
+simple_call!(
+    /// fmi2EnterContinuousTimeMode (Model Exchange).
+    enter_continuous_time_mode,
+    "fmi2EnterContinuousTimeMode",
+    enter_continuous_time_mode
+);
+
+/// fmi2NewDiscreteStates (Model Exchange).
+///
+/// # Safety
+/// `c` is NULL or a live instance; `info` NULL or writable.
+pub unsafe fn new_discrete_states<M: Model>(
+    c: fmi2Component,
+    info: *mut fmi2EventInfo,
+) -> fmi2Status {
+    const F: &str = "fmi2NewDiscreteStates";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(c, F, String::new, |instance| {
+            if info.is_null() {
+                return Err(Fmi2Error::NullPointer {
+                    function: F,
+                    argument: "fmi2eventInfo",
+                });
+            }
+            let event = instance.new_discrete_states()?;
+            let flag = |b: bool| fmi2Boolean::from(b);
+            info.write(fmi2EventInfo {
+                newDiscreteStatesNeeded: flag(event.new_discrete_states_needed),
+                terminateSimulation: flag(event.terminate_simulation),
+                nominalsOfContinuousStatesChanged: flag(event.nominals_changed),
+                valuesOfContinuousStatesChanged: flag(event.values_changed),
+                nextEventTimeDefined: flag(event.next_event_time.is_some()),
+                nextEventTime: event.next_event_time.unwrap_or(0.0),
+            });
+            Ok(Status::Ok)
+        })
+    }
+}
+
+/// fmi2CompletedIntegratorStep (Model Exchange): never requests event mode or termination.
+///
+/// # Safety
+/// `c` is NULL or a live instance; the two flags NULL or writable.
+pub unsafe fn completed_integrator_step<M: Model>(
+    c: fmi2Component,
+    _no_set_fmu_state_prior: fmi2Boolean,
+    enter_event_mode: *mut fmi2Boolean,
+    terminate_simulation: *mut fmi2Boolean,
+) -> fmi2Status {
+    const F: &str = "fmi2CompletedIntegratorStep";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(c, F, String::new, |instance| {
+            let status = instance.completed_integrator_step()?;
+            write_out(enter_event_mode, 0, F, "enterEventMode")?;
+            write_out(terminate_simulation, 0, F, "terminateSimulation")?;
+            Ok(status)
+        })
+    }
+}
+
+/// fmi2SetTime (Model Exchange).
+///
+/// # Safety
+/// `c` is NULL or a live instance.
+pub unsafe fn set_time<M: Model>(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            "fmi2SetTime",
+            || format!("time={time}"),
+            |instance| instance.set_time(time),
+        )
+    }
+}
+
+/// fmi2SetContinuousStates (Model Exchange).
+///
+/// # Safety
+/// `c` is NULL or a live instance; `x` holds `nx` values.
+pub unsafe fn set_continuous_states<M: Model>(
+    c: fmi2Component,
+    x: *const fmi2Real,
+    nx: usize,
+) -> fmi2Status {
+    const F: &str = "fmi2SetContinuousStates";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            F,
+            || format!("nx={nx}"),
+            |instance| instance.set_continuous_states(slice(x, nx, F, "x")?),
+        )
+    }
+}
+
+macro_rules! state_vector_call {
+    ($(#[$doc:meta])* $name:ident, $fmi:literal, $method:ident, $arg:literal) => {
+        $(#[$doc])*
+        ///
+        /// # Safety
+        /// `c` is NULL or a live instance; the array is writable for `n` values.
+        pub unsafe fn $name<M: Model>(c: fmi2Component, values: *mut fmi2Real, n: usize) -> fmi2Status {
+            // SAFETY: forwarded contract.
+            unsafe {
+                call::<M>(
+                    c,
+                    $fmi,
+                    || format!("n={n}"),
+                    |instance| instance.$method(slice_mut(values, n, $fmi, $arg)?),
+                )
+            }
+        }
+    };
+}
+
+state_vector_call!(
+    /// fmi2GetDerivatives (Model Exchange).
+    get_derivatives,
+    "fmi2GetDerivatives",
+    get_derivatives,
+    "derivatives"
+);
+state_vector_call!(
+    /// fmi2GetContinuousStates (Model Exchange).
+    get_continuous_states,
+    "fmi2GetContinuousStates",
+    get_continuous_states,
+    "x"
+);
+state_vector_call!(
+    /// fmi2GetNominalsOfContinuousStates (Model Exchange).
+    get_nominals_of_continuous_states,
+    "fmi2GetNominalsOfContinuousStates",
+    get_nominals,
+    "x_nominal"
+);
+
+/// fmi2GetEventIndicators (Model Exchange): the FMU has none.
+///
+/// # Safety
+/// `c` is NULL or a live instance.
+pub unsafe fn get_event_indicators<M: Model>(
+    c: fmi2Component,
+    _indicators: *mut fmi2Real,
+    n: usize,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            "fmi2GetEventIndicators",
+            || format!("ni={n}"),
+            |instance| instance.get_event_indicators(n),
+        )
+    }
+}
+
+/// Emits the FMI 2.0 C API (co-simulation and Model Exchange) of an FMU for the model type given, once per cdylib.
 ///
 /// Each symbol forwards to the function of the same name in [`crate::ffi`], and a `const` line
 /// per symbol makes the compiler check its signature against the standard's header (through the
@@ -898,6 +1208,27 @@ macro_rules! export_fmi2 {
                     (c: fmi2Component, s: fmi2StatusKind, v: *mut fmi2Boolean) -> fmi2Status;
                 fmi2GetStringStatus, fmi2GetStringStatusTYPE, get_string_status,
                     (c: fmi2Component, s: fmi2StatusKind, v: *mut fmi2String) -> fmi2Status;
+                fmi2EnterEventMode, fmi2EnterEventModeTYPE, enter_event_mode,
+                    (c: fmi2Component) -> fmi2Status;
+                fmi2NewDiscreteStates, fmi2NewDiscreteStatesTYPE, new_discrete_states,
+                    (c: fmi2Component, info: *mut fmi2EventInfo) -> fmi2Status;
+                fmi2EnterContinuousTimeMode, fmi2EnterContinuousTimeModeTYPE,
+                    enter_continuous_time_mode, (c: fmi2Component) -> fmi2Status;
+                fmi2CompletedIntegratorStep, fmi2CompletedIntegratorStepTYPE, completed_integrator_step,
+                    (c: fmi2Component, no_prior: fmi2Boolean, enter_event: *mut fmi2Boolean,
+                     terminate: *mut fmi2Boolean) -> fmi2Status;
+                fmi2SetTime, fmi2SetTimeTYPE, set_time, (c: fmi2Component, t: fmi2Real) -> fmi2Status;
+                fmi2SetContinuousStates, fmi2SetContinuousStatesTYPE, set_continuous_states,
+                    (c: fmi2Component, x: *const fmi2Real, n: usize) -> fmi2Status;
+                fmi2GetDerivatives, fmi2GetDerivativesTYPE, get_derivatives,
+                    (c: fmi2Component, dx: *mut fmi2Real, n: usize) -> fmi2Status;
+                fmi2GetEventIndicators, fmi2GetEventIndicatorsTYPE, get_event_indicators,
+                    (c: fmi2Component, z: *mut fmi2Real, n: usize) -> fmi2Status;
+                fmi2GetContinuousStates, fmi2GetContinuousStatesTYPE, get_continuous_states,
+                    (c: fmi2Component, x: *mut fmi2Real, n: usize) -> fmi2Status;
+                fmi2GetNominalsOfContinuousStates, fmi2GetNominalsOfContinuousStatesTYPE,
+                    get_nominals_of_continuous_states,
+                    (c: fmi2Component, x: *mut fmi2Real, n: usize) -> fmi2Status;
             );
         }
     };

@@ -1,9 +1,19 @@
-//! One FMU instance: the FMI 2.0 co-simulation state machine and the safe implementation of every
-//! fmi2* function. Nothing here is `unsafe`; the C shell in [`crate::ffi`] converts pointers to
-//! slices and strings, and status codes back.
+//! One FMU instance: the FMI 2.0 state machines (co-simulation and Model Exchange) and the safe
+//! implementation of every fmi2* function. Nothing here is `unsafe`; the C shell in
+//! [`crate::ffi`] converts pointers to slices and strings, and status codes back.
 
 use crate::schema::{Causality, LogCategory, Variability};
+use crate::state::{Snapshot, StateError};
 use crate::{Log, Model, Outcome};
+
+/// The FMI interface an instance was created for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Interface {
+    /// fmi2ModelExchange: the environment integrates the continuous states.
+    ModelExchange,
+    /// fmi2CoSimulation: the FMU integrates over fmi2DoStep.
+    CoSimulation,
+}
 
 /// Status of a call, as fmi2Status.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -20,7 +30,19 @@ pub enum Status {
     Fatal,
 }
 
-/// The states of the FMI 2.0 co-simulation state machine (FMI 2.0 §4.2.4) that this crate uses.
+impl Status {
+    /// Every status, in fmi2Status order.
+    pub const ALL: [Status; 5] = [
+        Status::Ok,
+        Status::Warning,
+        Status::Discard,
+        Status::Error,
+        Status::Fatal,
+    ];
+}
+
+/// The states of the FMI 2.0 state machines (co-simulation §4.2.4, Model Exchange §3.2.3) that
+/// this crate uses.
 ///
 /// fmi2DoStep never returns fmi2Pending (steps are synchronous), so stepInProgress and
 /// stepCanceled are never entered; a discarded step restores the state before it, so the
@@ -31,12 +53,29 @@ pub enum Phase {
     Instantiated,
     /// Between fmi2EnterInitializationMode and fmi2ExitInitializationMode.
     InitializationMode,
-    /// Initialized; at a communication point.
+    /// Co-simulation: initialized; at a communication point.
     StepComplete,
+    /// Model Exchange: event mode (after initialization, fmi2EnterEventMode).
+    EventMode,
+    /// Model Exchange: continuous-time mode (the environment integrates).
+    ContinuousTimeMode,
     /// After fmi2Terminate.
     Terminated,
     /// After an internal error (a caught panic): only reads, fmi2Reset and fmi2FreeInstance.
     Error,
+}
+
+impl Phase {
+    /// Every phase (the order is the serialized code).
+    pub const ALL: [Phase; 7] = [
+        Phase::Instantiated,
+        Phase::InitializationMode,
+        Phase::StepComplete,
+        Phase::EventMode,
+        Phase::ContinuousTimeMode,
+        Phase::Terminated,
+        Phase::Error,
+    ];
 }
 
 impl Phase {
@@ -45,6 +84,8 @@ impl Phase {
             Phase::Instantiated => "instantiated",
             Phase::InitializationMode => "initializationMode",
             Phase::StepComplete => "stepComplete",
+            Phase::EventMode => "eventMode",
+            Phase::ContinuousTimeMode => "continuousTimeMode",
             Phase::Terminated => "terminated",
             Phase::Error => "error",
         }
@@ -57,29 +98,64 @@ impl std::fmt::Display for Phase {
     }
 }
 
-use Phase::{Error as ErrorPhase, InitializationMode, Instantiated, StepComplete, Terminated};
+use Phase::{
+    ContinuousTimeMode, Error as ErrorPhase, EventMode, InitializationMode, Instantiated,
+    StepComplete, Terminated,
+};
 
-/// Phases in which each function may be called (the call-sequence table of FMI 2.0 §4.2.4).
+/// Phases in which each function may be called (the call-sequence tables of FMI 2.0 §3.2.3 and
+/// §4.2.4). Functions of only one interface are also checked against the instance's interface.
 mod allowed {
     use super::*;
-    pub const ALL: &[Phase] = &[
-        Instantiated,
-        InitializationMode,
-        StepComplete,
-        Terminated,
-        ErrorPhase,
-    ];
+    pub const ALL: &[Phase] = &Phase::ALL;
     pub const SETUP_EXPERIMENT: &[Phase] = &[Instantiated];
     pub const ENTER_INITIALIZATION: &[Phase] = &[Instantiated];
     pub const EXIT_INITIALIZATION: &[Phase] = &[InitializationMode];
-    pub const TERMINATE: &[Phase] = &[StepComplete];
-    pub const GET: &[Phase] = &[InitializationMode, StepComplete, Terminated, ErrorPhase];
-    pub const SET: &[Phase] = &[Instantiated, InitializationMode, StepComplete];
+    pub const TERMINATE: &[Phase] = &[StepComplete, EventMode, ContinuousTimeMode];
+    pub const GET: &[Phase] = &[
+        InitializationMode,
+        StepComplete,
+        EventMode,
+        ContinuousTimeMode,
+        Terminated,
+        ErrorPhase,
+    ];
+    pub const SET: &[Phase] = &[
+        Instantiated,
+        InitializationMode,
+        StepComplete,
+        EventMode,
+        ContinuousTimeMode,
+    ];
     pub const DO_STEP: &[Phase] = &[StepComplete];
     pub const STATUS: &[Phase] = &[StepComplete, Terminated];
     pub const OUTPUT_DERIVATIVES: &[Phase] = &[StepComplete, Terminated, ErrorPhase];
     /// fmi2CancelStep is only legal while an asynchronous step is pending, which never happens.
     pub const CANCEL_STEP: &[Phase] = &[];
+    /// Get/Set/Free/Serialize FMU state: every state but those without a model.
+    pub const FMU_STATE: &[Phase] = &Phase::ALL;
+    pub const DIRECTIONAL_DERIVATIVE: &[Phase] = GET;
+    pub const SET_TIME: &[Phase] = &[EventMode, ContinuousTimeMode];
+    pub const SET_CONTINUOUS_STATES: &[Phase] = &[ContinuousTimeMode];
+    pub const GET_DERIVATIVES: &[Phase] = &[
+        InitializationMode,
+        EventMode,
+        ContinuousTimeMode,
+        Terminated,
+        ErrorPhase,
+    ];
+    pub const GET_NOMINALS: &[Phase] = &[
+        Instantiated,
+        InitializationMode,
+        EventMode,
+        ContinuousTimeMode,
+        Terminated,
+        ErrorPhase,
+    ];
+    pub const ENTER_EVENT_MODE: &[Phase] = &[EventMode, ContinuousTimeMode];
+    pub const NEW_DISCRETE_STATES: &[Phase] = &[EventMode];
+    pub const ENTER_CONTINUOUS_TIME_MODE: &[Phase] = &[EventMode];
+    pub const COMPLETED_INTEGRATOR_STEP: &[Phase] = &[ContinuousTimeMode];
 }
 
 /// Everything that can go wrong in a call, with what the host needs to know to fix it.
@@ -137,6 +213,24 @@ pub enum Fmi2Error {
         /// The fmi2 function.
         function: &'static str,
         /// What is wrong.
+        reason: String,
+    },
+    /// A function of the other interface (e.g. fmi2DoStep on a Model Exchange instance).
+    #[error(
+        "{function} does not belong to the {interface:?} interface this instance was created for"
+    )]
+    WrongInterface {
+        /// The fmi2 function.
+        function: &'static str,
+        /// The instance's interface.
+        interface: Interface,
+    },
+    /// An FMU state that cannot be used.
+    #[error("{function}: FMU state refused, nothing changed: {reason}")]
+    BadFmuState {
+        /// The fmi2 function.
+        function: &'static str,
+        /// Why.
         reason: String,
     },
     /// A function whose capability flag is false in modelDescription.xml.
@@ -270,19 +364,11 @@ impl Log for Logger {
     }
 }
 
-/// The whole simulation state of an instance in one plain struct: restoring it is a copy.
-#[derive(Clone)]
-struct Core<M> {
-    phase: Phase,
-    time: f64,
-    stop_time: Option<f64>,
-    model: M,
-    last_step_status: Status,
-}
-
-impl<M: Model> Core<M> {
-    fn new() -> Self {
-        Core {
+impl<M: Model> Snapshot<M> {
+    /// The state right after fmi2Instantiate (and fmi2Reset).
+    fn instantiated(interface: Interface) -> Self {
+        Snapshot {
+            interface,
             phase: Instantiated,
             time: 0.0,
             stop_time: None,
@@ -290,6 +376,21 @@ impl<M: Model> Core<M> {
             last_step_status: Status::Ok,
         }
     }
+}
+
+/// fmi2EventInfo as NewDiscreteStates reports it.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct EventInfo {
+    /// newDiscreteStatesNeeded.
+    pub new_discrete_states_needed: bool,
+    /// terminateSimulation.
+    pub terminate_simulation: bool,
+    /// nominalsOfContinuousStatesChanged.
+    pub nominals_changed: bool,
+    /// valuesOfContinuousStatesChanged.
+    pub values_changed: bool,
+    /// nextEventTime, if defined.
+    pub next_event_time: Option<f64>,
 }
 
 /// Status kinds of fmi2Get*Status.
@@ -316,16 +417,17 @@ fn times_match(a: f64, b: f64) -> bool {
 pub struct Instance<M: Model> {
     name: String,
     logger: Logger,
-    core: Core<M>,
+    /// The whole simulation state in one plain struct: FMU states and rollback are copies of it.
+    core: Snapshot<M>,
 }
 
 impl<M: Model> Instance<M> {
-    /// A new instance named `name`, in state instantiated with start values.
-    pub fn new(name: String, logger: Logger) -> Self {
+    /// A new instance named `name` for `interface`, in state instantiated with start values.
+    pub fn new(name: String, interface: Interface, logger: Logger) -> Self {
         let instance = Instance {
             name,
             logger,
-            core: Core::new(),
+            core: Snapshot::instantiated(interface),
         };
         instance.logger.event(&format!(
             "instantiated \"{}\" ({} {})",
@@ -359,6 +461,22 @@ impl<M: Model> Instance<M> {
     /// The model (read-only, for tests and benchmarks).
     pub fn model(&self) -> &M {
         &self.core.model
+    }
+
+    /// The interface the instance was created for.
+    pub fn interface(&self) -> Interface {
+        self.core.interface
+    }
+
+    fn require_interface(&self, function: &'static str, interface: Interface) -> CallResult<()> {
+        if self.core.interface == interface {
+            Ok(())
+        } else {
+            Err(Fmi2Error::WrongInterface {
+                function,
+                interface: self.core.interface,
+            })
+        }
     }
 
     fn require(&self, function: &'static str, phases: &[Phase]) -> CallResult<()> {
@@ -424,10 +542,13 @@ impl<M: Model> Instance<M> {
             .exit_initialization(&self.logger)
             .map_err(|e| Fmi2Error::Initialization(e.to_string()))?;
         self.core.model = model;
-        self.core.phase = StepComplete;
+        self.core.phase = match self.core.interface {
+            Interface::CoSimulation => StepComplete,
+            Interface::ModelExchange => EventMode,
+        };
         self.logger.event(&format!(
-            "initialized at t = {} s; stepping",
-            self.core.time
+            "initialized at t = {} s; now in {}",
+            self.core.time, self.core.phase
         ));
         Ok(outcome_status(outcome))
     }
@@ -444,7 +565,7 @@ impl<M: Model> Instance<M> {
     /// fmi2Reset: back to the state after fmi2Instantiate, every variable at its start value.
     pub fn reset(&mut self) -> CallResult {
         self.require("fmi2Reset", allowed::ALL)?;
-        self.core = Core::new();
+        self.core = Snapshot::instantiated(self.core.interface);
         self.logger.event("reset to the instantiated state");
         Ok(Status::Ok)
     }
@@ -476,13 +597,14 @@ impl<M: Model> Instance<M> {
                 function: F,
                 value_reference: *vr,
             })?;
+            let input = variable.causality == Causality::Input;
+            let tunable = variable.causality == Causality::Parameter
+                && variable.variability == Variability::Tunable;
             let settable_now = match phase {
                 Instantiated | InitializationMode => variable.start.is_some(),
-                _ => {
-                    variable.causality == Causality::Input
-                        || (variable.causality == Causality::Parameter
-                            && variable.variability == Variability::Tunable)
-                }
+                // Model Exchange, continuous-time mode: continuous inputs only (FMI 2.0 §3.2.3).
+                ContinuousTimeMode => input,
+                _ => input || tunable,
             };
             let set = match (variable.set, settable_now) {
                 (Some(set), true) => set,
@@ -535,6 +657,7 @@ impl<M: Model> Instance<M> {
     /// the model succeeds.
     pub fn do_step(&mut self, current_time: f64, step: f64) -> CallResult {
         const F: &str = "fmi2DoStep";
+        self.require_interface(F, Interface::CoSimulation)?;
         self.require(F, allowed::DO_STEP)?;
         let invalid = |reason: String| Fmi2Error::InvalidArgument {
             function: F,
@@ -582,11 +705,13 @@ impl<M: Model> Instance<M> {
 
     /// fmi2CancelStep: legal only while a step is pending, which never happens here.
     pub fn cancel_step(&self) -> CallResult {
+        self.require_interface("fmi2CancelStep", Interface::CoSimulation)?;
         self.require("fmi2CancelStep", allowed::CANCEL_STEP)?;
         Ok(Status::Ok)
     }
 
     fn require_status(&self, function: &'static str) -> CallResult<()> {
+        self.require_interface(function, Interface::CoSimulation)?;
         self.require(function, allowed::STATUS)
     }
 
@@ -645,6 +770,7 @@ impl<M: Model> Instance<M> {
     /// fmi2SetRealInputDerivatives: canInterpolateInputs is false.
     pub fn set_real_input_derivatives(&self) -> CallResult {
         const F: &str = "fmi2SetRealInputDerivatives";
+        self.require_interface(F, Interface::CoSimulation)?;
         self.require(F, allowed::SET)?;
         Err(Fmi2Error::Unsupported {
             function: F,
@@ -655,11 +781,258 @@ impl<M: Model> Instance<M> {
     /// fmi2GetRealOutputDerivatives: maxOutputDerivativeOrder is 0.
     pub fn get_real_output_derivatives(&self) -> CallResult {
         const F: &str = "fmi2GetRealOutputDerivatives";
+        self.require_interface(F, Interface::CoSimulation)?;
         self.require(F, allowed::OUTPUT_DERIVATIVES)?;
         Err(Fmi2Error::Unsupported {
             function: F,
             reason: "maxOutputDerivativeOrder=\"0\"",
         })
+    }
+
+    // ----- FMU state -------------------------------------------------------------------------
+
+    /// fmi2GetFMUstate: a copy of the whole instance state.
+    pub fn get_fmu_state(&self) -> CallResult<Snapshot<M>> {
+        self.require("fmi2GetFMUstate", allowed::FMU_STATE)?;
+        Ok(self.core.clone())
+    }
+
+    fn check_snapshot(&self, function: &'static str, snapshot: &Snapshot<M>) -> CallResult<()> {
+        if snapshot.interface != self.core.interface {
+            return Err(Fmi2Error::BadFmuState {
+                function,
+                reason: format!(
+                    "it was taken from a {:?} instance, this one is {:?}",
+                    snapshot.interface, self.core.interface
+                ),
+            });
+        }
+        Ok(())
+    }
+
+    /// fmi2SetFMUstate: restores a copy taken by [`Instance::get_fmu_state`] (from this or
+    /// another instance of the same FMU and interface).
+    pub fn set_fmu_state(&mut self, snapshot: &Snapshot<M>) -> CallResult {
+        const F: &str = "fmi2SetFMUstate";
+        self.require(F, allowed::FMU_STATE)?;
+        self.check_snapshot(F, snapshot)?;
+        self.core = snapshot.clone();
+        self.logger.event(&format!(
+            "FMU state restored: t = {} s, {}",
+            self.core.time, self.core.phase
+        ));
+        Ok(Status::Ok)
+    }
+
+    /// fmi2FreeFMUstate, fmi2SerializedFMUstateSize, fmi2SerializeFMUstate: legal in every state.
+    pub fn require_fmu_state_call(&self, function: &'static str) -> CallResult<()> {
+        self.require(function, allowed::FMU_STATE)
+    }
+
+    /// fmi2DeSerializeFMUstate: reads a serialized state and checks it against this instance.
+    pub fn deserialize_fmu_state(&self, bytes: &[u8]) -> CallResult<Snapshot<M>> {
+        const F: &str = "fmi2DeSerializeFMUstate";
+        self.require(F, allowed::FMU_STATE)?;
+        let snapshot =
+            Snapshot::<M>::deserialize(bytes).map_err(|e: StateError| Fmi2Error::BadFmuState {
+                function: F,
+                reason: e.to_string(),
+            })?;
+        self.check_snapshot(F, &snapshot)?;
+        Ok(snapshot)
+    }
+
+    // ----- directional derivatives -------------------------------------------------------------
+
+    /// fmi2GetDirectionalDerivative: `out = (∂unknowns/∂knowns)·seed`, from the model's analytic
+    /// Jacobian. Unknowns must be outputs or state derivatives, knowns states or inputs.
+    pub fn get_directional_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> CallResult {
+        const F: &str = "fmi2GetDirectionalDerivative";
+        self.require(F, allowed::DIRECTIONAL_DERIVATIVE)?;
+        if !M::PROVIDES_DIRECTIONAL_DERIVATIVE {
+            return Err(Fmi2Error::Unsupported {
+                function: F,
+                reason: "providesDirectionalDerivative=\"false\"",
+            });
+        }
+        let info = M::info();
+        let is_state = |vr: u32| M::CONTINUOUS_STATES.iter().any(|s| s.state == vr);
+        let is_derivative = |vr: u32| M::CONTINUOUS_STATES.iter().any(|s| s.derivative == vr);
+        for vr in unknowns {
+            let variable = info.variable(*vr).ok_or(Fmi2Error::UnknownValueReference {
+                function: F,
+                value_reference: *vr,
+            })?;
+            if variable.causality != Causality::Output && !is_derivative(*vr) {
+                return Err(Fmi2Error::InvalidArgument {
+                    function: F,
+                    reason: format!(
+                        "unknown {} is neither an output nor a state derivative",
+                        variable.name
+                    ),
+                });
+            }
+        }
+        for vr in knowns {
+            let variable = info.variable(*vr).ok_or(Fmi2Error::UnknownValueReference {
+                function: F,
+                value_reference: *vr,
+            })?;
+            if variable.causality != Causality::Input && !is_state(*vr) {
+                return Err(Fmi2Error::InvalidArgument {
+                    function: F,
+                    reason: format!("known {} is neither an input nor a state", variable.name),
+                });
+            }
+        }
+        if let Some(bad) = seed.iter().find(|v| !v.is_finite()) {
+            return Err(Fmi2Error::InvalidArgument {
+                function: F,
+                reason: format!("seed value {bad} is not finite"),
+            });
+        }
+        self.core
+            .model
+            .directional_derivative(unknowns, knowns, seed, out)
+            .map_err(|reason| Fmi2Error::InvalidArgument {
+                function: F,
+                reason,
+            })?;
+        Ok(Status::Ok)
+    }
+
+    // ----- Model Exchange ----------------------------------------------------------------------
+
+    fn require_me(&self, function: &'static str, phases: &[Phase]) -> CallResult<()> {
+        self.require_interface(function, Interface::ModelExchange)?;
+        self.require(function, phases)
+    }
+
+    fn check_state_count(&self, function: &'static str, n: usize) -> CallResult<()> {
+        let expected = M::CONTINUOUS_STATES.len();
+        if n == expected {
+            Ok(())
+        } else {
+            Err(Fmi2Error::InvalidArgument {
+                function,
+                reason: format!("nx = {n}, but the FMU has {expected} continuous states"),
+            })
+        }
+    }
+
+    /// fmi2SetTime.
+    pub fn set_time(&mut self, time: f64) -> CallResult {
+        const F: &str = "fmi2SetTime";
+        self.require_me(F, allowed::SET_TIME)?;
+        if !time.is_finite() {
+            return Err(Fmi2Error::InvalidArgument {
+                function: F,
+                reason: format!("time = {time} is not finite"),
+            });
+        }
+        self.core.time = time;
+        Ok(Status::Ok)
+    }
+
+    /// fmi2SetContinuousStates: all-or-nothing, every value must be finite.
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> CallResult {
+        const F: &str = "fmi2SetContinuousStates";
+        self.require_me(F, allowed::SET_CONTINUOUS_STATES)?;
+        self.check_state_count(F, x.len())?;
+        if let Some((i, value)) = x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            let name = M::info()
+                .variable(M::CONTINUOUS_STATES[i].state)
+                .map_or("?", |v| v.name);
+            return Err(Fmi2Error::ValueRejected {
+                name,
+                value: *value,
+                rule: "a finite number (the integrator diverged?)".to_owned(),
+            });
+        }
+        self.core.model.set_continuous_states(x);
+        Ok(Status::Ok)
+    }
+
+    /// fmi2GetContinuousStates.
+    pub fn get_continuous_states(&self, x: &mut [f64]) -> CallResult {
+        const F: &str = "fmi2GetContinuousStates";
+        self.require_me(F, allowed::GET_DERIVATIVES)?;
+        self.check_state_count(F, x.len())?;
+        self.core.model.continuous_states(x);
+        Ok(Status::Ok)
+    }
+
+    /// fmi2GetDerivatives.
+    pub fn get_derivatives(&self, dx: &mut [f64]) -> CallResult {
+        const F: &str = "fmi2GetDerivatives";
+        self.require_me(F, allowed::GET_DERIVATIVES)?;
+        self.check_state_count(F, dx.len())?;
+        self.core.model.derivatives(dx);
+        Ok(Status::Ok)
+    }
+
+    /// fmi2GetNominalsOfContinuousStates.
+    pub fn get_nominals(&self, nominals: &mut [f64]) -> CallResult {
+        const F: &str = "fmi2GetNominalsOfContinuousStates";
+        self.require_me(F, allowed::GET_NOMINALS)?;
+        self.check_state_count(F, nominals.len())?;
+        for (out, state) in nominals.iter_mut().zip(M::CONTINUOUS_STATES) {
+            *out = state.nominal;
+        }
+        Ok(Status::Ok)
+    }
+
+    /// fmi2GetEventIndicators: the model has none (it is continuous; its kinks need no events).
+    pub fn get_event_indicators(&self, n: usize) -> CallResult {
+        const F: &str = "fmi2GetEventIndicators";
+        self.require_me(F, allowed::GET_DERIVATIVES)?;
+        if n != 0 {
+            return Err(Fmi2Error::InvalidArgument {
+                function: F,
+                reason: format!("ni = {n}, but numberOfEventIndicators is 0"),
+            });
+        }
+        Ok(Status::Ok)
+    }
+
+    /// fmi2EnterEventMode.
+    pub fn enter_event_mode(&mut self) -> CallResult {
+        self.require_me("fmi2EnterEventMode", allowed::ENTER_EVENT_MODE)?;
+        self.core.phase = EventMode;
+        Ok(Status::Ok)
+    }
+
+    /// fmi2NewDiscreteStates: no discrete states, no time events.
+    pub fn new_discrete_states(&mut self) -> CallResult<EventInfo> {
+        self.require_me("fmi2NewDiscreteStates", allowed::NEW_DISCRETE_STATES)?;
+        Ok(EventInfo::default())
+    }
+
+    /// fmi2EnterContinuousTimeMode.
+    pub fn enter_continuous_time_mode(&mut self) -> CallResult {
+        self.require_me(
+            "fmi2EnterContinuousTimeMode",
+            allowed::ENTER_CONTINUOUS_TIME_MODE,
+        )?;
+        self.core.phase = ContinuousTimeMode;
+        Ok(Status::Ok)
+    }
+
+    /// fmi2CompletedIntegratorStep: never asks for event mode or termination.
+    pub fn completed_integrator_step(&mut self) -> CallResult {
+        self.require_me(
+            "fmi2CompletedIntegratorStep",
+            allowed::COMPLETED_INTEGRATOR_STEP,
+        )?;
+        Ok(outcome_status(
+            self.core.model.completed_integrator_step(&self.logger),
+        ))
     }
 }
 

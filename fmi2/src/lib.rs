@@ -9,13 +9,14 @@
 pub mod ffi;
 pub mod instance;
 pub mod schema;
+pub mod state;
 pub mod xml;
 
 pub use fmi_sys::fmi2 as sys;
 pub use instance::{Fmi2Error, Instance, Phase, Status};
 pub use schema::{
-    Bound, Causality, DefaultExperiment, Initial, LogCategory, ModelInfo, SimpleType, Unit,
-    Variability, Variable,
+    Bound, Causality, ContinuousState, DefaultExperiment, Initial, LogCategory, ModelInfo,
+    SimpleType, Unit, Variability, Variable,
 };
 
 /// Where a model sends its messages during a call (the host's logger, filtered by category).
@@ -59,4 +60,64 @@ pub trait Model: Clone + Send + 'static {
     /// Advances the model from `time` by `step` seconds with the inputs in force. On error the
     /// caller discards `self` (it works on a copy), so a failed step changes nothing.
     fn do_step(&mut self, time: f64, step: f64, log: &dyn Log) -> Result<Outcome, Self::Error>;
+
+    /// The continuous states, in state-vector order, for Model Exchange. A model with none is
+    /// offered as co-simulation only.
+    const CONTINUOUS_STATES: &'static [ContinuousState] = &[];
+
+    /// Writes the continuous states (in [`Model::CONTINUOUS_STATES`] order) into `x`.
+    fn continuous_states(&self, x: &mut [f64]) {
+        debug_assert!(x.is_empty());
+    }
+
+    /// Sets the continuous states from `x` (already checked: right length, all finite).
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        debug_assert!(x.is_empty());
+    }
+
+    /// Writes the time derivatives of the continuous states at the current states and inputs.
+    fn derivatives(&self, dx: &mut [f64]) {
+        debug_assert!(dx.is_empty());
+    }
+
+    /// Model Exchange: called after each completed integrator step (e.g. for warnings).
+    fn completed_integrator_step(&mut self, _log: &dyn Log) -> Outcome {
+        Outcome::Ok
+    }
+
+    /// Whether [`Model::directional_derivative`] is implemented (providesDirectionalDerivative).
+    const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = false;
+
+    /// `out = (∂unknowns/∂knowns) · seed` at the current states and inputs (fmi2GetDirectionalDerivative).
+    /// Unknowns are outputs or state derivatives, knowns are states or inputs (value references;
+    /// the caller has checked that they exist). Returns a reason for pairs it cannot provide.
+    fn directional_derivative(
+        &self,
+        _unknowns: &[u32],
+        _knowns: &[u32],
+        _seed: &[f64],
+        _out: &mut [f64],
+    ) -> Result<(), String> {
+        Err("this model provides no directional derivatives".to_owned())
+    }
+
+    /// Appends everything that defines the model's current state (parameters, inputs, states and
+    /// any internal flags) to `out`, bit-exactly as f64 (FMU state and its serialization).
+    /// The default saves every settable variable of the table, which suffices for a model
+    /// without internal state.
+    fn save(&self, out: &mut Vec<f64>) {
+        for variable in Self::info().variables {
+            if variable.set.is_some() {
+                out.push((variable.get)(self));
+            }
+        }
+    }
+
+    /// Restores what [`Model::save`] wrote (`values` has exactly the length `save` produces).
+    fn load(&mut self, values: &[f64]) {
+        let settable = Self::info().variables.iter().filter_map(|v| v.set);
+        for (set, value) in settable.zip(values) {
+            set(self, *value);
+        }
+    }
 }

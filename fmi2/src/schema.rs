@@ -143,6 +143,18 @@ pub struct Variable<M: 'static> {
     pub set: Option<fn(&mut M, f64)>,
 }
 
+/// A continuous state of a Model Exchange FMU: the state variable, its derivative variable, and the
+/// state's nominal magnitude (fmi2GetNominalsOfContinuousStates).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContinuousState {
+    /// Value reference of the state variable.
+    pub state: u32,
+    /// Value reference of its derivative variable (declared with `derivative=` in the XML).
+    pub derivative: u32,
+    /// Typical magnitude, for integrator error scaling.
+    pub nominal: f64,
+}
+
 /// A unit of UnitDefinitions, with its SI base-unit exponents and factor (value_SI = factor·value).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Unit {
@@ -284,7 +296,8 @@ impl LogCategory {
     }
 }
 
-/// The capability flags of every FMU built on this crate (CoSimulation element).
+/// The capability flags shared by every FMU built on this crate (providesDirectionalDerivative
+/// and the presence of Model Exchange are per model: see [`crate::Model`]).
 pub struct Capabilities;
 
 impl Capabilities {
@@ -294,12 +307,12 @@ impl Capabilities {
     pub const INTERPOLATE_INPUTS: bool = false;
     /// `maxOutputDerivativeOrder`.
     pub const MAX_OUTPUT_DERIVATIVE_ORDER: u32 = 0;
-    /// `canGetAndSetFMUstate`.
-    pub const GET_AND_SET_FMU_STATE: bool = false;
-    /// `canSerializeFMUstate`.
-    pub const SERIALIZE_FMU_STATE: bool = false;
-    /// `providesDirectionalDerivative`.
-    pub const DIRECTIONAL_DERIVATIVE: bool = false;
+    /// `canGetAndSetFMUstate`: the whole instance state is one plain struct.
+    pub const GET_AND_SET_FMU_STATE: bool = true;
+    /// `canSerializeFMUstate`: see [`crate::state`] for the format.
+    pub const SERIALIZE_FMU_STATE: bool = true;
+    /// `completedIntegratorStepNotNeeded` (Model Exchange): false, the call delivers warnings.
+    pub const COMPLETED_INTEGRATOR_STEP_NOT_NEEDED: bool = false;
 }
 
 /// The variable table as a Markdown table (for README files), generated so that the README and

@@ -8,6 +8,7 @@ use std::io;
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, Event};
 
+use crate::Model;
 use crate::schema::{Capabilities, Causality, Initial, LogCategory, ModelInfo};
 
 /// Name of the tool written into `generationTool`.
@@ -23,7 +24,10 @@ fn real(value: f64) -> String {
 }
 
 /// The 1-based indices (in ModelVariables order) of the variables `keep` selects.
-fn indices<M>(info: &ModelInfo<M>, keep: impl Fn(&crate::Variable<M>) -> bool) -> Vec<usize> {
+fn indices<M: Model>(
+    info: &ModelInfo<M>,
+    keep: impl Fn(&crate::Variable<M>) -> bool,
+) -> Vec<usize> {
     info.variables
         .iter()
         .enumerate()
@@ -33,7 +37,7 @@ fn indices<M>(info: &ModelInfo<M>, keep: impl Fn(&crate::Variable<M>) -> bool) -
 }
 
 /// Renders the complete modelDescription.xml of `info`.
-pub fn model_description<M>(info: &ModelInfo<M>) -> String {
+pub fn model_description<M: Model>(info: &ModelInfo<M>) -> String {
     let mut writer = Writer::new_with_indent(Vec::new(), b' ', 2);
     write_document(&mut writer, info).expect("writing to a Vec cannot fail");
     let mut text = String::from_utf8(writer.into_inner()).expect("quick-xml writes UTF-8");
@@ -41,7 +45,7 @@ pub fn model_description<M>(info: &ModelInfo<M>) -> String {
     text
 }
 
-fn write_document<M>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result<()> {
+fn write_document<M: Model>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result<()> {
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
     w.create_element("fmiModelDescription")
         .with_attributes([
@@ -56,6 +60,9 @@ fn write_document<M>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result
             ("numberOfEventIndicators", "0"),
         ])
         .write_inner_content(|w| {
+            if !M::CONTINUOUS_STATES.is_empty() {
+                write_model_exchange(w, info)?;
+            }
             write_co_simulation(w, info)?;
             write_units(w, info)?;
             write_types(w, info)?;
@@ -74,7 +81,35 @@ fn write_document<M>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result
     Ok(())
 }
 
-fn write_co_simulation<M>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result<()> {
+fn write_model_exchange<M: Model>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result<()> {
+    w.create_element("ModelExchange")
+        .with_attributes([
+            ("modelIdentifier", info.model_identifier),
+            ("needsExecutionTool", "false"),
+            (
+                "completedIntegratorStepNotNeeded",
+                flag(Capabilities::COMPLETED_INTEGRATOR_STEP_NOT_NEEDED),
+            ),
+            ("canBeInstantiatedOnlyOncePerProcess", "false"),
+            ("canNotUseMemoryManagementFunctions", "true"),
+            (
+                "canGetAndSetFMUstate",
+                flag(Capabilities::GET_AND_SET_FMU_STATE),
+            ),
+            (
+                "canSerializeFMUstate",
+                flag(Capabilities::SERIALIZE_FMU_STATE),
+            ),
+            (
+                "providesDirectionalDerivative",
+                flag(M::PROVIDES_DIRECTIONAL_DERIVATIVE),
+            ),
+        ])
+        .write_empty()?;
+    Ok(())
+}
+
+fn write_co_simulation<M: Model>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result<()> {
     let max_order = Capabilities::MAX_OUTPUT_DERIVATIVE_ORDER.to_string();
     w.create_element("CoSimulation")
         .with_attributes([
@@ -102,14 +137,14 @@ fn write_co_simulation<M>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::R
             ),
             (
                 "providesDirectionalDerivative",
-                flag(Capabilities::DIRECTIONAL_DERIVATIVE),
+                flag(M::PROVIDES_DIRECTIONAL_DERIVATIVE),
             ),
         ])
         .write_empty()?;
     Ok(())
 }
 
-fn write_units<M>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result<()> {
+fn write_units<M: Model>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result<()> {
     w.create_element("UnitDefinitions")
         .write_inner_content(|w| {
             for unit in info.units {
@@ -139,7 +174,7 @@ fn write_units<M>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result<()
     Ok(())
 }
 
-fn write_types<M>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result<()> {
+fn write_types<M: Model>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result<()> {
     w.create_element("TypeDefinitions")
         .write_inner_content(|w| {
             for simple_type in info.types {
@@ -175,7 +210,7 @@ fn write_log_categories(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
     Ok(())
 }
 
-fn write_variables<M>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result<()> {
+fn write_variables<M: Model>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result<()> {
     w.create_element("ModelVariables")
         .write_inner_content(|w| {
             for (index, variable) in info.variables.iter().enumerate() {
@@ -205,6 +240,19 @@ fn write_variables<M>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Resul
                         .create_element("Real")
                         .with_attribute(("declaredType", variable.declared_type))
                         .with_attribute(("unit", unit));
+                    let state_of = M::CONTINUOUS_STATES
+                        .iter()
+                        .find(|s| s.derivative == variable.value_reference);
+                    if let Some(state) = state_of {
+                        let index = info
+                            .variables
+                            .iter()
+                            .position(|v| v.value_reference == state.state)
+                            .expect("every continuous state is in the variable table")
+                            + 1;
+                        real_element =
+                            real_element.with_attribute(("derivative", index.to_string().as_str()));
+                    }
                     if let Some(start) = variable.start {
                         real_element = real_element.with_attribute(("start", real(start).as_str()));
                     }
@@ -236,17 +284,34 @@ fn write_unknowns(w: &mut Writer<Vec<u8>>, element: &str, indices: &[usize]) -> 
     Ok(())
 }
 
-fn write_structure<M>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result<()> {
+fn write_structure<M: Model>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result<()> {
     let outputs = indices(info, |v| v.causality == Causality::Output);
-    // Outputs, calculated parameters and anything else computed during initialization.
+    let is_state = |vr: u32| M::CONTINUOUS_STATES.iter().any(|s| s.state == vr);
+    let is_derivative = |vr: u32| M::CONTINUOUS_STATES.iter().any(|s| s.derivative == vr);
+    // In the order of the states, as FMI 2.0 requires for Derivatives.
+    let derivatives: Vec<usize> = M::CONTINUOUS_STATES
+        .iter()
+        .map(|s| {
+            info.variables
+                .iter()
+                .position(|v| v.value_reference == s.derivative)
+                .expect("every state derivative is in the variable table")
+                + 1
+        })
+        .collect();
+    // Outputs, calculated parameters, calculated states and all state derivatives.
     let initial_unknowns = indices(info, |v| {
         v.causality == Causality::Output
             || v.causality == Causality::CalculatedParameter
-            || (v.causality != Causality::Local && v.initial == Some(Initial::Calculated))
+            || is_derivative(v.value_reference)
+            || (is_state(v.value_reference) && v.initial == Some(Initial::Calculated))
     });
     w.create_element("ModelStructure")
         .write_inner_content(|w| {
             write_unknowns(w, "Outputs", &outputs)?;
+            if !derivatives.is_empty() {
+                write_unknowns(w, "Derivatives", &derivatives)?;
+            }
             write_unknowns(w, "InitialUnknowns", &initial_unknowns)
         })?;
     Ok(())

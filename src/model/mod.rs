@@ -9,6 +9,7 @@
 //! `-node1` and shortens with velocity `+node1_dot`; muscle 2 lengthens by `+node2` and shortens
 //! with velocity `-node2_dot`.
 
+pub mod jacobian;
 pub mod laws;
 
 pub use laws::{force_length, force_velocity, passive_force, time_constant};
