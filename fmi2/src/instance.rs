@@ -1042,3 +1042,300 @@ fn outcome_status(outcome: Outcome) -> Status {
         Outcome::Warning => Status::Warning,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    //! The state machine and the FMU state on a toy model (exponential decay ẋ = −k·x + u), so
+    //! that this crate is tested without any FMU of the workspace.
+    use super::*;
+    use crate::schema::{Bound, ContinuousState, DefaultExperiment, Initial, ModelInfo, Variable};
+
+    #[derive(Clone, Debug, PartialEq)]
+    struct Decay {
+        x: f64,
+        k: f64,
+        u: f64,
+    }
+
+    #[derive(Debug, thiserror::Error)]
+    #[error("decay failed")]
+    struct DecayError;
+
+    static VARIABLES: [Variable<Decay>; 4] = [
+        Variable {
+            name: "x",
+            value_reference: 0,
+            description: "state",
+            causality: Causality::Output,
+            variability: Variability::Continuous,
+            initial: Some(Initial::Calculated),
+            declared_type: "T",
+            start: None,
+            bound: Bound::Finite,
+            get: |m: &Decay| m.x,
+            set: None,
+        },
+        Variable {
+            name: "der(x)",
+            value_reference: 1,
+            description: "derivative",
+            causality: Causality::Local,
+            variability: Variability::Continuous,
+            initial: Some(Initial::Calculated),
+            declared_type: "T",
+            start: None,
+            bound: Bound::Finite,
+            get: |m: &Decay| m.u - m.k * m.x,
+            set: None,
+        },
+        Variable {
+            name: "k",
+            value_reference: 2,
+            description: "rate",
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            initial: Some(Initial::Exact),
+            declared_type: "T",
+            start: Some(2.0),
+            bound: Bound::Positive,
+            get: |m: &Decay| m.k,
+            set: Some(|m: &mut Decay, v| m.k = v),
+        },
+        Variable {
+            name: "u",
+            value_reference: 3,
+            description: "input",
+            causality: Causality::Input,
+            variability: Variability::Continuous,
+            initial: None,
+            declared_type: "T",
+            start: Some(0.0),
+            bound: Bound::Finite,
+            get: |m: &Decay| m.u,
+            set: Some(|m: &mut Decay, v| m.u = v),
+        },
+    ];
+
+    static INFO: ModelInfo<Decay> = ModelInfo {
+        model_name: "decay",
+        model_identifier: "decay",
+        guid: "{decay}",
+        description: "toy",
+        version: "0",
+        license: "none",
+        units: &[],
+        types: &[],
+        default_experiment: DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 1.0,
+            step_size: 0.1,
+        },
+        variables: &VARIABLES,
+    };
+
+    static STATES: [ContinuousState; 1] = [ContinuousState {
+        state: 0,
+        derivative: 1,
+        nominal: 1.0,
+    }];
+
+    impl Model for Decay {
+        type Error = DecayError;
+        fn info() -> &'static ModelInfo<Self> {
+            &INFO
+        }
+        fn new() -> Self {
+            Decay {
+                x: 1.0,
+                k: 2.0,
+                u: 0.0,
+            }
+        }
+        fn update_initial_values(&mut self) {
+            self.x = 1.0;
+        }
+        fn exit_initialization(&mut self, _log: &dyn Log) -> Result<Outcome, DecayError> {
+            Ok(Outcome::Ok)
+        }
+        fn do_step(&mut self, _t: f64, h: f64, _log: &dyn Log) -> Result<Outcome, DecayError> {
+            self.x += h * (self.u - self.k * self.x);
+            if self.x.abs() > 10.0 {
+                return Err(DecayError);
+            }
+            Ok(Outcome::Ok)
+        }
+        const CONTINUOUS_STATES: &'static [ContinuousState] = &STATES;
+        fn continuous_states(&self, x: &mut [f64]) {
+            x[0] = self.x;
+        }
+        fn set_continuous_states(&mut self, x: &[f64]) {
+            self.x = x[0];
+        }
+        fn derivatives(&self, dx: &mut [f64]) {
+            dx[0] = self.u - self.k * self.x;
+        }
+        fn save(&self, out: &mut Vec<f64>) {
+            out.extend([self.k, self.u, self.x]);
+        }
+        fn load(&mut self, values: &[f64]) {
+            (self.k, self.u, self.x) = (values[0], values[1], values[2]);
+        }
+    }
+
+    fn instance(interface: Interface) -> Instance<Decay> {
+        Instance::new("toy".into(), interface, Logger::new(None, false))
+    }
+
+    fn initialized_cs() -> Instance<Decay> {
+        let mut i = instance(Interface::CoSimulation);
+        i.enter_initialization_mode().unwrap();
+        i.exit_initialization_mode().unwrap();
+        i
+    }
+
+    #[test]
+    fn co_simulation_sequence_and_illegal_calls() {
+        let mut i = instance(Interface::CoSimulation);
+        assert!(matches!(
+            i.do_step(0.0, 0.1),
+            Err(Fmi2Error::IllegalCall { .. })
+        ));
+        let mut out = [0.0];
+        assert!(i.get_real(&[0], &mut out).is_err(), "GetReal before init");
+        i.enter_initialization_mode().unwrap();
+        i.get_real(&[0], &mut out).unwrap();
+        assert_eq!(out[0], 1.0);
+        i.exit_initialization_mode().unwrap();
+        assert_eq!(i.phase(), StepComplete);
+        assert!(i.exit_initialization_mode().is_err());
+        i.do_step(0.0, 0.1).unwrap();
+        assert!(i.do_step(0.0, 0.1).is_err(), "not at the FMU's time");
+        assert!(i.do_step(0.1, 0.0).is_err() && i.do_step(0.1, -1.0).is_err());
+        assert!(i.do_step(0.1, f64::NAN).is_err());
+        i.get_real(&[0], &mut out).unwrap();
+        assert!((out[0] - 0.8).abs() < 1e-15);
+        i.terminate().unwrap();
+        assert!(i.do_step(0.2, 0.1).is_err());
+        i.reset().unwrap();
+        assert_eq!(i.phase(), Instantiated);
+        assert_eq!(i.time(), 0.0);
+    }
+
+    #[test]
+    fn set_real_is_all_or_nothing_and_respects_the_phase() {
+        let mut i = initialized_cs();
+        // k is fixed: refused after initialization, and the input before it is not applied.
+        assert!(matches!(
+            i.set_real(&[3, 2], &[5.0, 3.0]),
+            Err(Fmi2Error::NotSettable { name: "k", .. })
+        ));
+        assert_eq!(i.model().u, 0.0);
+        assert!(matches!(
+            i.set_real(&[3], &[f64::INFINITY]),
+            Err(Fmi2Error::ValueRejected { name: "u", .. })
+        ));
+        assert!(i.set_real(&[99], &[1.0]).is_err());
+        assert!(i.set_real(&[0], &[1.0]).is_err(), "an output");
+        i.set_real(&[3], &[5.0]).unwrap();
+        assert_eq!(i.model().u, 5.0);
+        let mut fresh = instance(Interface::CoSimulation);
+        assert!(fresh.set_real(&[2], &[0.0]).is_err(), "k must be > 0");
+        fresh.set_real(&[2], &[3.0]).unwrap();
+        assert_eq!(fresh.model().k, 3.0);
+    }
+
+    #[test]
+    fn a_failed_step_keeps_the_state_and_time() {
+        let mut i = initialized_cs();
+        i.set_real(&[3], &[1000.0]).unwrap();
+        let before = i.model().clone();
+        assert!(matches!(
+            i.do_step(0.0, 0.1),
+            Err(Fmi2Error::StepDiscarded { .. })
+        ));
+        assert_eq!(i.model(), &before);
+        assert_eq!(
+            i.get_real_status(StatusKind::LastSuccessfulTime).unwrap(),
+            0.0
+        );
+        // A smaller step may succeed from the same point.
+        i.do_step(0.0, 0.001).unwrap();
+    }
+
+    #[test]
+    fn model_exchange_sequence() {
+        let mut i = instance(Interface::ModelExchange);
+        assert!(i.do_step(0.0, 0.1).is_err());
+        i.enter_initialization_mode().unwrap();
+        i.exit_initialization_mode().unwrap();
+        assert_eq!(i.phase(), EventMode);
+        assert_eq!(i.new_discrete_states().unwrap(), EventInfo::default());
+        assert!(
+            i.set_continuous_states(&[0.5]).is_err(),
+            "not in event mode"
+        );
+        i.enter_continuous_time_mode().unwrap();
+        i.set_time(0.5).unwrap();
+        i.set_continuous_states(&[0.5]).unwrap();
+        assert!(i.set_continuous_states(&[f64::NAN]).is_err());
+        assert!(i.set_continuous_states(&[0.5, 1.0]).is_err());
+        assert!(
+            i.set_real(&[2], &[1.0]).is_err(),
+            "parameters not in CT mode"
+        );
+        let mut dx = [0.0];
+        i.get_derivatives(&mut dx).unwrap();
+        assert_eq!(dx[0], -1.0);
+        assert!(i.get_event_indicators(0).is_ok() && i.get_event_indicators(1).is_err());
+        i.completed_integrator_step().unwrap();
+        i.enter_event_mode().unwrap();
+        i.terminate().unwrap();
+    }
+
+    #[test]
+    fn fmu_state_round_trip_and_refusals() {
+        let mut a = initialized_cs();
+        a.set_real(&[3], &[0.25]).unwrap();
+        a.do_step(0.0, 0.1).unwrap();
+        let saved = a.get_fmu_state().unwrap();
+        let bytes = saved.serialize();
+        a.do_step(0.1, 0.1).unwrap();
+        let mut b = instance(Interface::CoSimulation);
+        let restored = b.deserialize_fmu_state(&bytes).unwrap();
+        b.set_fmu_state(&restored).unwrap();
+        assert_eq!(b.model(), &saved.model);
+        assert_eq!(b.time().to_bits(), 0.1_f64.to_bits());
+        assert_eq!(b.phase(), StepComplete);
+        for len in 0..bytes.len() {
+            assert!(b.deserialize_fmu_state(&bytes[..len]).is_err(), "len {len}");
+        }
+        for at in 0..bytes.len() {
+            let mut corrupt = bytes.clone();
+            corrupt[at] ^= 0x10;
+            assert!(b.deserialize_fmu_state(&corrupt).is_err(), "byte {at}");
+        }
+        let mut longer = bytes.clone();
+        longer.push(0);
+        assert!(b.deserialize_fmu_state(&longer).is_err());
+        let me = instance(Interface::ModelExchange);
+        assert!(matches!(
+            me.deserialize_fmu_state(&bytes),
+            Err(Fmi2Error::BadFmuState { .. })
+        ));
+    }
+
+    #[test]
+    fn debug_logging_categories() {
+        let mut logger = Logger::new(Some(Box::new(|_, _, _| {})), false);
+        assert!(!logger.enabled(LogCategory::Events));
+        assert!(logger.enabled(LogCategory::StatusError));
+        logger.set_debug_logging(true, &[]).unwrap();
+        assert!(logger.enabled(LogCategory::Events));
+        logger
+            .set_debug_logging(false, &["logStatusError"])
+            .unwrap();
+        assert!(!logger.enabled(LogCategory::StatusError));
+        assert!(logger.enabled(LogCategory::Events));
+        assert!(logger.set_debug_logging(true, &["logNothing"]).is_err());
+    }
+}
