@@ -4,12 +4,15 @@
 //! variable table (the FMU crate's `<id>-model-description` binary, which uses the quick-xml
 //! writer of the `fmi2` crate), checks it against the committed copy in `modelDescription/`
 //! (or updates that copy with `--update-model-description`), and zips the .fmu (deflate only).
-//! It also writes the demo's input file: the seed's 10 deg pulse-step for fmpy's `--input-file`.
+//! It then writes the coupled system `saccade.ssp` (SSP 1.0: the saccade generator driving the
+//! plant, see [`ssp`]) and the demo's input file, the seed's 10 deg pulse-step for fmpy's
+//! `--input-file` (printed by the generator crate's `saccade-generator-input-csv`, so that the
+//! pulse-step law has one copy, in the generator crate).
 //!
 //! The FMU crates are run as separate binaries rather than linked in, because each of them
 //! exports the same fmi2* symbols and two of them cannot be linked into one executable.
 
-mod pulse_step;
+mod ssp;
 
 use std::error::Error;
 use std::fs;
@@ -30,18 +33,36 @@ struct Fmu {
     model_identifier: &'static str,
     /// The binary that prints modelDescription.xml.
     description_binary: &'static str,
+    /// Further binaries of the crate that fmu-build runs.
+    tool_binaries: &'static [&'static str],
 }
 
-const FMUS: &[Fmu] = &[Fmu {
+const EYE: Fmu = Fmu {
     package: "eye",
     model_identifier: "eye",
     description_binary: "eye-model-description",
-}];
+    tool_binaries: &[],
+};
+
+const GENERATOR: Fmu = Fmu {
+    package: "saccade-generator",
+    model_identifier: "saccade_generator",
+    description_binary: "saccade-generator-model-description",
+    tool_binaries: &[INPUT_CSV_BINARY],
+};
+
+const FMUS: &[Fmu] = &[EYE, GENERATOR];
+
+/// The generator crate's binary that prints a pulse-step as an fmpy input file.
+const INPUT_CSV_BINARY: &str = "saccade-generator-input-csv";
 
 /// The demo saccade (README, tests): amplitude, onset and stop time.
 const DEMO_AMPLITUDE: f64 = 10.0;
 const DEMO_ONSET: f64 = 0.05;
 const DEMO_STOP: f64 = 0.5;
+
+/// DefaultExperiment stop time of the coupled system, s: the saccade and most of its drift.
+const SSP_STOP: f64 = 0.3;
 
 fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -71,11 +92,15 @@ fn run(command: &mut Command) -> Result<Vec<u8>> {
 
 fn build(root: &Path, fmu: &Fmu) -> Result<()> {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let status = Command::new(cargo)
+    let mut command = Command::new(cargo);
+    command
         .current_dir(root)
         .args(["build", "--release", "-p", fmu.package, "--lib", "--bin"])
-        .arg(fmu.description_binary)
-        .status()?;
+        .arg(fmu.description_binary);
+    for binary in fmu.tool_binaries {
+        command.args(["--bin", binary]);
+    }
+    let status = command.status()?;
     if !status.success() {
         return Err(format!("building {} failed", fmu.package).into());
     }
@@ -145,21 +170,35 @@ fn main() -> Result<()> {
     let update = std::env::args().any(|a| a == "--update-model-description");
     let root = workspace_root();
     let target = target_dir(&root);
+    let mut packaged = Vec::new();
     for fmu in FMUS {
         build(&root, fmu)?;
         let description = model_description(&root, &target, fmu, update)?;
         let path = package(&target, fmu, &description)?;
         println!("wrote {}", path.display());
+        packaged.push((fmu.model_identifier, fs::read(&path)?));
     }
-    let input = target.join("fmu").join("saccade_10deg_input.csv");
-    fs::write(
-        &input,
-        pulse_step::input_csv(&pulse_step::segments(DEMO_AMPLITUDE, DEMO_ONSET), DEMO_STOP),
+
+    let ssp_path = target.join("fmu").join(format!("{}.ssp", ssp::SYSTEM_NAME));
+    ssp::write_archive(
+        fs::File::create(&ssp_path)?,
+        &ssp::system_structure(SSP_STOP),
+        &packaged,
     )?;
-    let (t1a, t1d, t2a, t2d) = pulse_step::time_constants(DEMO_AMPLITUDE);
+    println!("wrote {}", ssp_path.display());
+
+    let input = target.join("fmu").join("saccade_10deg_input.csv");
+    let csv = run(
+        Command::new(target.join("release").join(INPUT_CSV_BINARY)).args([
+            DEMO_AMPLITUDE.to_string(),
+            DEMO_ONSET.to_string(),
+            DEMO_STOP.to_string(),
+        ]),
+    )?;
+    fs::write(&input, csv)?;
     println!(
-        "wrote {} ({DEMO_AMPLITUDE} deg pulse-step at t = {DEMO_ONSET} s; plant time constants \
-         tau1_act = {t1a} s, tau1_deact = {t1d} s, tau2_act = {t2a} s, tau2_deact = {t2d} s)",
+        "wrote {} ({DEMO_AMPLITUDE} deg pulse-step at t = {DEMO_ONSET} s; drive the plant with \
+         the time constants that the generator calculates for it)",
         input.display()
     );
     Ok(())

@@ -1,0 +1,137 @@
+//! `saccade_generator`: the seed's pulse–step neural controller (docs/model.md §4.2) as an FMI
+//! 2.0 co-simulation FMU whose outputs `N1`, `N2` drive the eye plant's inputs of the same names.
+//!
+//! - [`pulse_step`]: the law (pure, safe Rust; no FMI).
+//! - [`variables`]: the FMU's variable table, the single source of truth for the interface.
+//! - This file wires the law into the shared FMI layer ([`fmi2`]) and exports the fmi2* symbols.
+//!
+//! The outputs at a communication point `t` are the drives at `t` (right-continuous), so a
+//! master that holds them over the next step (zero-order hold) applies each switch on the first
+//! communication point at or after it. The plant's activation time constants that go with the
+//! saccade are calculated parameters of the same names as the plant's (model.md §5).
+
+pub mod pulse_step;
+pub mod variables;
+
+use fmi2::{Log, ModelInfo, Outcome};
+
+use pulse_step::{PlantTimeConstants, PulseStep, SaccadeCommand};
+
+/// Why the generator refused its parameters.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum GeneratorError {
+    /// A flag parameter (Real, since the FMUs have Real variables only) is neither 0 nor 1.
+    #[error("{name} = {value}: must be 0 (off) or 1 (on)")]
+    NotAFlag {
+        /// Parameter name.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// A pulse cap at or below the agonist step would make the "pulse" no pulse at all.
+    #[error(
+        "pulse_max = {pulse_max} gf must be 0 (no cap) or above the agonist step \
+         {agonist_step} gf of this {amplitude} deg saccade"
+    )]
+    CapBelowStep {
+        /// The cap, gf.
+        pulse_max: f64,
+        /// The agonist step, gf.
+        agonist_step: f64,
+        /// The amplitude, deg.
+        amplitude: f64,
+    },
+}
+
+/// The whole generator instance: its parameters, as set, and the current time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Generator {
+    /// The saccade asked for (amplitude, onset, options).
+    pub command: SaccadeCommand,
+    /// `antagonist_floor` as set through FMI (0 or 1; checked at initialization).
+    pub antagonist_floor_flag: f64,
+    /// Current time, s (the last communication point reached).
+    pub time: f64,
+}
+
+impl Generator {
+    /// The pulse–step of the parameters in force.
+    pub fn pulse_step(&self) -> PulseStep {
+        PulseStep::new(&self.command)
+    }
+
+    /// The plant time constants for the amplitude in force, s.
+    pub fn plant_time_constants(&self) -> PlantTimeConstants {
+        pulse_step::plant_time_constants(self.command.amplitude)
+    }
+
+    /// The drives `(N1, N2)` at the current time, gf.
+    pub fn drives(&self) -> (f64, f64) {
+        self.pulse_step().drives_at(self.time)
+    }
+
+    fn check(&self) -> Result<(), GeneratorError> {
+        let flag = self.antagonist_floor_flag;
+        if flag != 0.0 && flag != 1.0 {
+            return Err(GeneratorError::NotAFlag {
+                name: "antagonist_floor",
+                value: flag,
+            });
+        }
+        let pulse = self.pulse_step();
+        let cap = self.command.pulse_max;
+        if cap > 0.0 && cap <= pulse.agonist_step {
+            return Err(GeneratorError::CapBelowStep {
+                pulse_max: cap,
+                agonist_step: pulse.agonist_step,
+                amplitude: self.command.amplitude,
+            });
+        }
+        Ok(())
+    }
+}
+
+impl fmi2::Model for Generator {
+    type Error = GeneratorError;
+
+    fn info() -> &'static ModelInfo<Self> {
+        &variables::INFO
+    }
+
+    fn new() -> Self {
+        Generator {
+            command: SaccadeCommand::DEFAULT,
+            antagonist_floor_flag: 0.0,
+            time: 0.0,
+        }
+    }
+
+    fn update_initial_values(&mut self) {
+        self.command.antagonist_floor = self.antagonist_floor_flag == 1.0;
+    }
+
+    fn exit_initialization(&mut self, log: &dyn Log) -> Result<Outcome, GeneratorError> {
+        self.check()?;
+        self.update_initial_values();
+        let p = self.pulse_step();
+        log.event(&format!(
+            "{} deg saccade at {} s: agonist pulse {} gf for {} s, step {} gf; antagonist \
+             pause {} s, step {} gf",
+            self.command.amplitude,
+            p.onset,
+            p.agonist_pulse,
+            p.pulse_duration,
+            p.agonist_step,
+            p.pause_duration,
+            p.antagonist_step
+        ));
+        Ok(Outcome::Ok)
+    }
+
+    fn do_step(&mut self, time: f64, step: f64, _log: &dyn Log) -> Result<Outcome, GeneratorError> {
+        self.time = time + step;
+        Ok(Outcome::Ok)
+    }
+}
+
+fmi2::export_fmi2!(Generator);

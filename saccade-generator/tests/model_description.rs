@@ -1,0 +1,21 @@
+//! The committed modelDescription/saccade_generator.xml must be exactly what the variable table
+//! generates.
+
+use std::path::Path;
+
+#[test]
+fn committed_model_description_matches_the_variable_table() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("the crate lives one level below the workspace root")
+        .join("modelDescription/saccade_generator.xml");
+    let committed = std::fs::read_to_string(&path)
+        .expect("modelDescription/saccade_generator.xml is committed");
+    let generated =
+        fmi2::xml::model_description(<saccade_generator::Generator as fmi2::Model>::info());
+    assert!(
+        committed == generated,
+        "{} is stale: run `cargo run -p fmu-build -- --update-model-description` and commit it",
+        path.display()
+    );
+}
