@@ -301,10 +301,15 @@ pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
     // SAFETY: forwarded contract.
     if let Some(handle) = unsafe { handle::<M>(c) } {
         handle.magic = 0;
-        handle.instance.logger().event("instance freed");
         // SAFETY: c came from Box::into_raw in `instantiate` and is freed exactly once (the magic
         // tag was just cleared, so a second call is refused).
-        drop(unsafe { Box::from_raw(c.cast::<Handle<M>>()) });
+        let owned = unsafe { Box::from_raw(c.cast::<Handle<M>>()) };
+        // Nothing here is expected to panic; if it did, the instance is leaked, not unwound
+        // across the C boundary.
+        let _ = catch_unwind(AssertUnwindSafe(move || {
+            owned.instance.logger().event("instance freed");
+            drop(owned);
+        }));
     }
 }
 
@@ -1266,6 +1271,83 @@ mod tests {
     fn panic_messages_are_extracted() {
         let payload = catch_unwind(|| panic!("boom {}", 1)).unwrap_err();
         assert_eq!(panic_message(payload.as_ref()), "boom 1");
+    }
+
+    /// A model whose step panics, to prove that the panic stays inside the FMU.
+    #[derive(Clone)]
+    struct Panicky;
+
+    #[derive(Debug, thiserror::Error)]
+    #[error("never")]
+    struct Never;
+
+    static PANICKY_INFO: crate::ModelInfo<Panicky> = crate::ModelInfo {
+        model_name: "panicky",
+        model_identifier: "panicky",
+        guid: "{panicky}",
+        description: "",
+        version: "0",
+        license: "",
+        units: &[],
+        types: &[],
+        default_experiment: crate::DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 1.0,
+            step_size: 0.1,
+        },
+        variables: &[],
+    };
+
+    impl Model for Panicky {
+        type Error = Never;
+        fn info() -> &'static crate::ModelInfo<Self> {
+            &PANICKY_INFO
+        }
+        fn new() -> Self {
+            Panicky
+        }
+        fn update_initial_values(&mut self) {}
+        fn exit_initialization(&mut self, _: &dyn Log) -> Result<crate::Outcome, Never> {
+            Ok(crate::Outcome::Ok)
+        }
+        fn do_step(&mut self, _: f64, _: f64, _: &dyn Log) -> Result<crate::Outcome, Never> {
+            panic!("deliberate panic inside the model");
+        }
+    }
+
+    #[test]
+    fn a_panic_is_caught_at_the_c_boundary_and_leaves_the_error_state() {
+        let callbacks = fmi2CallbackFunctions {
+            logger: None,
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: ptr::null_mut(),
+        };
+        // SAFETY: valid C strings and callback struct for the duration of each call; `c` is the
+        // live instance returned by instantiate and freed once at the end.
+        unsafe {
+            let c = instantiate::<Panicky>(
+                c"p".as_ptr(),
+                fmi2Type_fmi2CoSimulation,
+                c"{panicky}".as_ptr(),
+                ptr::null(),
+                &callbacks,
+                0,
+                0,
+            );
+            assert!(!c.is_null());
+            assert_eq!(enter_initialization_mode::<Panicky>(c), fmi2Status_fmi2OK);
+            assert_eq!(exit_initialization_mode::<Panicky>(c), fmi2Status_fmi2OK);
+            assert_eq!(do_step::<Panicky>(c, 0.0, 0.1, 0), fmi2Status_fmi2Error);
+            let handle = handle::<Panicky>(c).expect("still a valid instance");
+            assert_eq!(handle.instance.phase(), crate::Phase::Error);
+            // In the error state only reads, reset and free are legal; reset recovers.
+            assert_eq!(do_step::<Panicky>(c, 0.0, 0.1, 0), fmi2Status_fmi2Error);
+            assert_eq!(reset::<Panicky>(c), fmi2Status_fmi2OK);
+            assert_eq!(enter_initialization_mode::<Panicky>(c), fmi2Status_fmi2OK);
+            free_instance::<Panicky>(c);
+        }
     }
 
     #[test]
