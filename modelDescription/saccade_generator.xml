@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="saccade_generator" guid="{3c9e4b71-52d8-4f0a-b6e2-9a1d7c5f0e38}" description="Pulse-step saccade generator (Martin &amp; Schovanec 1998, section 4.2 of docs/model.md): neural drives N1, N2 of the eye plant&apos;s two recti for one saccade, with an optional pulse-height cap and antagonist floor" version="0.1.0" license="MIT OR Apache-2.0" generationTool="oculomotor-fmu fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="saccade_generator" guid="{3c9e4b71-52d8-4f0a-b6e2-9a1d7c5f0e39}" description="Pulse-step saccade generator (Martin &amp; Schovanec 1998, section 4.2 of docs/model.md): neural drives N1, N2 of the eye plant&apos;s two recti for one saccade, with an optional pulse-height cap and antagonist floor" version="0.1.0" license="MIT OR Apache-2.0" generationTool="oculomotor-fmu fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="saccade_generator" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -59,7 +59,7 @@
       <Real declaredType="Time" unit="s" start="0.0" min="0.0"/>
     </ScalarVariable>
     <!-- index 6 -->
-    <ScalarVariable name="pulse_max" valueReference="103" description="Cap on the agonist pulse height; 0 = no cap (the seed&apos;s 55 + 11|A|). A capped pulse is lengthened to keep its area above the agonist step" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pulse_max" valueReference="103" description="Cap on the agonist pulse height; 0 = no cap (the seed&apos;s 55 + 11|A|). The width stays (10 + |A|) ms, so above the cap the width alone codes the amplitude" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Force" unit="gf" start="0.0" min="0.0"/>
     </ScalarVariable>
     <!-- index 7 -->
@@ -91,7 +91,7 @@
       <Real declaredType="Force" unit="gf"/>
     </ScalarVariable>
     <!-- index 14 -->
-    <ScalarVariable name="pulse_duration" valueReference="211" description="Agonist pulse width T1 (after the cap&apos;s lengthening)" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <ScalarVariable name="pulse_duration" valueReference="211" description="Agonist pulse width T1" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Time" unit="s"/>
     </ScalarVariable>
     <!-- index 15 -->

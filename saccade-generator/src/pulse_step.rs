@@ -38,9 +38,9 @@ pub struct SaccadeCommand {
     pub onset: f64,
     /// Agonist pulse width, s; `0` means the seed's law (10 + |A|) ms.
     pub pulse_width: f64,
-    /// Cap on the agonist pulse height, gf; `0` means no cap (the seed's law). With a cap, a pulse
-    /// that would be higher is held at the cap and lengthened so that its area above the agonist
-    /// step is the seed's (pulse-width modulation).
+    /// Cap on the agonist pulse height, gf; `0` means no cap (the seed's law). A pulse that would
+    /// be higher is held at the cap with the seed's width, so that above the cap the amplitude
+    /// is coded by the pulse width alone (pulse-width modulation, model.md §6).
     pub pulse_max: f64,
     /// Whether the antagonist step is floored at 0 gf, the deficit being added to the agonist
     /// step so that the step difference N1s − N2s keeps the seed's 3.09·|A| gf (the seed's law
@@ -111,20 +111,16 @@ impl PulseStep {
             antagonist_step = 0.0;
         }
         let seed_height = 55.0 + 11.0 * a;
-        let seed_width = if command.pulse_width > 0.0 {
+        let agonist_pulse = if command.pulse_max > 0.0 {
+            seed_height.min(command.pulse_max)
+        } else {
+            seed_height
+        };
+        let pulse_duration = if command.pulse_width > 0.0 {
             command.pulse_width
         } else {
             (10.0 + a) * 1e-3
         };
-        let (agonist_pulse, pulse_duration) =
-            if command.pulse_max > 0.0 && seed_height > command.pulse_max {
-                // Same area above the step: (H − N1s)·T1' = (N1p − N1s)·T1.
-                let width =
-                    seed_width * (seed_height - agonist_step) / (command.pulse_max - agonist_step);
-                (command.pulse_max, width)
-            } else {
-                (seed_height, seed_width)
-            };
         PulseStep {
             towards_muscle1: command.amplitude >= 0.0,
             rest: n0,
@@ -311,17 +307,16 @@ mod tests {
     }
 
     #[test]
-    fn cap_keeps_the_area_above_the_step() {
+    fn cap_holds_the_height_and_keeps_the_width() {
         let seed = PulseStep::new(&command(30.0));
         let capped = PulseStep::new(&SaccadeCommand {
             pulse_max: 250.0,
             ..command(30.0)
         });
         assert_eq!(capped.agonist_pulse, 250.0);
-        let area = |p: &PulseStep| (p.agonist_pulse - p.agonist_step) * p.pulse_duration;
-        assert!((area(&capped) - area(&seed)).abs() < 1e-12);
-        assert!(capped.pulse_duration > seed.pulse_duration);
-        assert!((capped.pause_duration - capped.pulse_duration - 6e-3).abs() < 1e-15);
+        assert_eq!(capped.pulse_duration, seed.pulse_duration);
+        assert_eq!(capped.pause_duration, seed.pause_duration);
+        assert_eq!(capped.agonist_step, seed.agonist_step);
         // below the cap nothing changes
         let small = SaccadeCommand {
             pulse_max: 250.0,

@@ -11,7 +11,7 @@ use crate::Generator;
 use crate::pulse_step::SaccadeCommand;
 
 /// GUID of this build of the interface; change it whenever the variable table changes.
-pub const GUID: &str = "{3c9e4b71-52d8-4f0a-b6e2-9a1d7c5f0e38}";
+pub const GUID: &str = "{3c9e4b71-52d8-4f0a-b6e2-9a1d7c5f0e39}";
 
 /// gram-force in newton.
 const GF: f64 = 0.009_806_65;
@@ -156,7 +156,7 @@ pub static VARIABLES: [Variable<Generator>; VARIABLE_COUNT] = [
         103,
         "Force",
         Bound::NonNegative,
-        "Cap on the agonist pulse height; 0 = no cap (the seed's 55 + 11|A|). A capped pulse is lengthened to keep its area above the agonist step",
+        "Cap on the agonist pulse height; 0 = no cap (the seed's 55 + 11|A|). The width stays (10 + |A|) ms, so above the cap the width alone codes the amplitude",
         pulse_max
     ),
     Variable {
@@ -219,7 +219,7 @@ pub static VARIABLES: [Variable<Generator>; VARIABLE_COUNT] = [
         "pulse_duration",
         211,
         "Time",
-        "Agonist pulse width T1 (after the cap's lengthening)",
+        "Agonist pulse width T1",
         |g| g.pulse_step().pulse_duration
     ),
     calculated!(

@@ -1,0 +1,175 @@
+"""The coupled system target/fmu/saccade.ssp: generator FMU -> eye FMU.
+
+Each way of running it (fmpy's SSP runner, fmucontainer's single FMU, the in-process master of
+scripts/saccade_system.py) must reproduce the eye FMU driven directly with the seed's
+pulse-step as reference.py writes it, with model.md 5's time constants."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import reference as ref
+from conftest import REPO_ROOT
+
+sys.path.insert(0, str(REPO_ROOT / "scripts"))
+import saccade_system as ss  # noqa: E402
+
+AMPLITUDES = [10.0, -20.0, 30.0]
+STOP = 0.3
+
+
+@pytest.fixture(scope="module")
+def ssp_file():
+    if not ss.SSP_FILE.is_file():
+        pytest.fail(f"{ss.SSP_FILE} missing: {ss.BUILD_HINT}", pytrace=False)
+    return ss.SSP_FILE
+
+
+@pytest.fixture(scope="module")
+def direct():
+    """The eye FMU driven directly: reference pulse-step, reference time constants."""
+    return {A: ss.plant_directly(ref.pulse_step(A, 0.05), ref.pulse_step_taus(A), STOP)
+            for A in AMPLITUDES}
+
+
+def max_error(result, expected, name="theta"):
+    """max |result - expected| of one variable; the result may lack the row at t = 0 (fmpy's
+    runner without warm-up only has rows at the ends of its steps)."""
+    if len(result) == len(expected) - 1:
+        expected = expected[1:]
+    assert len(result) == len(expected)
+    np.testing.assert_allclose(result["time"], expected["time"], rtol=0, atol=1e-9)
+    return float(np.max(np.abs(result[name] - expected[name])))
+
+
+# ----------------------------------------------------------------------------------------
+# the SSD
+# ----------------------------------------------------------------------------------------
+
+def test_ssd_validates_and_connects_the_drives(ssp_file):
+    from fmpy.ssp.ssd import read_ssd
+    ssd = read_ssd(str(ssp_file), validate=True)       # against the SSP 1.0 schema
+    system = ssd.system
+    assert system.name == "saccade"
+    assert sorted(e.name for e in system.elements) == ["eye", "generator"]
+    links = {(c.startElement, c.startConnector, c.endElement, c.endConnector)
+             for c in system.connections}
+    assert ("generator", "N1", "eye", "N1") in links
+    assert ("generator", "N2", "eye", "N2") in links
+    assert (None, "amplitude", "generator", "amplitude") in links
+    for tau in ss.PLANT_TIME_CONSTANTS:
+        assert (None, tau, "eye", tau) in links
+    kinds = {c.name: c.kind for c in system.connectors}
+    assert kinds["amplitude"] == "parameter" and kinds["theta"] == "output"
+
+
+# ----------------------------------------------------------------------------------------
+# fmpy's SSP runner
+# ----------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("amplitude", AMPLITUDES)
+def test_fmpy_runner_reproduces_the_directly_driven_plant(ssp_file, direct, amplitude):
+    r = ss.simulate_ssp_saccade(amplitude, step_size=1e-3, stop_time=STOP, warmup=1.0)
+    assert max_error(r, direct[amplitude]) < 1e-6
+    assert max_error(r, direct[amplitude], "F_t1") < 1e-5
+    assert np.max(np.abs(r["theta"])) > 0.9 * abs(amplitude)
+
+
+def test_fmpy_runner_feeds_zero_on_its_first_step(ssp_file, direct):
+    """Without the warm-up, the runner's result is exactly the plant driven with N1 = N2 = 0 on
+    the first step [0, h) and the pulse-step after it: the connection is a zero-order hold of
+    the generator's output at the step's start, except that the runner starts it at 0."""
+    h = 1e-3
+    r = ss.simulate_ssp_saccade(10.0, step_size=h, stop_time=STOP, warmup=0.0)
+    seed = ref.pulse_step(10.0, 0.05)
+    zero_first = ref.Segments(np.r_[0.0, h, seed.t[1:]], np.r_[0.0, seed.N1],
+                              np.r_[0.0, seed.N2])
+    d0 = ss.plant_directly(zero_first, ref.pulse_step_taus(10.0), STOP)
+    assert max_error(r, d0) < 1e-9
+    assert max_error(r, direct[10.0]) > 0.1           # and that step matters at h = 1 ms
+
+
+def test_fmpy_runner_error_shrinks_with_the_step(ssp_file, direct):
+    """Without the warm-up the error of the zero first step is proportional to h."""
+    errors = {}
+    for h in (1e-3, 1e-4, 1e-5):
+        r = ss.simulate_ssp_saccade(10.0, step_size=h, stop_time=STOP, warmup=0.0)
+        on_grid = r[np.isclose(r["time"] / 1e-3, np.round(r["time"] / 1e-3), atol=1e-6)]
+        errors[h] = max_error(on_grid, direct[10.0])
+    print("fmpy runner, no warm-up: max |theta - direct| =", errors)
+    assert errors[1e-3] < 0.3
+    for h in (1e-4, 1e-5):
+        assert errors[h] == pytest.approx(errors[1e-3] * h / 1e-3, rel=0.15)
+
+
+def test_time_constants_must_be_bound(ssp_file, direct):
+    """Control: the same 30 deg saccade with the plant's default (10 deg) time constants is
+    visibly different, so the binding that the other tests rely on is effective."""
+    from fmpy.ssp.simulation import simulate_ssp
+    from fmpy.ssp.ssd import Parameter, ParameterSet
+    unbound = ParameterSet(parameters=[Parameter(name="generator.amplitude", value=30.0)])
+    r = simulate_ssp(str(ssp_file), start_time=-1.0, stop_time=STOP, step_size=1e-3,
+                     parameter_set=unbound)
+    theta = r["theta"][r["time"] > -0.5e-3][: len(direct[30.0]) - 1]
+    assert np.max(np.abs(theta - direct[30.0]["theta"][1:])) > 0.3
+
+
+# ----------------------------------------------------------------------------------------
+# fmu-manipulation-toolbox: the SSP as one FMU
+# ----------------------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def container_fmu(ssp_file, tmp_path_factory):
+    """Built with the fmucontainer command line, as a user would."""
+    out = tmp_path_factory.mktemp("container")
+    (out / "saccade.ssp").write_bytes(ssp_file.read_bytes())
+    fmucontainer = REPO_ROOT / ".venv" / "bin" / "fmucontainer"
+    command = [str(fmucontainer)] if fmucontainer.exists() else \
+        [sys.executable, "-m", "fmu_manipulation_toolbox.cli.fmucontainer"]
+    r = subprocess.run(command + ["-container", "saccade.ssp:1e-3", "-fmu-directory", str(out)],
+                       capture_output=True, text=True, timeout=300, cwd=out)
+    assert r.returncode == 0, r.stdout + r.stderr
+    path = out / "saccade.fmu"
+    assert path.is_file(), r.stdout + r.stderr
+    return path
+
+
+def test_container_interface(container_fmu):
+    from fmpy import read_model_description
+    md = read_model_description(str(container_fmu))
+    var = {v.name: v for v in md.modelVariables}
+    assert var["amplitude"].causality == "parameter"
+    for tau in ss.PLANT_TIME_CONSTANTS:
+        assert var[tau].causality == "parameter"
+    for n in ss.OUTPUTS:
+        assert var[n].causality == "output"
+
+
+@pytest.mark.parametrize("amplitude", AMPLITUDES)
+def test_container_reproduces_the_directly_driven_plant(container_fmu, direct, amplitude):
+    """fmpy runs the container with the bound parameters; the container's own master (parallel
+    mode) reads the outputs after initialization and holds each over the next step, so the
+    result matches the directly driven plant to round-off at the container's 1 ms step."""
+    from fmpy import simulate_fmu
+    r = simulate_fmu(str(container_fmu), start_values=ss.coupled_parameters(amplitude),
+                     output=list(ss.OUTPUTS), stop_time=STOP, output_interval=1e-3)
+    assert max_error(r, direct[amplitude]) < 1e-9
+    assert max_error(r, direct[amplitude], "F_t2") < 1e-9
+
+
+# ----------------------------------------------------------------------------------------
+# the in-process master used by the figures
+# ----------------------------------------------------------------------------------------
+
+def test_in_process_master_reproduces_the_directly_driven_plant(direct):
+    master = ss.CoupledSaccade()
+    try:
+        for amplitude in AMPLITUDES:        # one pair of instances, reset between saccades
+            r = master.run(amplitude, stop_time=STOP, step_size=1e-3)
+            assert max_error(r, direct[amplitude]) < 1e-9
+    finally:
+        master.close()
