@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# The figures: build the FMUs, then run every saccade of the seed's Figs. 5, 6, 7 and of the
+# main sequence through them (generator FMU -> eye FMU) and write target/figures/*.png and
+# figures.json. Arguments go to scripts/figures.py (--out-dir DIR, --step SECONDS).
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+scripts/setup-system.sh
+cargo run --release -q -p fmu-build
+scripts/setup-venv.sh >/dev/null
+.venv/bin/python scripts/figures.py "$@"
