@@ -173,3 +173,21 @@ def test_in_process_master_reproduces_the_directly_driven_plant(direct):
             assert max_error(r, direct[amplitude]) < 1e-9
     finally:
         master.close()
+
+
+# ----------------------------------------------------------------------------------------
+# the README's main job
+# ----------------------------------------------------------------------------------------
+
+def test_demo_runs_the_coupled_saccade(tmp_path, capsys, direct):
+    import saccade_demo
+    assert saccade_demo.main(["-20", "--stop-time", "0.3", "--out-dir", str(tmp_path)]) == 0
+    printed = capsys.readouterr().out
+    assert "peak velocity" in printed and "final angle" in printed
+    assert (tmp_path / "saccade_-20deg.png").stat().st_size > 10_000
+    from fmpy.util import read_csv
+    csv = read_csv(str(tmp_path / "saccade_-20deg.csv"))
+    assert csv.dtype.names == ("time", "theta", "theta_dot", "F_t1", "F_t2", "a1", "a2",
+                               "N1", "N2")
+    assert max_error(csv, direct[-20.0]) < 1e-6
+    assert csv["N2"][np.isclose(csv["time"], 0.05)][0] == pytest.approx(55 + 11 * 20)
