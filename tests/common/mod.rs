@@ -669,3 +669,138 @@ pub fn capability(name: &str) -> bool {
 pub fn has_model_exchange() -> bool {
     model_description().contains("<ModelExchange")
 }
+
+// ---------------------------------------------------------------------------------------------
+// Model Exchange (added for tests/abi_model_exchange.rs and tests/abi_fmu_state.rs).
+// ---------------------------------------------------------------------------------------------
+
+/// The Model Exchange fmi2* functions of the loaded library (the ones [`Api`] lacks).
+pub struct MeApi {
+    pub enter_event_mode: Fun<fmi2EnterEventModeTYPE>,
+    pub new_discrete_states: Fun<fmi2NewDiscreteStatesTYPE>,
+    pub enter_continuous_time_mode: Fun<fmi2EnterContinuousTimeModeTYPE>,
+    pub completed_integrator_step: Fun<fmi2CompletedIntegratorStepTYPE>,
+    pub set_time: Fun<fmi2SetTimeTYPE>,
+    pub set_continuous_states: Fun<fmi2SetContinuousStatesTYPE>,
+    pub get_derivatives: Fun<fmi2GetDerivativesTYPE>,
+    pub get_event_indicators: Fun<fmi2GetEventIndicatorsTYPE>,
+    pub get_continuous_states: Fun<fmi2GetContinuousStatesTYPE>,
+    pub get_nominals_of_continuous_states: Fun<fmi2GetNominalsOfContinuousStatesTYPE>,
+}
+
+/// The Model Exchange functions, resolved once per test process in the library [`api`] loaded.
+pub fn me_api() -> &'static MeApi {
+    static ME_API: OnceLock<MeApi> = OnceLock::new();
+    ME_API.get_or_init(|| {
+        let c_path = CString::new(api().path.to_str().unwrap()).unwrap();
+        // SAFETY: a NUL-terminated path of the library `api()` already holds open, so this
+        // returns the same handle (reference count + 1, never closed).
+        let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
+        assert!(!handle.is_null(), "dlopen: {}", dl_error());
+        MeApi {
+            enter_event_mode: symbol::<fmi2EnterEventModeTYPE>(handle, "fmi2EnterEventMode"),
+            new_discrete_states: symbol::<fmi2NewDiscreteStatesTYPE>(
+                handle,
+                "fmi2NewDiscreteStates",
+            ),
+            enter_continuous_time_mode: symbol::<fmi2EnterContinuousTimeModeTYPE>(
+                handle,
+                "fmi2EnterContinuousTimeMode",
+            ),
+            completed_integrator_step: symbol::<fmi2CompletedIntegratorStepTYPE>(
+                handle,
+                "fmi2CompletedIntegratorStep",
+            ),
+            set_time: symbol::<fmi2SetTimeTYPE>(handle, "fmi2SetTime"),
+            set_continuous_states: symbol::<fmi2SetContinuousStatesTYPE>(
+                handle,
+                "fmi2SetContinuousStates",
+            ),
+            get_derivatives: symbol::<fmi2GetDerivativesTYPE>(handle, "fmi2GetDerivatives"),
+            get_event_indicators: symbol::<fmi2GetEventIndicatorsTYPE>(
+                handle,
+                "fmi2GetEventIndicators",
+            ),
+            get_continuous_states: symbol::<fmi2GetContinuousStatesTYPE>(
+                handle,
+                "fmi2GetContinuousStates",
+            ),
+            get_nominals_of_continuous_states: symbol::<fmi2GetNominalsOfContinuousStatesTYPE>(
+                handle,
+                "fmi2GetNominalsOfContinuousStates",
+            ),
+        }
+    })
+}
+
+/// A Model Exchange instance named `name` (not set up). Panics on NULL.
+pub fn instance_me(name: &str) -> Instance {
+    let (c, log) = instantiate_raw(&InstantiateArgs {
+        name: Some(name),
+        fmu_type: fmi2Type_fmi2ModelExchange,
+        ..Default::default()
+    });
+    assert!(
+        !c.is_null(),
+        "fmi2Instantiate(fmi2ModelExchange) returned NULL; log:\n{}",
+        log.dump()
+    );
+    Instance { c, log }
+}
+
+/// A Model Exchange instance set up on [0, stop], `set` applied before initialization,
+/// initialized (now in event mode); asserts every status.
+pub fn initialized_me(name: &str, stop: f64, set: &[(u32, f64)]) -> Instance {
+    let mut inst = instance_me(name);
+    assert_eq!(inst.setup(0.0, Some(stop)), fmi2Status_fmi2OK);
+    assert_eq!(inst.set(set), fmi2Status_fmi2OK, "{}", inst.log.dump());
+    assert_eq!(inst.enter_init(), fmi2Status_fmi2OK);
+    assert_eq!(inst.exit_init(), fmi2Status_fmi2OK, "{}", inst.log.dump());
+    inst
+}
+
+/// fmi2SetContinuousStates of `x` (its length is nx).
+pub fn me_set_states(inst: &mut Instance, x: &[f64]) -> fmi2Status {
+    // SAFETY: live instance; x holds x.len() values.
+    unsafe { (me_api().set_continuous_states)(inst.c, x.as_ptr(), x.len()) }
+}
+
+/// fmi2GetContinuousStates with nx = `n`; the array is pre-filled with [`UNWRITTEN`].
+pub fn me_get_states(inst: &Instance, n: usize) -> Values {
+    let mut x = vec![UNWRITTEN; n];
+    // SAFETY: live instance; x holds n values.
+    let status = unsafe { (me_api().get_continuous_states)(inst.c, x.as_mut_ptr(), n) };
+    (status, x)
+}
+
+/// fmi2GetDerivatives with nx = `n`; the array is pre-filled with [`UNWRITTEN`].
+pub fn me_get_derivatives(inst: &Instance, n: usize) -> Values {
+    let mut dx = vec![UNWRITTEN; n];
+    // SAFETY: live instance; dx holds n values.
+    let status = unsafe { (me_api().get_derivatives)(inst.c, dx.as_mut_ptr(), n) };
+    (status, dx)
+}
+
+/// fmi2GetDirectionalDerivative; the result array is pre-filled with [`UNWRITTEN`].
+pub fn directional_derivative(
+    inst: &Instance,
+    unknowns: &[u32],
+    knowns: &[u32],
+    seed: &[f64],
+) -> Values {
+    assert_eq!(knowns.len(), seed.len());
+    let mut out = vec![UNWRITTEN; unknowns.len()];
+    // SAFETY: live instance; every array holds the number of elements passed with it.
+    let status = unsafe {
+        (api().get_directional_derivative)(
+            inst.c,
+            unknowns.as_ptr(),
+            unknowns.len(),
+            knowns.as_ptr(),
+            knowns.len(),
+            seed.as_ptr(),
+            out.as_mut_ptr(),
+        )
+    };
+    (status, out)
+}

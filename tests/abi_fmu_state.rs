@@ -1,0 +1,903 @@
+//! FMU states through the C ABI: fmi2GetFMUstate / fmi2SetFMUstate / fmi2FreeFMUstate, their
+//! serialization (fmi2SerializedFMUstateSize, fmi2SerializeFMUstate, fmi2DeSerializeFMUstate),
+//! the refusal of every damaged or foreign buffer, and fmi2Reset.
+
+mod common;
+
+use std::ptr;
+
+use common::*;
+
+const OK: fmi2Status = fmi2Status_fmi2OK;
+const WARNING: fmi2Status = fmi2Status_fmi2Warning;
+const ERROR: fmi2Status = fmi2Status_fmi2Error;
+
+/// Communication step, s.
+const H: f64 = 1e-3;
+
+/// The serialized format of fmi2/src/state.rs, as a host-independent reader sees it.
+mod format {
+    pub const MAGIC: &[u8; 8] = b"OCUFMUST";
+    pub const VERSION_AT: usize = 8;
+    pub const GUID_LEN_AT: usize = 12;
+    pub const GUID_AT: usize = 16;
+
+    /// FNV-1a 64 of `bytes` (offset basis 0xcbf29ce484222325, prime 0x100000001b3).
+    pub fn fnv1a(bytes: &[u8]) -> u64 {
+        let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+        for byte in bytes {
+            hash ^= u64::from(*byte);
+            hash = hash.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+        hash
+    }
+
+    /// Rewrites the trailing checksum for the bytes before it.
+    pub fn reseal(bytes: &mut [u8]) {
+        let body = bytes.len() - 8;
+        let checksum = fnv1a(&bytes[..body]);
+        bytes[body..].copy_from_slice(&checksum.to_le_bytes());
+    }
+
+    /// Offset of the four state codes (interface, phase, last step status, stop flag).
+    pub fn codes_at(bytes: &[u8]) -> usize {
+        let guid_len = u32::from_le_bytes(bytes[GUID_LEN_AT..GUID_AT].try_into().unwrap());
+        GUID_AT + guid_len as usize
+    }
+}
+
+// ----- small wrappers of the FMU-state functions ---------------------------------------------
+
+/// fmi2GetFMUstate into `*state` (NULL: a new state; else overwritten).
+fn get_state_into(inst: &Instance, state: &mut fmi2FMUstate) -> fmi2Status {
+    // SAFETY: live instance; `state` is writable and NULL or a live state of this FMU.
+    unsafe { (api().get_fmu_state)(inst.c, state) }
+}
+
+fn get_state(inst: &Instance) -> fmi2FMUstate {
+    let mut state: fmi2FMUstate = ptr::null_mut();
+    assert_eq!(get_state_into(inst, &mut state), OK, "{}", inst.log.dump());
+    assert!(!state.is_null());
+    state
+}
+
+fn set_state(inst: &mut Instance, state: fmi2FMUstate) -> fmi2Status {
+    // SAFETY: live instance; `state` is NULL or a live state of this FMU.
+    unsafe { (api().set_fmu_state)(inst.c, state) }
+}
+
+fn free_state(inst: &Instance, state: &mut fmi2FMUstate) {
+    // SAFETY: live instance; `state` is NULL or a live state of this FMU, freed once.
+    let status = unsafe { (api().free_fmu_state)(inst.c, state) };
+    assert_eq!(status, OK, "{}", inst.log.dump());
+    assert!(
+        state.is_null(),
+        "fmi2FreeFMUstate must set *FMUstate = NULL"
+    );
+}
+
+fn serialized_size(inst: &Instance, state: fmi2FMUstate) -> usize {
+    let mut size = 0usize;
+    // SAFETY: live instance and state; size is writable.
+    let status = unsafe { (api().serialized_fmu_state_size)(inst.c, state, &mut size) };
+    assert_eq!(status, OK, "{}", inst.log.dump());
+    size
+}
+
+/// fmi2SerializeFMUstate into a buffer of `len` bytes pre-filled with 0xA5.
+fn serialize_into(inst: &Instance, state: fmi2FMUstate, len: usize) -> (fmi2Status, Vec<u8>) {
+    let mut buffer = vec![0xA5u8; len];
+    // SAFETY: live instance and state; the buffer holds `len` bytes.
+    let status = unsafe {
+        (api().serialize_fmu_state)(inst.c, state, buffer.as_mut_ptr().cast::<fmi2Byte>(), len)
+    };
+    (status, buffer)
+}
+
+fn serialize(inst: &Instance, state: fmi2FMUstate) -> Vec<u8> {
+    let size = serialized_size(inst, state);
+    let (status, bytes) = serialize_into(inst, state, size);
+    assert_eq!(status, OK, "{}", inst.log.dump());
+    bytes
+}
+
+/// fmi2DeSerializeFMUstate of `bytes` into `*state`.
+fn deserialize_into(inst: &Instance, bytes: &[u8], state: &mut fmi2FMUstate) -> fmi2Status {
+    // SAFETY: live instance; the buffer holds bytes.len() bytes; `state` is writable and NULL
+    // or a live state of this FMU.
+    unsafe {
+        (api().de_serialize_fmu_state)(
+            inst.c,
+            bytes.as_ptr().cast::<fmi2Byte>(),
+            bytes.len(),
+            state,
+        )
+    }
+}
+
+/// Serialized state of `inst` now.
+fn serialized_now(inst: &Instance) -> Vec<u8> {
+    let mut state = get_state(inst);
+    let bytes = serialize(inst, state);
+    free_state(inst, &mut state);
+    bytes
+}
+
+// ----- the saccade ---------------------------------------------------------------------------
+
+/// Sets the 10 deg pulse-step drive of the interval starting at `ms` and steps 1 ms from the
+/// FMU's own time; returns every variable after the step.
+fn step(inst: &mut Instance, ms: u32) -> Vec<f64> {
+    let (n1, n2) = pulse_step(10.0, ms);
+    assert_eq!(inst.set(&[(vr::N1, n1), (vr::N2, n2)]), OK);
+    let now = time(inst);
+    assert!(
+        (now - f64::from(ms) * H).abs() < 1e-12,
+        "FMU at {now} s, step {ms}"
+    );
+    assert_eq!(inst.do_step(now, H), OK, "step {ms}: {}", inst.log.dump());
+    inst.snapshot()
+}
+
+fn time(inst: &Instance) -> f64 {
+    let (status, now) = inst.real_status(fmi2StatusKind_fmi2LastSuccessfulTime);
+    assert_eq!(status, OK, "{}", inst.log.dump());
+    now
+}
+
+/// Steps `ms` in `range`, returning the variables after each step.
+fn run(inst: &mut Instance, range: std::ops::Range<u32>) -> Vec<Vec<f64>> {
+    range.map(|ms| step(inst, ms)).collect()
+}
+
+/// The uninterrupted reference: every variable after each of the first `steps` steps.
+fn reference(steps: u32) -> Vec<Vec<f64>> {
+    let mut inst = Instance::initialized("reference", 10.0, &[]);
+    run(&mut inst, 0..steps)
+}
+
+fn assert_same_trajectory(a: &[Vec<f64>], b: &[Vec<f64>], what: &str) {
+    assert_eq!(a.len(), b.len(), "{what}: lengths");
+    for (k, (x, y)) in a.iter().zip(b).enumerate() {
+        assert_bits_eq(x, y, &format!("{what}, step {k}"));
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// B.1: get / set / free.
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn get_and_set_fmu_state_round_trip_bit_for_bit() {
+    let full = reference(100);
+    let mut inst = Instance::initialized("round-trip", 10.0, &[]);
+    run(&mut inst, 0..30);
+    let at30 = inst.snapshot();
+    assert_bits_eq(&at30, &full[29], "before saving");
+    let t30 = time(&inst);
+    let mut state = get_state(&inst);
+    let after = run(&mut inst, 30..50);
+    assert_same_trajectory(&after, &full[30..50], "stepping on after fmi2GetFMUstate");
+    assert_ne!(inst.get1(vr::THETA), at30[0]);
+
+    assert_eq!(set_state(&mut inst, state), OK, "{}", inst.log.dump());
+    assert_bits_eq(&inst.snapshot(), &at30, "restored");
+    assert_eq!(time(&inst).to_bits(), t30.to_bits());
+    let again = run(&mut inst, 30..100);
+    assert_same_trajectory(&again, &full[30..], "after fmi2SetFMUstate");
+
+    // The state can be restored any number of times.
+    assert_eq!(set_state(&mut inst, state), OK);
+    assert_bits_eq(&inst.snapshot(), &at30, "restored twice");
+    assert_same_trajectory(&run(&mut inst, 30..40), &full[30..40], "second replay");
+
+    // Across instances: a stepped instance and one merely instantiated both continue exactly.
+    let mut other = Instance::initialized("other", 10.0, &[(vr::TAU1_ACT, 5e-3)]);
+    run(&mut other, 0..7);
+    assert_eq!(set_state(&mut other, state), OK, "{}", other.log.dump());
+    assert_bits_eq(&other.snapshot(), &at30, "other instance restored");
+    assert_same_trajectory(&run(&mut other, 30..100), &full[30..], "other instance");
+    let mut fresh = Instance::new("fresh", false);
+    assert_eq!(set_state(&mut fresh, state), OK, "{}", fresh.log.dump());
+    assert_bits_eq(&fresh.snapshot(), &at30, "instantiated instance restored");
+    assert_same_trajectory(&run(&mut fresh, 30..60), &full[30..60], "fresh instance");
+
+    // fmi2GetFMUstate with *state already a state: overwritten in place.
+    let before = state;
+    assert_eq!(get_state_into(&fresh, &mut state), OK);
+    assert_eq!(state, before, "the same FMU state must be returned");
+    let at60 = fresh.snapshot();
+    assert_eq!(set_state(&mut inst, state), OK);
+    assert_bits_eq(
+        &inst.snapshot(),
+        &at60,
+        "overwritten state holds the 60 ms moment",
+    );
+    assert_same_trajectory(
+        &run(&mut inst, 60..100),
+        &full[60..],
+        "from the overwritten state",
+    );
+
+    // Free: the pointer becomes NULL; freeing NULL is fine.
+    free_state(&inst, &mut state);
+    free_state(&inst, &mut state);
+    // SAFETY: live instance; a NULL FMUstate pointer is ignored (FMI 2.0 §2.1.8).
+    assert_eq!(
+        unsafe { (api().free_fmu_state)(inst.c, ptr::null_mut()) },
+        OK
+    );
+    for i in [&inst, &other, &fresh] {
+        i.log.assert_no_problems();
+    }
+}
+
+#[test]
+fn a_state_can_be_freed_by_another_instance_than_the_one_that_made_it() {
+    let inst = Instance::initialized("maker", 1.0, &[]);
+    let other = Instance::initialized("freer", 1.0, &[]);
+    let mut state = get_state(&inst);
+    drop(inst);
+    // The state outlives its instance and is still usable.
+    let bytes = serialize(&other, state);
+    assert!(bytes.starts_with(format::MAGIC));
+    free_state(&other, &mut state);
+}
+
+#[test]
+fn the_warn_once_flag_is_part_of_the_fmu_state() {
+    // The negative tendon force of tests/abi.rs (30 deg, all drive cut at 150 ms).
+    let amplitude = 30.0;
+    let mut inst = Instance::initialized(
+        "warn-once",
+        1.0,
+        &[(vr::TAU1_ACT, (11.7 - 0.2 * amplitude) * 1e-3)],
+    );
+    let drive = |ms: u32| {
+        if ms < 150 {
+            pulse_step(amplitude, ms)
+        } else {
+            (0.0, 0.0)
+        }
+    };
+    let go = |inst: &mut Instance, range: std::ops::Range<u32>| -> (Vec<f64>, Vec<u32>) {
+        let mut warned = Vec::new();
+        for ms in range {
+            let (n1, n2) = drive(ms);
+            assert_eq!(inst.set(&[(vr::N1, n1), (vr::N2, n2)]), OK);
+            let now = time(inst);
+            match inst.do_step(now, H) {
+                OK => {}
+                WARNING => warned.push(ms),
+                other => panic!("step {ms}: {other}; {}", inst.log.dump()),
+            }
+        }
+        (inst.snapshot(), warned)
+    };
+    go(&mut inst, 0..140);
+    let mut before_warning = get_state(&inst);
+    let (end, warned) = go(&mut inst, 140..300);
+    assert_eq!(warned.len(), 1, "{}", inst.log.dump());
+    let mut after_warning = get_state(&inst);
+
+    // Restored to before the warning: it comes again, at the same step, with the same end.
+    assert_eq!(set_state(&mut inst, before_warning), OK);
+    assert_eq!(go(&mut inst, 140..300), (end.clone(), warned.clone()));
+    // The same through a serialized copy in a fresh instance.
+    let bytes = serialize(&inst, before_warning);
+    let mut copy = Instance::new("warn-once-copy", false);
+    let mut state: fmi2FMUstate = ptr::null_mut();
+    assert_eq!(deserialize_into(&copy, &bytes, &mut state), OK);
+    assert_eq!(set_state(&mut copy, state), OK);
+    assert_eq!(go(&mut copy, 140..300), (end.clone(), warned.clone()));
+    // Restored to after the warning: it is not repeated.
+    assert_eq!(set_state(&mut inst, after_warning), OK);
+    let (_, again) = go(&mut inst, 300..400);
+    assert!(again.is_empty(), "warned again at {again:?}");
+    assert_eq!(
+        inst.log
+            .find(WARNING, &["tendon force went negative"])
+            .len(),
+        2
+    );
+    free_state(&inst, &mut before_warning);
+    free_state(&inst, &mut after_warning);
+    free_state(&copy, &mut state);
+}
+
+#[test]
+fn model_exchange_fmu_state_restores_states_time_and_mode() {
+    let mut inst = initialized_me("me-state", 1.0, &[]);
+    // SAFETY: live instance.
+    assert_eq!(unsafe { (me_api().enter_continuous_time_mode)(inst.c) }, OK);
+    let x: Vec<f64> = (0..10).map(|i| 1.0 + 0.25 * f64::from(i)).collect();
+    assert_eq!(me_set_states(&mut inst, &x), OK);
+    assert_eq!(inst.set(&[(vr::N1, 70.0)]), OK);
+    // SAFETY: live instance.
+    assert_eq!(unsafe { (me_api().set_time)(inst.c, 0.125) }, OK);
+    let saved = inst.snapshot();
+    let mut state = get_state(&inst);
+    let bytes = serialize(&inst, state);
+
+    let y: Vec<f64> = x.iter().map(|v| -v).collect();
+    assert_eq!(me_set_states(&mut inst, &y), OK);
+    assert_eq!(inst.set(&[(vr::N1, 1.0)]), OK);
+    // SAFETY: live instance.
+    assert_eq!(unsafe { (me_api().enter_event_mode)(inst.c) }, OK);
+    assert_eq!(set_state(&mut inst, state), OK, "{}", inst.log.dump());
+    assert_bits_eq(&inst.snapshot(), &saved, "ME variables restored");
+    assert_eq!(me_get_states(&inst, 10), (OK, x.clone()));
+    // Back in continuous-time mode: the states may be set again.
+    assert_eq!(me_set_states(&mut inst, &x), OK, "{}", inst.log.dump());
+
+    // Into another ME instance via the serialized bytes.
+    let mut other = instance_me("me-state-other");
+    let mut copy: fmi2FMUstate = ptr::null_mut();
+    assert_eq!(deserialize_into(&other, &bytes, &mut copy), OK);
+    assert_eq!(set_state(&mut other, copy), OK);
+    assert_bits_eq(&other.snapshot(), &saved, "ME copy");
+    assert_eq!(
+        me_get_derivatives(&other, 10),
+        me_get_derivatives(&inst, 10)
+    );
+    free_state(&inst, &mut state);
+    free_state(&other, &mut copy);
+    inst.log.assert_no_problems();
+    other.log.assert_no_problems();
+}
+
+// ---------------------------------------------------------------------------------------------
+// B.2: serialization.
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn serialization_round_trip_and_format() {
+    let full = reference(80);
+    let mut inst = Instance::initialized("serialize", 10.0, &[]);
+    run(&mut inst, 0..30);
+    let at30 = inst.snapshot();
+    let t30 = time(&inst);
+    let mut state = get_state(&inst);
+    let size = serialized_size(&inst, state);
+
+    // Too small a buffer: refused, nothing written.
+    for len in [0, 1, size / 2, size - 1] {
+        let (status, buffer) = serialize_into(&inst, state, len);
+        assert_eq!(status, ERROR, "buffer of {len} bytes");
+        assert!(
+            buffer.iter().all(|b| *b == 0xA5),
+            "written into a too small buffer"
+        );
+        inst.log.assert_logged(
+            ERROR,
+            &[
+                "fmi2SerializeFMUstate",
+                &format!("size = {len} bytes, the state needs {size}"),
+            ],
+        );
+    }
+    let (status, bytes) = serialize_into(&inst, state, size);
+    assert_eq!(status, OK);
+    // A larger buffer is fine; the bytes after the state are left alone.
+    let (status, larger) = serialize_into(&inst, state, size + 16);
+    assert_eq!(status, OK);
+    assert_eq!(&larger[..size], &bytes[..]);
+    assert!(larger[size..].iter().all(|b| *b == 0xA5));
+    // Deterministic.
+    assert_eq!(serialize(&inst, state), bytes);
+
+    // The documented layout (fmi2/src/state.rs): magic, version 1, GUID, ..., FNV-1a 64.
+    assert_eq!(&bytes[..8], format::MAGIC);
+    assert_eq!(
+        u32::from_le_bytes(
+            bytes[format::VERSION_AT..format::GUID_LEN_AT]
+                .try_into()
+                .unwrap()
+        ),
+        1
+    );
+    let guid = guid().as_bytes();
+    let codes = format::codes_at(&bytes);
+    assert_eq!(&bytes[format::GUID_AT..codes], guid);
+    assert_eq!(bytes[codes], 1, "interface code of co-simulation");
+    let checksum = u64::from_le_bytes(bytes[size - 8..].try_into().unwrap());
+    assert_eq!(checksum, format::fnv1a(&bytes[..size - 8]));
+    let time_at = codes + 4;
+    assert_eq!(
+        f64::from_le_bytes(bytes[time_at..time_at + 8].try_into().unwrap()).to_bits(),
+        t30.to_bits()
+    );
+
+    // Deserialized into a fresh instance: a bit-exact continuation.
+    let mut target = Instance::new("deserialized", false);
+    let mut copy: fmi2FMUstate = ptr::null_mut();
+    assert_eq!(
+        deserialize_into(&target, &bytes, &mut copy),
+        OK,
+        "{}",
+        target.log.dump()
+    );
+    assert!(!copy.is_null());
+    assert_eq!(serialize(&target, copy), bytes, "re-serialized copy");
+    assert_eq!(set_state(&mut target, copy), OK);
+    assert_bits_eq(&target.snapshot(), &at30, "deserialized");
+    assert_same_trajectory(
+        &run(&mut target, 30..80),
+        &full[30..],
+        "deserialized continuation",
+    );
+    // Deserializing into an existing state overwrites it (same pointer).
+    let before = copy;
+    let later = serialized_now(&target);
+    assert_eq!(deserialize_into(&target, &later, &mut copy), OK);
+    assert_eq!(copy, before);
+    assert_eq!(serialize(&target, copy), later);
+
+    free_state(&target, &mut copy);
+    free_state(&inst, &mut state);
+    target.log.assert_no_problems();
+}
+
+/// One instance that must stay untouched by refused deserializations.
+struct Target {
+    inst: Instance,
+    /// Its variables before the attempts.
+    variables: Vec<f64>,
+    /// An FMU state of its own, passed in as `*state` to some attempts; must stay unchanged.
+    existing: fmi2FMUstate,
+    existing_bytes: Vec<u8>,
+}
+
+impl Target {
+    fn new(name: &str) -> Target {
+        let mut inst = Instance::initialized(name, 10.0, &[]);
+        run(&mut inst, 0..12);
+        let existing = get_state(&inst);
+        let existing_bytes = serialize(&inst, existing);
+        let variables = inst.snapshot();
+        Target {
+            inst,
+            variables,
+            existing,
+            existing_bytes,
+        }
+    }
+
+    /// Deserializes `bytes`, expecting a logged refusal that changes nothing; `needle` must be
+    /// in the message.
+    fn refuse(&mut self, bytes: &[u8], needle: &str, what: &str) {
+        self.inst.log.clear();
+        let mut state: fmi2FMUstate = ptr::null_mut();
+        assert_eq!(
+            deserialize_into(&self.inst, bytes, &mut state),
+            ERROR,
+            "{what}: accepted"
+        );
+        assert!(state.is_null(), "{what}: a state was returned");
+        self.inst
+            .log
+            .assert_logged(ERROR, &["fmi2DeSerializeFMUstate", needle]);
+        // Into an existing state: refused, and that state is unchanged.
+        let mut existing = self.existing;
+        assert_eq!(
+            deserialize_into(&self.inst, bytes, &mut existing),
+            ERROR,
+            "{what}: accepted into an existing state"
+        );
+        assert_eq!(existing, self.existing);
+        assert_bits_eq(&self.inst.snapshot(), &self.variables, what);
+    }
+
+    /// Checks the existing state and that the instance still steps like the reference.
+    fn finish(mut self, reference: &[Vec<f64>]) {
+        self.inst.log.clear();
+        assert_eq!(serialize(&self.inst, self.existing), self.existing_bytes);
+        assert_same_trajectory(&run(&mut self.inst, 12..40), &reference[12..40], "target");
+        free_state(&self.inst, &mut self.existing);
+        self.inst.log.assert_no_problems();
+    }
+}
+
+#[test]
+fn truncated_and_corrupted_buffers_are_refused() {
+    let full = reference(40);
+    let mut source = Instance::initialized("source", 10.0, &[]);
+    run(&mut source, 0..25);
+    let bytes = serialized_now(&source);
+    let size = bytes.len();
+    let mut target = Target::new("target-corrupt");
+
+    for len in 0..size {
+        target.refuse(
+            &bytes[..len],
+            "FMU state refused",
+            &format!("truncated to {len}"),
+        );
+    }
+    let mut refused = 0;
+    for at in 0..size {
+        for mask in [0x01u8, 0x02, 0x04, 0x08, 0x10, 0x20, 0x40, 0x80, 0xFF] {
+            let mut damaged = bytes.clone();
+            damaged[at] ^= mask;
+            target.refuse(
+                &damaged,
+                "FMU state refused",
+                &format!("byte {at} ^ {mask:#04x}"),
+            );
+            refused += 1;
+        }
+    }
+    assert_eq!(refused, 9 * size);
+    // Trailing garbage.
+    for extra in [1usize, 8, 100] {
+        let mut longer = bytes.clone();
+        longer.extend(std::iter::repeat_n(0u8, extra));
+        target.refuse(
+            &longer,
+            &format!("{extra} trailing bytes"),
+            "trailing garbage",
+        );
+    }
+    // A second complete copy appended is still garbage.
+    let doubled = [bytes.clone(), bytes.clone()].concat();
+    target.refuse(&doubled, "trailing bytes", "two states back to back");
+    target.finish(&full);
+}
+
+#[test]
+fn foreign_buffers_with_a_valid_checksum_are_refused() {
+    let full = reference(40);
+    let mut source = Instance::initialized("source", 10.0, &[]);
+    run(&mut source, 0..25);
+    let bytes = serialized_now(&source);
+    let codes = format::codes_at(&bytes);
+    let mut target = Target::new("target-foreign");
+
+    // Another GUID of the same length, with the checksum recomputed: the GUID check refuses it.
+    let mut other_guid = bytes.clone();
+    let first_hex = format::GUID_AT + 1;
+    other_guid[first_hex] = if other_guid[first_hex] == b'0' {
+        b'1'
+    } else {
+        b'0'
+    };
+    format::reseal(&mut other_guid);
+    target.refuse(&other_guid, "state of a different FMU: GUID", "other GUID");
+    // A GUID of another length.
+    let short = b"{00000000-0000-0000-0000-000000000000-x}";
+    let mut other_length = bytes[..format::GUID_LEN_AT].to_vec();
+    other_length.extend_from_slice(&(short.len() as u32).to_le_bytes());
+    other_length.extend_from_slice(short);
+    other_length.extend_from_slice(&bytes[codes..]);
+    format::reseal(&mut other_length);
+    target.refuse(
+        &other_length,
+        "state of a different FMU",
+        "GUID of another length",
+    );
+    // An empty GUID.
+    let mut empty = bytes[..format::GUID_LEN_AT].to_vec();
+    empty.extend_from_slice(&0u32.to_le_bytes());
+    empty.extend_from_slice(&bytes[codes..]);
+    format::reseal(&mut empty);
+    target.refuse(&empty, "state of a different FMU", "empty GUID");
+
+    // Wrong magic (resealed).
+    let mut magic = bytes.clone();
+    magic[..8].copy_from_slice(b"OCUFMUSX");
+    format::reseal(&mut magic);
+    target.refuse(&magic, "bad magic", "wrong magic");
+    // Wrong versions (resealed).
+    for version in [0u32, 2, u32::MAX] {
+        let mut v = bytes.clone();
+        v[format::VERSION_AT..format::GUID_LEN_AT].copy_from_slice(&version.to_le_bytes());
+        format::reseal(&mut v);
+        target.refuse(
+            &v,
+            &format!("format version {version}, this FMU reads version 1"),
+            "version",
+        );
+    }
+    // Invalid codes (resealed): interface, phase, status, stop flag.
+    for (offset, value, needle) in [
+        (0, 2u8, "interface code 2"),
+        (1, 7, "phase code 7"),
+        (2, 5, "status code 5"),
+        (3, 2, "stop flag 2"),
+    ] {
+        let mut c = bytes.clone();
+        c[codes + offset] = value;
+        format::reseal(&mut c);
+        target.refuse(&c, needle, needle);
+    }
+    // A different number of model values (resealed).
+    let count_at = codes + 4 + 16;
+    let count = u32::from_le_bytes(bytes[count_at..count_at + 4].try_into().unwrap());
+    for (new_count, keep) in [(count - 1, count - 1), (count + 1, count), (0, 0)] {
+        let mut c = bytes[..count_at].to_vec();
+        c.extend_from_slice(&new_count.to_le_bytes());
+        c.extend_from_slice(&bytes[count_at + 4..count_at + 4 + 8 * keep as usize]);
+        c.extend_from_slice(&[0; 8]);
+        format::reseal(&mut c);
+        target.refuse(&c, "FMU state refused", &format!("{new_count} values"));
+    }
+    target.finish(&full);
+}
+
+#[test]
+fn states_of_the_other_interface_are_refused() {
+    let mut cs = Instance::initialized("cs", 1.0, &[]);
+    run(&mut cs, 0..5);
+    let mut me = initialized_me("me", 1.0, &[]);
+    let cs_before = cs.snapshot();
+    let me_before = me.snapshot();
+    let mut cs_state = get_state(&cs);
+    let mut me_state = get_state(&me);
+    let cs_bytes = serialize(&cs, cs_state);
+    let me_bytes = serialize(&me, me_state);
+
+    assert_eq!(set_state(&mut me, cs_state), ERROR);
+    me.log.assert_logged(
+        ERROR,
+        &[
+            "fmi2SetFMUstate",
+            "taken from a CoSimulation instance, this one is ModelExchange",
+        ],
+    );
+    assert_eq!(set_state(&mut cs, me_state), ERROR);
+    cs.log.assert_logged(
+        ERROR,
+        &[
+            "fmi2SetFMUstate",
+            "taken from a ModelExchange instance, this one is CoSimulation",
+        ],
+    );
+    let mut out: fmi2FMUstate = ptr::null_mut();
+    assert_eq!(deserialize_into(&me, &cs_bytes, &mut out), ERROR);
+    me.log.assert_logged(
+        ERROR,
+        &[
+            "fmi2DeSerializeFMUstate",
+            "taken from a CoSimulation instance",
+        ],
+    );
+    assert_eq!(deserialize_into(&cs, &me_bytes, &mut out), ERROR);
+    cs.log.assert_logged(
+        ERROR,
+        &[
+            "fmi2DeSerializeFMUstate",
+            "taken from a ModelExchange instance",
+        ],
+    );
+    assert!(out.is_null());
+    // Only the interface byte differs in kind: flipping it (resealed) into a CS buffer is refused
+    // by the ME instance too, and vice versa.
+    let codes = format::codes_at(&cs_bytes);
+    let mut relabelled = me_bytes.clone();
+    relabelled[codes] = 1;
+    format::reseal(&mut relabelled);
+    assert_eq!(deserialize_into(&me, &relabelled, &mut out), ERROR);
+    assert!(out.is_null());
+
+    assert_bits_eq(&cs.snapshot(), &cs_before, "CS instance");
+    assert_bits_eq(&me.snapshot(), &me_before, "ME instance");
+    assert_eq!(cs.do_step(5.0 * H, H), OK);
+    // SAFETY: live instance.
+    assert_eq!(unsafe { (me_api().enter_continuous_time_mode)(me.c) }, OK);
+    free_state(&cs, &mut cs_state);
+    free_state(&me, &mut me_state);
+}
+
+#[test]
+fn null_pointers_to_the_fmu_state_functions_are_refused() {
+    let api = api();
+    let mut inst = Instance::initialized("null-state", 1.0, &[]);
+    run(&mut inst, 0..3);
+    let before = inst.snapshot();
+    let mut state = get_state(&inst);
+    let bytes = serialize(&inst, state);
+    let c = inst.c;
+    let mut size = 777usize;
+    let mut buffer = vec![0xA5u8; bytes.len()];
+    let null_state: fmi2FMUstate = ptr::null_mut();
+    // SAFETY (all calls): live instance; every non-NULL pointer is valid for its size.
+    unsafe {
+        assert_eq!((api.get_fmu_state)(c, ptr::null_mut()), ERROR);
+        inst.log
+            .assert_logged(ERROR, &["fmi2GetFMUstate", "argument FMUstate is NULL"]);
+        assert_eq!((api.set_fmu_state)(c, null_state), ERROR);
+        inst.log
+            .assert_logged(ERROR, &["fmi2SetFMUstate", "the FMU state pointer is NULL"]);
+        assert_eq!(
+            (api.serialized_fmu_state_size)(c, null_state, &mut size),
+            ERROR
+        );
+        inst.log.assert_logged(
+            ERROR,
+            &[
+                "fmi2SerializedFMUstateSize",
+                "the FMU state pointer is NULL",
+            ],
+        );
+        assert_eq!(
+            (api.serialized_fmu_state_size)(c, state, ptr::null_mut()),
+            ERROR
+        );
+        inst.log.assert_logged(
+            ERROR,
+            &["fmi2SerializedFMUstateSize", "argument size is NULL"],
+        );
+        assert_eq!(size, 777);
+        let b = buffer.as_mut_ptr().cast::<fmi2Byte>();
+        assert_eq!(
+            (api.serialize_fmu_state)(c, null_state, b, buffer.len()),
+            ERROR
+        );
+        inst.log.assert_logged(
+            ERROR,
+            &["fmi2SerializeFMUstate", "the FMU state pointer is NULL"],
+        );
+        assert_eq!(
+            (api.serialize_fmu_state)(c, state, ptr::null_mut(), bytes.len()),
+            ERROR
+        );
+        inst.log.assert_logged(
+            ERROR,
+            &["fmi2SerializeFMUstate", "argument serializedState is NULL"],
+        );
+        assert!(buffer.iter().all(|x| *x == 0xA5));
+        let mut out: fmi2FMUstate = ptr::null_mut();
+        assert_eq!(
+            (api.de_serialize_fmu_state)(c, ptr::null(), bytes.len(), &mut out),
+            ERROR
+        );
+        inst.log.assert_logged(
+            ERROR,
+            &[
+                "fmi2DeSerializeFMUstate",
+                "argument serializedState is NULL",
+            ],
+        );
+        assert!(out.is_null());
+        let p = bytes.as_ptr().cast::<fmi2Byte>();
+        assert_eq!(
+            (api.de_serialize_fmu_state)(c, p, bytes.len(), ptr::null_mut()),
+            ERROR
+        );
+        inst.log.assert_logged(
+            ERROR,
+            &["fmi2DeSerializeFMUstate", "argument FMUstate is NULL"],
+        );
+        // FMI 2.0 §2.1.8: fmi2FreeFMUstate with a NULL pointer is ignored.
+        assert_eq!((api.free_fmu_state)(c, ptr::null_mut()), OK);
+    }
+    assert_bits_eq(&inst.snapshot(), &before, "instance after the NULL calls");
+    assert_eq!(serialize(&inst, state), bytes, "state after the NULL calls");
+    assert_eq!(set_state(&mut inst, state), OK);
+    assert_eq!(inst.do_step(3.0 * H, H), OK);
+    free_state(&inst, &mut state);
+}
+
+// ---------------------------------------------------------------------------------------------
+// B.3: fmi2Reset.
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn reset_returns_to_the_instantiated_state_and_its_fmu_state_works() {
+    let full = reference(60);
+    let mut inst = Instance::initialized("reset", 10.0, &[]);
+    run(&mut inst, 0..40);
+    let mut at40 = get_state(&inst);
+    let variables_at40 = inst.snapshot();
+    assert_eq!(inst.set(&[(vr::TAU2_DEACT, 5e-3), (vr::N2, 3.0)]), OK);
+    assert_eq!(inst.reset(), OK, "{}", inst.log.dump());
+
+    // Instantiated again: no reads, no steps, initialization required.
+    assert_eq!(inst.get_real(&[vr::THETA]).0, ERROR);
+    assert_eq!(inst.do_step(40.0 * H, H), ERROR);
+    assert_eq!(inst.exit_init(), ERROR);
+    inst.log.assert_logged(
+        ERROR,
+        &[
+            "fmi2ExitInitializationMode",
+            "may not be called in state instantiated",
+        ],
+    );
+
+    // The FMU state of the reset instance: round trip and serialization.
+    let mut reset_state = get_state(&inst);
+    let reset_bytes = serialize(&inst, reset_state);
+    let mut other = Instance::initialized("reset-other", 10.0, &[]);
+    run(&mut other, 0..10);
+    let mut copy: fmi2FMUstate = ptr::null_mut();
+    assert_eq!(deserialize_into(&other, &reset_bytes, &mut copy), OK);
+    assert_eq!(set_state(&mut other, copy), OK);
+    // `other` is now instantiated too: reads refused, setup legal.
+    assert_eq!(other.get_real(&[vr::THETA]).0, ERROR);
+    other.log.assert_logged(
+        ERROR,
+        &["fmi2GetReal", "may not be called in state instantiated"],
+    );
+
+    for i in [&mut inst, &mut other] {
+        assert_eq!(i.setup(0.0, Some(10.0)), OK);
+        assert_eq!(i.enter_init(), OK);
+        let all = all_value_references();
+        let values = i.get(&all);
+        for (v, value) in eye::variables::VARIABLES.iter().zip(&values) {
+            if let Some(start) = v.start {
+                assert_eq!(value.to_bits(), start.to_bits(), "{} after reset", v.name);
+            }
+        }
+        let equilibrium = eye::model::Parameters::ADOPTED
+            .primary_equilibrium()
+            .to_array();
+        assert_bits_eq(&i.get(&vr::STATES), &equilibrium, "states after reset");
+        assert_eq!(i.exit_init(), OK);
+        assert_same_trajectory(&run(i, 0..60), &full, "after reset");
+    }
+
+    // Restoring the reset state into the stepped instance resets it as well.
+    assert_eq!(set_state(&mut inst, reset_state), OK);
+    assert_eq!(inst.get_real(&[vr::THETA]).0, ERROR);
+    // And the state taken before the reset still restores the 40 ms moment.
+    assert_eq!(set_state(&mut inst, at40), OK);
+    assert_bits_eq(&inst.snapshot(), &variables_at40, "40 ms state after reset");
+    assert_same_trajectory(
+        &run(&mut inst, 40..60),
+        &full[40..],
+        "40 ms state after reset",
+    );
+
+    free_state(&inst, &mut at40);
+    free_state(&inst, &mut reset_state);
+    free_state(&other, &mut copy);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Hardening beyond FMI 2.0: forged buffers with a valid checksum but impossible contents.
+// ---------------------------------------------------------------------------------------------
+
+/// A buffer that passes the checksum (recomputed by whoever crafted it) but whose contents no
+/// instance of this FMU can be in: a value that fmi2SetReal refuses (NaN input, negative
+/// inertia), a NaN time, a co-simulation state in a Model Exchange phase. fmi2/src/state.rs
+/// checks the enum codes one by one but not these, and `Model::load` bypasses the bounds of the
+/// variable table.
+#[test]
+fn crafted_buffers_with_impossible_contents_are_refused() {
+    let full = reference(40);
+    let mut source = Instance::initialized("source", 10.0, &[]);
+    run(&mut source, 0..25);
+    let bytes = serialized_now(&source);
+    let codes = format::codes_at(&bytes);
+    let values_at = codes + 4 + 16 + 4;
+    let mut target = Target::new("target-crafted");
+    let settable: Vec<&str> = eye::variables::VARIABLES
+        .iter()
+        .filter(|v| v.set.is_some())
+        .map(|v| v.name)
+        .collect();
+    for (name, value) in [("N1", f64::NAN), ("J", -1.0), ("rk4_substep", 1.0)] {
+        let index = settable.iter().position(|n| *n == name).unwrap();
+        let mut c = bytes.clone();
+        let at = values_at + 8 * index;
+        c[at..at + 8].copy_from_slice(&value.to_le_bytes());
+        format::reseal(&mut c);
+        target.refuse(&c, "FMU state refused", &format!("{name} = {value}"));
+    }
+    let mut c = bytes.clone();
+    c[codes + 4..codes + 12].copy_from_slice(&f64::NAN.to_le_bytes());
+    format::reseal(&mut c);
+    target.refuse(&c, "FMU state refused", "time = NaN");
+    for phase in [3u8, 4] {
+        let mut c = bytes.clone();
+        c[codes + 1] = phase;
+        format::reseal(&mut c);
+        target.refuse(
+            &c,
+            "FMU state refused",
+            &format!("CS state in ME phase {phase}"),
+        );
+    }
+    target.finish(&full);
+}

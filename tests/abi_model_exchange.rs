@@ -1,0 +1,854 @@
+//! The Model Exchange interface and fmi2GetDirectionalDerivative through the C ABI: `libeye.so`
+//! is loaded with dlopen and every call goes through the exported fmi2* symbols, as an FMI 2.0
+//! Model Exchange importer (which integrates the continuous states itself) does.
+
+mod common;
+
+use std::ptr;
+
+use common::*;
+
+const OK: fmi2Status = fmi2Status_fmi2OK;
+const ERROR: fmi2Status = fmi2Status_fmi2Error;
+
+/// Number of continuous states (model.md §2).
+const NX: usize = 10;
+/// The der(...) variables, in state order z1..z10.
+const DERIVATIVES: [u32; NX] = [40, 41, 42, 43, 44, 45, 46, 47, 48, 49];
+/// The outputs θ, θ̇, F_t1, F_t2, a1, a2.
+const OUTPUTS: [u32; 6] = [vr::THETA, vr::THETA_DOT, vr::F_T1, vr::F_T2, vr::A1, vr::A2];
+/// The inputs.
+const INPUTS: [u32; 2] = [vr::N1, vr::N2];
+/// Communication step of the co-simulation reference and hold interval of the inputs, s.
+const H: f64 = 1e-3;
+/// RK4 substeps per communication step (10 µs, the default rk4_substep).
+const SUBSTEPS: u32 = 100;
+
+fn set_time(inst: &mut Instance, t: f64) -> fmi2Status {
+    // SAFETY: live instance.
+    unsafe { (me_api().set_time)(inst.c, t) }
+}
+
+fn enter_event_mode(inst: &mut Instance) -> fmi2Status {
+    // SAFETY: live instance.
+    unsafe { (me_api().enter_event_mode)(inst.c) }
+}
+
+fn enter_continuous_time_mode(inst: &mut Instance) -> fmi2Status {
+    // SAFETY: live instance.
+    unsafe { (me_api().enter_continuous_time_mode)(inst.c) }
+}
+
+/// fmi2NewDiscreteStates into an event info filled with garbage beforehand.
+fn new_discrete_states(inst: &mut Instance) -> (fmi2Status, fmi2EventInfo) {
+    let mut info = garbage_event_info();
+    // SAFETY: live instance; info is writable.
+    let status = unsafe { (me_api().new_discrete_states)(inst.c, &mut info) };
+    (status, info)
+}
+
+fn garbage_event_info() -> fmi2EventInfo {
+    fmi2EventInfo {
+        newDiscreteStatesNeeded: 7,
+        terminateSimulation: 7,
+        nominalsOfContinuousStatesChanged: 7,
+        valuesOfContinuousStatesChanged: 7,
+        nextEventTimeDefined: 7,
+        nextEventTime: -1.0,
+    }
+}
+
+fn event_info_fields(info: &fmi2EventInfo) -> [fmi2Boolean; 5] {
+    [
+        info.newDiscreteStatesNeeded,
+        info.terminateSimulation,
+        info.nominalsOfContinuousStatesChanged,
+        info.valuesOfContinuousStatesChanged,
+        info.nextEventTimeDefined,
+    ]
+}
+
+/// fmi2CompletedIntegratorStep; returns the status and (enterEventMode, terminateSimulation).
+fn completed_integrator_step(inst: &mut Instance) -> (fmi2Status, fmi2Boolean, fmi2Boolean) {
+    let (mut enter, mut terminate) = (7, 7);
+    // SAFETY: live instance; both flags are writable.
+    let status =
+        unsafe { (me_api().completed_integrator_step)(inst.c, 1, &mut enter, &mut terminate) };
+    (status, enter, terminate)
+}
+
+fn nominals(inst: &Instance, n: usize) -> Values {
+    let mut x = vec![UNWRITTEN; n];
+    // SAFETY: live instance; x holds n values.
+    let status = unsafe { (me_api().get_nominals_of_continuous_states)(inst.c, x.as_mut_ptr(), n) };
+    (status, x)
+}
+
+fn states(inst: &Instance) -> Vec<f64> {
+    let (status, x) = me_get_states(inst, NX);
+    assert_eq!(status, OK, "{}", inst.log.dump());
+    x
+}
+
+fn derivatives(inst: &Instance) -> Vec<f64> {
+    let (status, dx) = me_get_derivatives(inst, NX);
+    assert_eq!(status, OK, "{}", inst.log.dump());
+    dx
+}
+
+fn set_states(inst: &mut Instance, x: &[f64]) {
+    assert_eq!(me_set_states(inst, x), OK, "{}", inst.log.dump());
+}
+
+/// A Model Exchange instance initialized with defaults and in continuous-time mode.
+fn continuous_time_instance(name: &str) -> Instance {
+    let mut inst = initialized_me(name, 10.0, &[]);
+    let (status, _) = new_discrete_states(&mut inst);
+    assert_eq!(status, OK);
+    assert_eq!(enter_continuous_time_mode(&mut inst), OK);
+    inst
+}
+
+/// The equilibrium of model.md §2, computed independently by the crate's model functions.
+fn equilibrium() -> Vec<f64> {
+    eye::model::Parameters::ADOPTED
+        .primary_equilibrium()
+        .to_array()
+        .to_vec()
+}
+
+/// The derivatives at the ME instance's current state, `time` and inputs.
+fn rate(inst: &mut Instance, time: f64, x: &[f64]) -> Vec<f64> {
+    assert_eq!(set_time(inst, time), OK);
+    set_states(inst, x);
+    derivatives(inst)
+}
+
+fn axpy(z: &[f64], k: &[f64], a: f64) -> Vec<f64> {
+    z.iter().zip(k).map(|(z, k)| z + k * a).collect()
+}
+
+/// One classical RK4 step of length `h` from `z` at `t`, through the ME interface only.
+fn rk4(inst: &mut Instance, t: f64, z: &[f64], h: f64) -> Vec<f64> {
+    let k1 = rate(inst, t, z);
+    let k2 = rate(inst, t + h / 2.0, &axpy(z, &k1, h / 2.0));
+    let k3 = rate(inst, t + h / 2.0, &axpy(z, &k2, h / 2.0));
+    let k4 = rate(inst, t + h, &axpy(z, &k3, h));
+    (0..z.len())
+        .map(|i| z[i] + (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * (h / 6.0))
+        .collect()
+}
+
+/// Integrates the ME instance over the 1 ms interval from `t` with the inputs held; leaves the
+/// instance at the end state and returns it.
+fn integrate_interval(inst: &mut Instance, t: f64, drive: (f64, f64)) -> Vec<f64> {
+    assert_eq!(inst.set(&[(vr::N1, drive.0), (vr::N2, drive.1)]), OK);
+    let h = H / f64::from(SUBSTEPS);
+    let mut z = states(inst);
+    for k in 0..SUBSTEPS {
+        z = rk4(inst, t + f64::from(k) * h, &z, h);
+    }
+    assert_eq!(set_time(inst, t + H), OK);
+    set_states(inst, &z);
+    let (status, enter, terminate) = completed_integrator_step(inst);
+    assert_eq!(
+        (status, enter, terminate),
+        (OK, 0, 0),
+        "{}",
+        inst.log.dump()
+    );
+    z
+}
+
+// ---------------------------------------------------------------------------------------------
+// A.1: the Model Exchange call sequence.
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn model_exchange_call_sequence() {
+    assert!(
+        has_model_exchange(),
+        "modelDescription.xml has no ModelExchange element"
+    );
+    let mut inst = instance_me("me-sequence");
+    assert_eq!(inst.setup(0.0, Some(1.0)), OK);
+    assert_eq!(inst.enter_init(), OK);
+    assert_eq!(inst.exit_init(), OK, "{}", inst.log.dump());
+
+    // Event mode: no discrete states, no time events.
+    let (status, info) = new_discrete_states(&mut inst);
+    assert_eq!(status, OK, "{}", inst.log.dump());
+    assert_eq!(event_info_fields(&info), [0; 5], "{info:?}");
+    assert_eq!(enter_continuous_time_mode(&mut inst), OK);
+
+    // The states are the primary-position equilibrium, also as the variables read them.
+    let x = states(&inst);
+    assert_bits_eq(&x, &equilibrium(), "continuous states vs model equilibrium");
+    assert_bits_eq(
+        &x,
+        &inst.get(&vr::STATES),
+        "continuous states vs fmi2GetReal",
+    );
+    assert_eq!(x[0], 0.0);
+    assert_eq!((x[2], x[4]), (5.6, -5.6));
+    assert_eq!((x[8], x[9]), (20.6, 20.6));
+    assert!((x[6] - 14.726_013_8).abs() < 1e-7 && x[6] == x[7]);
+
+    let (status, nominal) = nominals(&inst, NX);
+    assert_eq!(status, OK);
+    let expected: Vec<f64> = eye::variables::CONTINUOUS_STATES
+        .iter()
+        .map(|s| s.nominal)
+        .collect();
+    assert_bits_eq(&nominal, &expected, "nominals");
+    assert!(nominal.iter().all(|n| n.is_finite() && *n > 0.0));
+
+    // At rest every derivative is exactly 0.
+    let dx = derivatives(&inst);
+    assert!(dx.iter().all(|d| *d == 0.0), "derivatives at rest: {dx:?}");
+    assert!(inst.get(&DERIVATIVES).iter().all(|d| *d == 0.0));
+
+    // No event indicators: ni = 0 is fine (NULL array), ni = 1 an error.
+    // SAFETY: live instance; with ni = 0 nothing is written.
+    let status = unsafe { (me_api().get_event_indicators)(inst.c, ptr::null_mut(), 0) };
+    assert_eq!(status, OK);
+    let mut z = [UNWRITTEN];
+    // SAFETY: live instance; z holds one value.
+    let status = unsafe { (me_api().get_event_indicators)(inst.c, z.as_mut_ptr(), 1) };
+    assert_eq!(status, ERROR);
+    inst.log
+        .assert_logged(ERROR, &["fmi2GetEventIndicators", "ni = 1"]);
+    assert_eq!(z, [UNWRITTEN]);
+
+    // One (trivial) integrator step.
+    assert_eq!(set_time(&mut inst, 1e-3), OK);
+    set_states(&mut inst, &x);
+    assert_eq!(completed_integrator_step(&mut inst), (OK, 0, 0));
+    assert_bits_eq(&states(&inst), &x, "states after the step");
+
+    assert_eq!(enter_event_mode(&mut inst), OK);
+    let (status, info) = new_discrete_states(&mut inst);
+    assert_eq!((status, event_info_fields(&info)), (OK, [0; 5]));
+    assert_eq!(inst.terminate(), OK);
+    // Reads stay legal after fmi2Terminate.
+    assert_bits_eq(&states(&inst), &x, "states after terminate");
+    assert_bits_eq(&derivatives(&inst), &dx, "derivatives after terminate");
+
+    let problems: Vec<_> = inst
+        .log
+        .all()
+        .into_iter()
+        .filter(|m| m.status != OK)
+        .collect();
+    assert_eq!(problems.len(), 1, "only the ni = 1 error: {problems:#?}");
+    drop(inst); // fmi2FreeInstance
+}
+
+// ---------------------------------------------------------------------------------------------
+// A.2: ME and CS run the same model.
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn model_exchange_rk4_reproduces_co_simulation() {
+    let mut me = continuous_time_instance("me-rk4");
+    let mut cs = Instance::initialized("cs-reference", 10.0, &[]);
+    let mut worst = [0.0f64; NX];
+    let mut bit_identical = true;
+    let mut peak: f64 = 0.0;
+    for ms in 0..150 {
+        let t = f64::from(ms) * H;
+        let drive = pulse_step(10.0, ms);
+        let z = integrate_interval(&mut me, t, drive);
+
+        assert_eq!(cs.set(&[(vr::N1, drive.0), (vr::N2, drive.1)]), OK);
+        let (_, now) = cs.real_status(fmi2StatusKind_fmi2LastSuccessfulTime);
+        assert_eq!(cs.do_step(now, H), OK, "{}", cs.log.dump());
+        let reference = cs.get(&vr::STATES);
+
+        for i in 0..NX {
+            let diff = (z[i] - reference[i]).abs();
+            worst[i] = worst[i].max(diff);
+            bit_identical &= z[i].to_bits() == reference[i].to_bits();
+        }
+        assert!(
+            (z[0] - reference[0]).abs() <= 1e-9,
+            "theta after {ms} ms: ME {} vs CS {}",
+            z[0],
+            reference[0]
+        );
+        // The other states to round-off of their own magnitude.
+        for (i, nominal) in eye::variables::CONTINUOUS_STATES.iter().enumerate() {
+            assert!(
+                (z[i] - reference[i]).abs() <= 1e-10 * nominal.nominal,
+                "z{} after {ms} ms: ME {} vs CS {}",
+                i + 1,
+                z[i],
+                reference[i]
+            );
+        }
+        // The der(...) variables are the ME derivatives, bit for bit, mid-saccade too.
+        let dx = derivatives(&me);
+        assert_bits_eq(&me.get(&DERIVATIVES), &dx, &format!("der(...) at {ms} ms"));
+        assert!(dx.iter().all(|d| d.is_finite()));
+        peak = peak.max(z[1]);
+    }
+    assert!((395.0..=410.0).contains(&peak), "peak velocity {peak}");
+    eprintln!("largest |ME - CS| per state: {worst:?}; bit-identical: {bit_identical}");
+    me.log.assert_no_problems();
+    cs.log.assert_no_problems();
+}
+
+// ---------------------------------------------------------------------------------------------
+// A.3: wrong interface, wrong state, bad arguments.
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn co_simulation_functions_are_refused_on_a_model_exchange_instance() {
+    let mut me = initialized_me("me-wrong-interface", 1.0, &[]);
+    assert_eq!(me.do_step(0.0, H), ERROR);
+    me.log.assert_logged(
+        ERROR,
+        &["fmi2DoStep does not belong to the ModelExchange interface"],
+    );
+    assert_eq!(
+        me.real_status(fmi2StatusKind_fmi2LastSuccessfulTime).0,
+        ERROR
+    );
+    me.log
+        .assert_logged(ERROR, &["fmi2GetRealStatus", "ModelExchange"]);
+    // Unharmed.
+    assert_eq!(enter_continuous_time_mode(&mut me), OK);
+    assert_bits_eq(&states(&me), &equilibrium(), "states");
+}
+
+#[test]
+fn model_exchange_functions_are_refused_on_a_co_simulation_instance() {
+    let mut cs = Instance::initialized("cs-wrong-interface", 1.0, &[]);
+    let x = equilibrium();
+    let moved: Vec<f64> = x.iter().map(|v| v + 1.0).collect();
+    assert_eq!(me_set_states(&mut cs, &moved), ERROR);
+    cs.log.assert_logged(
+        ERROR,
+        &["fmi2SetContinuousStates does not belong to the CoSimulation interface"],
+    );
+    assert_eq!(me_get_states(&cs, NX), (ERROR, vec![UNWRITTEN; NX]));
+    assert_eq!(me_get_derivatives(&cs, NX), (ERROR, vec![UNWRITTEN; NX]));
+    assert_eq!(set_time(&mut cs, 0.5), ERROR);
+    assert_eq!(enter_event_mode(&mut cs), ERROR);
+    assert_eq!(new_discrete_states(&mut cs).0, ERROR);
+    assert_eq!(completed_integrator_step(&mut cs), (ERROR, 7, 7));
+    for function in [
+        "fmi2GetContinuousStates",
+        "fmi2GetDerivatives",
+        "fmi2SetTime",
+        "fmi2EnterEventMode",
+        "fmi2NewDiscreteStates",
+        "fmi2CompletedIntegratorStep",
+    ] {
+        cs.log
+            .assert_logged(ERROR, &[function, "does not belong to the CoSimulation"]);
+    }
+    // Nothing changed: the states and time are those of the initialized instance.
+    assert_bits_eq(&cs.get(&vr::STATES), &x, "CS states");
+    assert_eq!(cs.do_step(0.0, H), OK, "{}", cs.log.dump());
+}
+
+#[test]
+fn model_exchange_calls_in_the_wrong_state_are_refused() {
+    let mut inst = instance_me("me-wrong-state");
+    // Instantiated: nothing to read yet, no time to set.
+    assert_eq!(me_get_derivatives(&inst, NX), (ERROR, vec![UNWRITTEN; NX]));
+    inst.log.assert_logged(
+        ERROR,
+        &[
+            "fmi2GetDerivatives",
+            "may not be called in state instantiated",
+        ],
+    );
+    assert_eq!(me_get_states(&inst, NX).0, ERROR);
+    assert_eq!(set_time(&mut inst, 0.1), ERROR);
+    assert_eq!(enter_continuous_time_mode(&mut inst), ERROR);
+    assert_eq!(new_discrete_states(&mut inst).0, ERROR);
+    assert_eq!(inst.setup(0.0, Some(1.0)), OK);
+    assert_eq!(inst.enter_init(), OK);
+    assert_eq!(me_set_states(&mut inst, &equilibrium()), ERROR);
+    inst.log.assert_logged(
+        ERROR,
+        &[
+            "fmi2SetContinuousStates",
+            "may not be called in state initializationMode",
+        ],
+    );
+    assert_eq!(inst.exit_init(), OK);
+
+    // Event mode: the states may not be set (FMI 2.0 §3.2.3: continuous-time mode only).
+    let moved: Vec<f64> = equilibrium().iter().map(|v| v + 0.5).collect();
+    assert_eq!(me_set_states(&mut inst, &moved), ERROR);
+    inst.log.assert_logged(
+        ERROR,
+        &[
+            "fmi2SetContinuousStates",
+            "may not be called in state eventMode",
+        ],
+    );
+    assert_eq!(completed_integrator_step(&mut inst), (ERROR, 7, 7));
+    inst.log
+        .assert_logged(ERROR, &["fmi2CompletedIntegratorStep", "eventMode"]);
+    assert_bits_eq(&states(&inst), &equilibrium(), "states after the refusals");
+
+    // Continuous-time mode: no fmi2NewDiscreteStates, no second fmi2EnterContinuousTimeMode.
+    assert_eq!(enter_continuous_time_mode(&mut inst), OK);
+    let (status, info) = new_discrete_states(&mut inst);
+    assert_eq!(status, ERROR);
+    inst.log.assert_logged(
+        ERROR,
+        &[
+            "fmi2NewDiscreteStates",
+            "may not be called in state continuousTimeMode",
+        ],
+    );
+    assert_eq!(
+        event_info_fields(&info),
+        [7; 5],
+        "event info written on refusal"
+    );
+    assert_eq!(enter_continuous_time_mode(&mut inst), ERROR);
+    inst.log.assert_logged(
+        ERROR,
+        &["fmi2EnterContinuousTimeMode", "continuousTimeMode"],
+    );
+    // Still working.
+    set_states(&mut inst, &moved);
+    assert_bits_eq(&states(&inst), &moved, "states set in continuous-time mode");
+
+    // After fmi2Terminate the states are frozen.
+    assert_eq!(inst.terminate(), OK);
+    assert_eq!(me_set_states(&mut inst, &equilibrium()), ERROR);
+    assert_eq!(set_time(&mut inst, 1.0), ERROR);
+    assert_eq!(enter_event_mode(&mut inst), ERROR);
+    assert_bits_eq(&states(&inst), &moved, "states after terminate");
+}
+
+#[test]
+fn wrong_nx_is_refused_and_nothing_is_written() {
+    let mut inst = continuous_time_instance("me-nx");
+    let x = equilibrium();
+    for n in [0usize, 9, 11] {
+        let bad: Vec<f64> = (0..n).map(|i| i as f64).collect();
+        assert_eq!(me_set_states(&mut inst, &bad), ERROR, "set nx = {n}");
+        inst.log.assert_logged(
+            ERROR,
+            &[
+                "fmi2SetContinuousStates",
+                &format!("nx = {n}, but the FMU has 10 continuous states"),
+            ],
+        );
+        assert_eq!(
+            me_get_states(&inst, n),
+            (ERROR, vec![UNWRITTEN; n]),
+            "get nx = {n}"
+        );
+        assert_eq!(me_get_derivatives(&inst, n), (ERROR, vec![UNWRITTEN; n]));
+        assert_eq!(nominals(&inst, n), (ERROR, vec![UNWRITTEN; n]));
+        for function in [
+            "fmi2GetContinuousStates",
+            "fmi2GetDerivatives",
+            "fmi2GetNominalsOfContinuousStates",
+        ] {
+            inst.log
+                .assert_logged(ERROR, &[function, &format!("nx = {n}")]);
+        }
+        assert_bits_eq(&states(&inst), &x, "states after wrong nx");
+    }
+    // A NULL array with nx = 10.
+    // SAFETY: live instance; NULL must be refused before any access.
+    let status = unsafe { (me_api().set_continuous_states)(inst.c, ptr::null(), NX) };
+    assert_eq!(status, ERROR);
+    inst.log
+        .assert_logged(ERROR, &["fmi2SetContinuousStates", "argument x is NULL"]);
+    // SAFETY: as above.
+    let status = unsafe { (me_api().get_derivatives)(inst.c, ptr::null_mut(), NX) };
+    assert_eq!(status, ERROR);
+    inst.log
+        .assert_logged(ERROR, &["fmi2GetDerivatives", "is NULL"]);
+    assert_bits_eq(&states(&inst), &x, "states after NULL arrays");
+}
+
+#[test]
+fn non_finite_continuous_states_are_refused_and_change_nothing() {
+    let mut inst = continuous_time_instance("me-nan");
+    let mut x = equilibrium();
+    x[1] = 12.5;
+    set_states(&mut inst, &x);
+    let before = inst.snapshot();
+    let names = [
+        "theta",
+        "theta_dot",
+        "s1",
+        "s1_dot",
+        "s2",
+        "s2_dot",
+        "F_t1",
+        "F_t2",
+        "a1",
+        "a2",
+    ];
+    for (i, name) in names.iter().enumerate() {
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let mut y: Vec<f64> = x.iter().map(|v| v * 1.01 + 0.1).collect();
+            y[i] = bad;
+            assert_eq!(me_set_states(&mut inst, &y), ERROR, "{name} = {bad}");
+            inst.log
+                .assert_logged(ERROR, &[&format!("{name} = {bad} rejected")]);
+            assert_bits_eq(&inst.snapshot(), &before, &format!("after {name} = {bad}"));
+        }
+    }
+    assert_bits_eq(&states(&inst), &x, "states");
+    assert_eq!(set_time(&mut inst, f64::NAN), ERROR);
+    inst.log
+        .assert_logged(ERROR, &["fmi2SetTime", "time = NaN is not finite"]);
+}
+
+#[test]
+fn in_continuous_time_mode_only_inputs_may_be_set() {
+    let mut inst = continuous_time_instance("me-parameters");
+    let tau = inst.get1(vr::TAU1_ACT);
+    assert_eq!(inst.set(&[(vr::TAU1_ACT, 5e-3)]), ERROR);
+    inst.log.assert_logged(
+        ERROR,
+        &["tau1_act", "may not be set in state continuousTimeMode"],
+    );
+    // A batch mixing an input and the tunable parameter is refused as a whole.
+    assert_eq!(inst.set(&[(vr::N1, 50.0), (vr::TAU1_ACT, 5e-3)]), ERROR);
+    assert_eq!(inst.get(&[vr::N1, vr::TAU1_ACT]), vec![20.6, tau]);
+    // Inputs alone are fine (they are continuous inputs).
+    assert_eq!(inst.set(&[(vr::N1, 50.0), (vr::N2, 3.0)]), OK);
+    assert_eq!(inst.get(&[vr::N1, vr::N2]), vec![50.0, 3.0]);
+
+    // In event mode the tunable parameter may be set; fixed ones still not.
+    assert_eq!(enter_event_mode(&mut inst), OK);
+    assert_eq!(inst.set(&[(vr::TAU1_ACT, 5e-3)]), OK, "{}", inst.log.dump());
+    assert_eq!(inst.get1(vr::TAU1_ACT), 5e-3);
+    assert_eq!(inst.set(&[(vr::M, 1e-3)]), ERROR);
+    inst.log
+        .assert_logged(ERROR, &["variable M", "may not be set in state eventMode"]);
+    // And the new time constant is in force: a1 rises as (N1 - a1)/tau1_act.
+    let dx = derivatives(&inst);
+    let x = states(&inst);
+    assert_eq!(dx[8], (50.0 - x[8]) / 5e-3);
+}
+
+// ---------------------------------------------------------------------------------------------
+// A.4: directional derivatives.
+// ---------------------------------------------------------------------------------------------
+
+/// States (and the inputs in force) of the 10 deg saccade at the given times, from a
+/// co-simulation run.
+fn saccade_points(times_ms: &[u32]) -> Vec<(Vec<f64>, (f64, f64))> {
+    let mut cs = Instance::initialized("cs-points", 10.0, &[]);
+    let mut points = Vec::new();
+    let last = *times_ms.iter().max().unwrap();
+    for ms in 0..=last {
+        // The state at `ms` milliseconds, with the drive of the interval starting there.
+        let drive = pulse_step(10.0, ms);
+        if times_ms.contains(&ms) {
+            points.push((cs.get(&vr::STATES), drive));
+        }
+        assert_eq!(cs.set(&[(vr::N1, drive.0), (vr::N2, drive.1)]), OK);
+        let (_, now) = cs.real_status(fmi2StatusKind_fmi2LastSuccessfulTime);
+        assert_eq!(cs.do_step(now, H), OK);
+    }
+    points
+}
+
+/// Distance of a state and drive from the kinks of the right-hand side (model.md §2): zero
+/// shortening velocity of either node (F_v), N⁺ = a (τ switch), N = 0 (clamp).
+fn kink_margins(x: &[f64], drive: (f64, f64)) -> [f64; 6] {
+    [
+        x[3].abs(),
+        x[5].abs(),
+        (drive.0 - x[8]).abs(),
+        (drive.1 - x[9]).abs(),
+        drive.0,
+        drive.1,
+    ]
+}
+
+fn set_point(inst: &mut Instance, x: &[f64], drive: (f64, f64)) {
+    set_states(inst, x);
+    assert_eq!(inst.set(&[(vr::N1, drive.0), (vr::N2, drive.1)]), OK);
+}
+
+#[test]
+fn model_exchange_directional_derivatives_match_central_differences() {
+    let mut inst = continuous_time_instance("me-jacobian");
+    let mut unknowns = DERIVATIVES.to_vec();
+    unknowns.extend_from_slice(&OUTPUTS);
+    let mut knowns = vr::STATES.to_vec();
+    knowns.extend_from_slice(&INPUTS);
+    let (_, nominal) = nominals(&inst, NX);
+    let mut worst: f64 = 0.0;
+    for (x, drive) in saccade_points(&[3, 8, 28, 31]) {
+        let margins = kink_margins(&x, drive);
+        // The perturbations below are at most 4e-4 (state units) and 1e-4 g: far inside.
+        assert!(
+            margins.iter().all(|m| *m > 0.1),
+            "point too close to a kink: {margins:?}"
+        );
+        set_point(&mut inst, &x, drive);
+        let f0 = derivatives(&inst);
+        let mut columns = Vec::new();
+        for (j, known) in knowns.iter().enumerate() {
+            let (status, dd) = directional_derivative(&inst, &unknowns, &[*known], &[1.0]);
+            assert_eq!(status, OK, "{}", inst.log.dump());
+            // Central difference through the ME interface.
+            let (plus, minus, delta) = if j < NX {
+                let delta = 1e-6 * nominal[j];
+                let mut xp = x.clone();
+                xp[j] += delta;
+                set_states(&mut inst, &xp);
+                let plus = derivatives(&inst);
+                let mut xm = x.clone();
+                xm[j] -= delta;
+                set_states(&mut inst, &xm);
+                let minus = derivatives(&inst);
+                set_states(&mut inst, &x);
+                (plus, minus, xp[j] - xm[j])
+            } else {
+                let delta = 1e-4;
+                let base = if j == NX { drive.0 } else { drive.1 };
+                assert_eq!(inst.set(&[(*known, base + delta)]), OK);
+                let plus = derivatives(&inst);
+                assert_eq!(inst.set(&[(*known, base - delta)]), OK);
+                let minus = derivatives(&inst);
+                assert_eq!(inst.set(&[(*known, base)]), OK);
+                (plus, minus, 2.0 * delta)
+            };
+            assert_bits_eq(&derivatives(&inst), &f0, "derivatives restored");
+            for i in 0..NX {
+                let fd = (plus[i] - minus[i]) / delta;
+                // Round-off of the difference quotient: a few ulps of f over the step.
+                let floor = 1e-13 * (f0[i].abs() + plus[i].abs()) / (delta / 2.0);
+                let error = (dd[i] - fd).abs();
+                assert!(
+                    error <= 1e-5 * dd[i].abs().max(fd.abs()) + floor,
+                    "d der(z{})/d {known}: analytic {} vs central difference {fd} \
+                     (state {x:?}, drive {drive:?})",
+                    i + 1,
+                    dd[i]
+                );
+                if dd[i].abs() > floor * 1e5 {
+                    worst = worst.max(error / dd[i].abs());
+                }
+            }
+            // Outputs are states: unit rows for states, zero for inputs (no feedthrough).
+            for (k, output) in OUTPUTS.iter().enumerate() {
+                let expected = if known == output { 1.0 } else { 0.0 };
+                assert_eq!(dd[NX + k], expected, "d {output}/d {known}");
+            }
+            columns.push(dd);
+        }
+        // Linearity: a seed over all twelve knowns is the combination of the columns.
+        let seed: Vec<f64> = (0..knowns.len())
+            .map(|j| 0.3 + 0.17 * j as f64 - if j % 3 == 0 { 1.1 } else { 0.0 })
+            .collect();
+        let (status, combined) = directional_derivative(&inst, &unknowns, &knowns, &seed);
+        assert_eq!(status, OK);
+        for i in 0..unknowns.len() {
+            let sum: f64 = (0..knowns.len()).map(|j| seed[j] * columns[j][i]).sum();
+            let scale: f64 = (0..knowns.len())
+                .map(|j| (seed[j] * columns[j][i]).abs())
+                .sum();
+            assert!(
+                (combined[i] - sum).abs() <= 1e-13 * scale,
+                "linearity, unknown {}: {} vs {sum}",
+                unknowns[i],
+                combined[i]
+            );
+        }
+        // A subset of knowns in another order, and a repeated known: still linear.
+        let (status, two) = directional_derivative(
+            &inst,
+            &unknowns,
+            &[vr::N1, vr::THETA, vr::N1],
+            &[2.0, -0.5, 1.0],
+        );
+        assert_eq!(status, OK);
+        for i in 0..unknowns.len() {
+            let expected = 3.0 * columns[NX][i] - 0.5 * columns[0][i];
+            assert!((two[i] - expected).abs() <= 1e-13 * expected.abs().max(1.0));
+        }
+    }
+    eprintln!("largest relative error of the analytic Jacobian vs central differences: {worst:e}");
+    inst.log.assert_no_problems();
+}
+
+#[test]
+fn co_simulation_directional_derivatives_have_no_feedthrough() {
+    let mut cs = Instance::initialized("cs-jacobian", 10.0, &[]);
+    for ms in 0..14 {
+        let drive = pulse_step(10.0, ms);
+        assert_eq!(cs.set(&[(vr::N1, drive.0), (vr::N2, drive.1)]), OK);
+        let (_, now) = cs.real_status(fmi2StatusKind_fmi2LastSuccessfulTime);
+        assert_eq!(cs.do_step(now, H), OK);
+    }
+    let mut knowns = vr::STATES.to_vec();
+    knowns.extend_from_slice(&INPUTS);
+    for known in &knowns {
+        let (status, dd) = directional_derivative(&cs, &OUTPUTS, &[*known], &[1.0]);
+        assert_eq!(status, OK, "{}", cs.log.dump());
+        for (output, value) in OUTPUTS.iter().zip(&dd) {
+            let expected = if output == known { 1.0 } else { 0.0 };
+            assert_eq!(*value, expected, "d {output}/d {known}");
+        }
+    }
+    // Several knowns at once: each output picks the seed of its own state.
+    let seed: Vec<f64> = (0..knowns.len()).map(|j| 1.5 + j as f64).collect();
+    let (status, dd) = directional_derivative(&cs, &OUTPUTS, &knowns, &seed);
+    assert_eq!(status, OK);
+    let expected: Vec<f64> = OUTPUTS
+        .iter()
+        .map(|o| seed[knowns.iter().position(|k| k == o).unwrap()])
+        .collect();
+    assert_eq!(dd, expected);
+    // The call changed nothing.
+    let before = cs.snapshot();
+    let _ = directional_derivative(&cs, &OUTPUTS, &knowns, &seed);
+    assert_bits_eq(&cs.snapshot(), &before, "variables after the call");
+    cs.log.assert_no_problems();
+}
+
+/// unknowns, knowns, seed, and what the logged refusal must say.
+type Case<'a> = (&'a [u32], &'a [u32], &'a [f64], &'a [&'a str]);
+
+#[test]
+fn invalid_directional_derivative_requests_are_refused() {
+    let me = continuous_time_instance("me-dd-invalid");
+    let cs = Instance::initialized("cs-dd-invalid", 1.0, &[]);
+    for inst in [&me, &cs] {
+        let before = inst.snapshot();
+        let cases: [Case; 10] = [
+            (
+                &[vr::THETA, vr::N1],
+                &[vr::THETA],
+                &[1.0],
+                &["unknown N1 is neither an output nor a state derivative"],
+            ),
+            (&[vr::M], &[vr::THETA], &[1.0], &["unknown M is neither"]),
+            (&[vr::T0], &[vr::N2], &[1.0], &["unknown T0 is neither"]),
+            (&[vr::S1], &[vr::N2], &[1.0], &["unknown s1 is neither"]),
+            (
+                &[vr::THETA],
+                &[vr::M],
+                &[1.0],
+                &["known M is neither an input nor a state"],
+            ),
+            (
+                &[vr::THETA],
+                &[vr::N1, 40],
+                &[1.0, 1.0],
+                &["known der(theta) is neither"],
+            ),
+            (&[999], &[vr::N1], &[1.0], &["unknown value reference 999"]),
+            (
+                &[vr::THETA],
+                &[vr::N1, 7],
+                &[1.0, 1.0],
+                &["unknown value reference 7"],
+            ),
+            (
+                &[vr::THETA, vr::A1],
+                &[vr::N1, vr::THETA],
+                &[1.0, f64::NAN],
+                &["seed value NaN is not finite"],
+            ),
+            (
+                &[vr::THETA],
+                &[vr::THETA],
+                &[f64::INFINITY],
+                &["seed value inf is not finite"],
+            ),
+        ];
+        for (unknowns, knowns, seed, needles) in cases {
+            let (status, out) = directional_derivative(inst, unknowns, knowns, seed);
+            assert_eq!(status, ERROR, "{unknowns:?} / {knowns:?} / {seed:?}");
+            let mut expected = vec!["fmi2GetDirectionalDerivative"];
+            expected.extend_from_slice(needles);
+            inst.log.assert_logged(ERROR, &expected);
+            assert_eq!(out, vec![UNWRITTEN; unknowns.len()], "written on refusal");
+        }
+        assert_bits_eq(&inst.snapshot(), &before, "variables after the refusals");
+    }
+    // Before initialization there is nothing to differentiate.
+    let fresh = instance_me("me-dd-fresh");
+    let (status, _) = directional_derivative(&fresh, &DERIVATIVES, &[vr::N1], &[1.0]);
+    assert_eq!(status, ERROR);
+    fresh.log.assert_logged(
+        ERROR,
+        &[
+            "fmi2GetDirectionalDerivative",
+            "may not be called in state instantiated",
+        ],
+    );
+}
+
+// ---------------------------------------------------------------------------------------------
+// The negative-tendon-force warning of model.md §2 in Model Exchange.
+// ---------------------------------------------------------------------------------------------
+
+/// In Model Exchange the warn-once check runs in fmi2CompletedIntegratorStep. The warning must
+/// come once, as fmi2Warning without requesting event mode or termination, and name the time of
+/// the step like the co-simulation warning does.
+#[test]
+fn model_exchange_negative_tendon_force_warns_once_with_the_time() {
+    // The scenario of tests/abi.rs: 30 deg, all drive cut at 150 ms; a CS run finds the state.
+    let amplitude = 30.0;
+    let tau = [(vr::TAU1_ACT, (11.7 - 0.2 * amplitude) * 1e-3)];
+    let mut cs = Instance::initialized("cs-negative", 1.0, &tau);
+    let mut found = None;
+    for ms in 0..400 {
+        let (n1, n2) = if ms < 150 {
+            pulse_step(amplitude, ms)
+        } else {
+            (0.0, 0.0)
+        };
+        assert_eq!(cs.set(&[(vr::N1, n1), (vr::N2, n2)]), OK);
+        let (_, now) = cs.real_status(fmi2StatusKind_fmi2LastSuccessfulTime);
+        if cs.do_step(now, H) == fmi2Status_fmi2Warning {
+            found = Some((now + H, cs.get(&vr::STATES), (n1, n2)));
+            break;
+        }
+    }
+    let (t, x, drive) = found.expect("no negative tendon force in the CS run");
+    assert!(x[6].min(x[7]) < 0.0);
+    cs.log.assert_logged(
+        fmi2Status_fmi2Warning,
+        &[&format!("t = {t} s"), "tendon force went negative"],
+    );
+
+    let mut me = initialized_me("me-negative", 1.0, &tau);
+    let (status, _) = new_discrete_states(&mut me);
+    assert_eq!(status, OK);
+    assert_eq!(enter_continuous_time_mode(&mut me), OK);
+    assert_eq!(me.set(&[(vr::N1, drive.0), (vr::N2, drive.1)]), OK);
+    assert_eq!(set_time(&mut me, t), OK);
+    set_states(&mut me, &x);
+    assert_eq!(
+        completed_integrator_step(&mut me),
+        (fmi2Status_fmi2Warning, 0, 0),
+        "{}",
+        me.log.dump()
+    );
+    // Once per run.
+    assert_eq!(completed_integrator_step(&mut me), (OK, 0, 0));
+    let warnings = me
+        .log
+        .find(fmi2Status_fmi2Warning, &["tendon force went negative"]);
+    assert_eq!(warnings.len(), 1, "{}", me.log.dump());
+    assert_eq!(warnings[0].category, "logStatusWarning");
+    assert!(
+        warnings[0].text.contains(&format!("t = {t} s")),
+        "the ME warning does not name the time {t} s of the step: {:?}",
+        warnings[0].text
+    );
+}
