@@ -110,27 +110,27 @@
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="theta" valueReference="1" description="Eye angle (z1), positive towards muscle 1" causality="output" variability="continuous" initial="calculated">
-      <Real declaredType="Angle" unit="deg"/>
+      <Real declaredType="Angle" unit="deg" nominal="10.0"/>
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="theta_dot" valueReference="2" description="Eye angular velocity (z2)" causality="output" variability="continuous" initial="calculated">
-      <Real declaredType="AngularVelocity" unit="deg/s"/>
+      <Real declaredType="AngularVelocity" unit="deg/s" nominal="400.0"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="F_t1" valueReference="3" description="Tendon tension of muscle 1 (z7)" causality="output" variability="continuous" initial="calculated">
-      <Real declaredType="Force" unit="gf"/>
+      <Real declaredType="Force" unit="gf" nominal="20.0"/>
     </ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable name="F_t2" valueReference="4" description="Tendon tension of muscle 2 (z8)" causality="output" variability="continuous" initial="calculated">
-      <Real declaredType="Force" unit="gf"/>
+      <Real declaredType="Force" unit="gf" nominal="20.0"/>
     </ScalarVariable>
     <!-- index 5 -->
     <ScalarVariable name="a1" valueReference="5" description="Activation of muscle 1 (z9), in force units" causality="output" variability="continuous" initial="calculated">
-      <Real declaredType="Force" unit="gf"/>
+      <Real declaredType="Force" unit="gf" nominal="100.0"/>
     </ScalarVariable>
     <!-- index 6 -->
     <ScalarVariable name="a2" valueReference="6" description="Activation of muscle 2 (z10), in force units" causality="output" variability="continuous" initial="calculated">
-      <Real declaredType="Force" unit="gf"/>
+      <Real declaredType="Force" unit="gf" nominal="100.0"/>
     </ScalarVariable>
     <!-- index 7 -->
     <ScalarVariable name="N1" valueReference="10" description="Neural drive of muscle 1 (agonist of a positive saccade); negative values act as 0" causality="input" variability="continuous">
@@ -142,19 +142,19 @@
     </ScalarVariable>
     <!-- index 9 -->
     <ScalarVariable name="s1" valueReference="20" description="Muscle-tendon node 1 displacement in the +theta direction (z3), deg-equivalent" causality="local" variability="continuous" initial="calculated">
-      <Real declaredType="NodeDisplacement" unit="deg"/>
+      <Real declaredType="NodeDisplacement" unit="deg" nominal="10.0"/>
     </ScalarVariable>
     <!-- index 10 -->
     <ScalarVariable name="s1_dot" valueReference="21" description="Node 1 velocity (z4)" causality="local" variability="continuous" initial="calculated">
-      <Real declaredType="NodeVelocity" unit="deg/s"/>
+      <Real declaredType="NodeVelocity" unit="deg/s" nominal="400.0"/>
     </ScalarVariable>
     <!-- index 11 -->
     <ScalarVariable name="s2" valueReference="22" description="Muscle-tendon node 2 displacement in the +theta direction (z5), deg-equivalent" causality="local" variability="continuous" initial="calculated">
-      <Real declaredType="NodeDisplacement" unit="deg"/>
+      <Real declaredType="NodeDisplacement" unit="deg" nominal="10.0"/>
     </ScalarVariable>
     <!-- index 12 -->
     <ScalarVariable name="s2_dot" valueReference="23" description="Node 2 velocity (z6)" causality="local" variability="continuous" initial="calculated">
-      <Real declaredType="NodeVelocity" unit="deg/s"/>
+      <Real declaredType="NodeVelocity" unit="deg/s" nominal="400.0"/>
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="T0" valueReference="30" description="Tendon tension at the primary position, N0*F_l(-s0) + F_pe(-s0)" causality="calculatedParameter" variability="fixed" initial="calculated">

@@ -168,8 +168,8 @@ impl fmi2::Model for Plant {
         dx.copy_from_slice(&self.state_derivative().to_array());
     }
 
-    fn completed_integrator_step(&mut self, log: &dyn Log) -> Outcome {
-        self.check_tendon_forces(f64::NAN, log)
+    fn completed_integrator_step(&mut self, time: f64, log: &dyn Log) -> Outcome {
+        self.check_tendon_forces(time, log)
     }
 
     const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
@@ -238,19 +238,26 @@ impl fmi2::Model for Plant {
         });
     }
 
-    fn load(&mut self, values: &[f64]) {
+    fn load(&mut self, values: &[f64]) -> Result<(), String> {
         let mut values = values.iter().copied();
-        for variable in variables::VARIABLES.iter() {
-            if let Some(set) = variable.set {
-                set(self, values.next().expect("length checked by fmi2::state"));
-            }
+        let mut next = || values.next().ok_or("too few values".to_owned());
+        for variable in variables::VARIABLES.iter().filter(|v| v.set.is_some()) {
+            fmi2::load_variable(self, variable, next()?)?;
         }
         let mut z = [0.0; STATE_COUNT];
         for value in z.iter_mut() {
-            *value = values.next().expect("length checked by fmi2::state");
+            *value = next()?;
         }
         self.state = PlantState::from_array(z);
-        self.negative_tendon_reported = values.next() == Some(1.0);
+        if !self.state.is_finite() {
+            return Err(format!("non-finite state {:?}", self.state));
+        }
+        self.negative_tendon_reported = match next()? {
+            0.0 => false,
+            1.0 => true,
+            other => return Err(format!("warn-once flag {other}")),
+        };
+        Ok(())
     }
 }
 

@@ -1030,8 +1030,11 @@ impl<M: Model> Instance<M> {
             "fmi2CompletedIntegratorStep",
             allowed::COMPLETED_INTEGRATOR_STEP,
         )?;
+        let time = self.core.time;
         Ok(outcome_status(
-            self.core.model.completed_integrator_step(&self.logger),
+            self.core
+                .model
+                .completed_integrator_step(time, &self.logger),
         ))
     }
 }
@@ -1177,8 +1180,9 @@ mod tests {
         fn save(&self, out: &mut Vec<f64>) {
             out.extend([self.k, self.u, self.x]);
         }
-        fn load(&mut self, values: &[f64]) {
+        fn load(&mut self, values: &[f64]) -> Result<(), String> {
             (self.k, self.u, self.x) = (values[0], values[1], values[2]);
+            Ok(())
         }
     }
 

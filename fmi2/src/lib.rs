@@ -80,8 +80,8 @@ pub trait Model: Clone + Send + 'static {
         debug_assert!(dx.is_empty());
     }
 
-    /// Model Exchange: called after each completed integrator step (e.g. for warnings).
-    fn completed_integrator_step(&mut self, _log: &dyn Log) -> Outcome {
+    /// Model Exchange: called after each completed integrator step at `time` (e.g. for warnings).
+    fn completed_integrator_step(&mut self, _time: f64, _log: &dyn Log) -> Outcome {
         Outcome::Ok
     }
 
@@ -113,11 +113,34 @@ pub trait Model: Clone + Send + 'static {
         }
     }
 
-    /// Restores what [`Model::save`] wrote (`values` has exactly the length `save` produces).
-    fn load(&mut self, values: &[f64]) {
-        let settable = Self::info().variables.iter().filter_map(|v| v.set);
-        for (set, value) in settable.zip(values) {
-            set(self, *value);
+    /// Restores what [`Model::save`] wrote (`values` has exactly the length `save` produces),
+    /// refusing values that the variable could not have been set to. On error `self` may be
+    /// partly written; the caller discards it.
+    fn load(&mut self, values: &[f64]) -> Result<(), String> {
+        let settable = Self::info().variables.iter().filter(|v| v.set.is_some());
+        for (variable, value) in settable.zip(values) {
+            load_variable(self, variable, *value)?;
         }
+        Ok(())
     }
+}
+
+/// Sets `variable` to `value` after checking it against the variable's bound (for [`Model::load`]).
+pub fn load_variable<M: Model>(
+    model: &mut M,
+    variable: &Variable<M>,
+    value: f64,
+) -> Result<(), String> {
+    let set = variable
+        .set
+        .ok_or_else(|| format!("{} cannot be set", variable.name))?;
+    if !variable.bound.admits(value) {
+        return Err(format!(
+            "{} = {value}, but it must be {}",
+            variable.name,
+            variable.bound.describe()
+        ));
+    }
+    set(model, value);
+    Ok(())
 }

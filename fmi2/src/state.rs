@@ -15,8 +15,10 @@
 //! | 4 + 8·k | number of model values (u32) and the values (f64), see [`crate::Model::save`] |
 //! | 8 | FNV-1a 64 checksum of everything before it |
 //!
-//! Reading checks each part (length, magic, version, GUID, enum codes, value count, checksum), so
-//! a truncated, corrupted or foreign buffer is refused and changes nothing.
+//! Reading checks each part (length, magic, version, GUID, enum codes, value count, checksum) and
+//! then the contents (finite times, a phase of the right interface, every value within the bounds
+//! its variable admits), so a truncated, corrupted, forged or foreign buffer is refused and
+//! changes nothing.
 
 use crate::Model;
 use crate::instance::{Interface, Phase, Status};
@@ -184,8 +186,28 @@ impl<M: Model> Snapshot<M> {
             1 => Some(stop_time),
             other => return Err(StateError::Corrupted(format!("stop flag {other}"))),
         };
+        if !time.is_finite() || stop_time.is_some_and(|stop| !stop.is_finite()) {
+            return Err(StateError::Corrupted(format!(
+                "time {time} or stop time {stop_time:?} is not finite"
+            )));
+        }
+        let interface_phases: &[Phase] = match interface {
+            Interface::CoSimulation => &[Phase::StepComplete],
+            Interface::ModelExchange => &[Phase::EventMode, Phase::ContinuousTimeMode],
+        };
+        let shared_phases = [
+            Phase::Instantiated,
+            Phase::InitializationMode,
+            Phase::Terminated,
+            Phase::Error,
+        ];
+        if !interface_phases.contains(&phase) && !shared_phases.contains(&phase) {
+            return Err(StateError::Corrupted(format!(
+                "phase {phase} does not exist for {interface:?}"
+            )));
+        }
         let mut model = M::new();
-        model.load(&values);
+        model.load(&values).map_err(StateError::Corrupted)?;
         Ok(Snapshot {
             interface,
             phase,

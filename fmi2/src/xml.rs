@@ -253,6 +253,13 @@ fn write_variables<M: Model>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io
                         real_element =
                             real_element.with_attribute(("derivative", index.to_string().as_str()));
                     }
+                    if let Some(state) = M::CONTINUOUS_STATES
+                        .iter()
+                        .find(|s| s.state == variable.value_reference)
+                    {
+                        real_element =
+                            real_element.with_attribute(("nominal", real(state.nominal).as_str()));
+                    }
                     if let Some(start) = variable.start {
                         real_element = real_element.with_attribute(("start", real(start).as_str()));
                     }
