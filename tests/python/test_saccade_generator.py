@@ -118,3 +118,18 @@ def test_bad_parameters_are_refused(generator_fmu, bad):
     run(generator_fmu, stop_time=0.01, pulse_max=250.0)     # control: a valid value is fine
     with pytest.raises(Exception):
         run(generator_fmu, stop_time=0.01, **bad)
+
+
+def test_fmutool_check(generator_fmu):
+    """fmu-manipulation-toolbox's conformity and semantic checks, a second checker."""
+    import subprocess
+    import sys
+    fmutool = REPO_ROOT / ".venv" / "bin" / "fmutool"
+    command = [str(fmutool)] if fmutool.exists() else \
+        [sys.executable, "-m", "fmu_manipulation_toolbox.cli.fmutool"]
+    r = subprocess.run(command + ["-input", generator_fmu, "-check"], capture_output=True,
+                       text=True, timeout=120)
+    out = r.stdout + r.stderr
+    assert r.returncode == 0, out
+    assert "seems to be compliant with FMI-2.0" in out, out
+    assert "No semantic error" in out, out
