@@ -140,6 +140,8 @@ def container_fmu(ssp_file, tmp_path_factory):
 
 def test_container_interface(container_fmu):
     from fmpy import read_model_description
+    from fmpy.validation import validate_fmu
+    assert validate_fmu(str(container_fmu)) == []
     md = read_model_description(str(container_fmu))
     var = {v.name: v for v in md.modelVariables}
     assert var["amplitude"].causality == "parameter"
