@@ -19,6 +19,7 @@ does it itself.
 
 from __future__ import annotations
 
+import atexit
 import shutil
 from pathlib import Path
 from typing import Iterable, Mapping
@@ -102,6 +103,7 @@ def generator_values(amplitude: float, names: Iterable[str] = PLANT_TIME_CONSTAN
     global _GENERATOR
     if _GENERATOR is None:
         _GENERATOR = Slave(GENERATOR_FMU, "generator_values")
+        atexit.register(_GENERATOR.close)      # frees the instance, removes its unzip dir
     names = list(names)
     _GENERATOR.start({"amplitude": amplitude, **options})
     values = dict(zip(names, _GENERATOR.get(names)))
