@@ -13,72 +13,50 @@ use crate::{Plant, SolverSettings};
 /// GUID of this build of the interface; change it whenever the variable table changes.
 pub const GUID: &str = "{8f0c5d2e-4a7b-4e1f-9c36-2b5e7d1a0f45}";
 
-/// gram-force in newton.
-const GF: f64 = 0.009_806_65;
-/// degree in radian.
-const DEG: f64 = std::f64::consts::PI / 180.0;
-
-const fn unit(name: &'static str, kg: i32, m: i32, s: i32, rad: i32, factor: f64) -> Unit {
-    Unit {
-        name,
-        kg,
-        m,
-        s,
-        rad,
-        factor,
-    }
-}
+use fmi2::schema::{DEGREE as DEG, GRAM_FORCE as GF, units};
 
 /// UnitDefinitions. Lengths of the muscle–tendon paths are in degree-equivalents (model.md §1),
 /// so they share the unit deg.
 pub static UNITS: [Unit; 14] = [
-    unit("1", 0, 0, 0, 0, 1.0),
-    unit("s", 0, 0, 1, 0, 1.0),
-    unit("deg", 0, 0, 0, 1, DEG),
-    unit("deg/s", 0, 0, -1, 1, DEG),
-    unit("deg/s2", 0, 0, -2, 1, DEG),
-    unit("gf/s", 1, 1, -3, 0, GF),
-    unit("1/deg", 0, 0, 0, -1, 1.0 / DEG),
-    unit("s/deg", 0, 0, 1, -1, 1.0 / DEG),
-    unit("gf", 1, 1, -2, 0, GF),
-    unit("gf/deg", 1, 1, -2, -1, GF / DEG),
-    unit("gf.s/deg", 1, 1, -1, -1, GF / DEG),
-    unit("gf.s2/deg", 1, 1, 0, -1, GF / DEG),
-    unit("gf2", 2, 2, -4, 0, GF * GF),
-    unit("gf2/deg2", 2, 2, -4, -2, GF * GF / (DEG * DEG)),
+    units::ONE,
+    units::SECOND,
+    units::DEG,
+    Unit::new("deg/s", 0, 0, -1, 1, DEG),
+    Unit::new("deg/s2", 0, 0, -2, 1, DEG),
+    Unit::new("gf/s", 1, 1, -3, 0, GF),
+    Unit::new("1/deg", 0, 0, 0, -1, 1.0 / DEG),
+    Unit::new("s/deg", 0, 0, 1, -1, 1.0 / DEG),
+    units::GF,
+    Unit::new("gf/deg", 1, 1, -2, -1, GF / DEG),
+    Unit::new("gf.s/deg", 1, 1, -1, -1, GF / DEG),
+    Unit::new("gf.s2/deg", 1, 1, 0, -1, GF / DEG),
+    Unit::new("gf2", 2, 2, -4, 0, GF * GF),
+    Unit::new("gf2/deg2", 2, 2, -4, -2, GF * GF / (DEG * DEG)),
 ];
-
-const fn simple(name: &'static str, quantity: &'static str, unit: &'static str) -> SimpleType {
-    SimpleType {
-        name,
-        quantity,
-        unit,
-    }
-}
 
 /// TypeDefinitions: one type per recurring quantity.
 pub static TYPES: [SimpleType; 17] = [
-    simple("Angle", "Angle", "deg"),
-    simple("AngularVelocity", "AngularVelocity", "deg/s"),
-    simple("Force", "Force", "gf"),
-    simple("Time", "Time", "s"),
-    simple("Inertia", "MomentOfInertia", "gf.s2/deg"),
-    simple("Damping", "RotationalDampingConstant", "gf.s/deg"),
-    simple("Stiffness", "RotationalSpringConstant", "gf/deg"),
-    simple("ForceSquared", "ForceSquared", "gf2"),
-    simple(
+    SimpleType::new("Angle", "Angle", "deg"),
+    SimpleType::new("AngularVelocity", "AngularVelocity", "deg/s"),
+    SimpleType::new("Force", "Force", "gf"),
+    SimpleType::new("Time", "Time", "s"),
+    SimpleType::new("Inertia", "MomentOfInertia", "gf.s2/deg"),
+    SimpleType::new("Damping", "RotationalDampingConstant", "gf.s/deg"),
+    SimpleType::new("Stiffness", "RotationalSpringConstant", "gf/deg"),
+    SimpleType::new("ForceSquared", "ForceSquared", "gf2"),
+    SimpleType::new(
         "ForceSquaredPerAngleSquared",
         "ForceSquaredPerAngleSquared",
         "gf2/deg2",
     ),
-    simple("PerAngle", "PerAngle", "1/deg"),
-    simple("Dimensionless", "Dimensionless", "1"),
-    simple("InverseAngularVelocity", "InverseAngularVelocity", "s/deg"),
-    simple("NodeDisplacement", "Angle", "deg"),
-    simple("NodeVelocity", "AngularVelocity", "deg/s"),
-    simple("AngularAcceleration", "AngularAcceleration", "deg/s2"),
-    simple("NodeAcceleration", "AngularAcceleration", "deg/s2"),
-    simple("ForceRate", "ForceRate", "gf/s"),
+    SimpleType::new("PerAngle", "PerAngle", "1/deg"),
+    SimpleType::new("Dimensionless", "Dimensionless", "1"),
+    SimpleType::new("InverseAngularVelocity", "InverseAngularVelocity", "s/deg"),
+    SimpleType::new("NodeDisplacement", "Angle", "deg"),
+    SimpleType::new("NodeVelocity", "AngularVelocity", "deg/s"),
+    SimpleType::new("AngularAcceleration", "AngularAcceleration", "deg/s2"),
+    SimpleType::new("NodeAcceleration", "AngularAcceleration", "deg/s2"),
+    SimpleType::new("ForceRate", "ForceRate", "gf/s"),
 ];
 
 /// An output (initial calculated) read from the plant.

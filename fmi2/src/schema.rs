@@ -172,6 +172,38 @@ pub struct Unit {
     pub factor: f64,
 }
 
+impl Unit {
+    /// A unit from its SI base-unit exponents and factor.
+    pub const fn new(name: &'static str, kg: i32, m: i32, s: i32, rad: i32, factor: f64) -> Unit {
+        Unit {
+            name,
+            kg,
+            m,
+            s,
+            rad,
+            factor,
+        }
+    }
+}
+
+/// gram-force in newton (the force unit of the oculomotor literature).
+pub const GRAM_FORCE: f64 = 0.009_806_65;
+/// degree in radian.
+pub const DEGREE: f64 = std::f64::consts::PI / 180.0;
+
+/// The units every FMU of this workspace shares (same names and factors everywhere).
+pub mod units {
+    use super::{DEGREE, GRAM_FORCE, Unit};
+    /// Dimensionless.
+    pub const ONE: Unit = Unit::new("1", 0, 0, 0, 0, 1.0);
+    /// Second.
+    pub const SECOND: Unit = Unit::new("s", 0, 0, 1, 0, 1.0);
+    /// Degree (also the degree-equivalent of muscle-path lengths).
+    pub const DEG: Unit = Unit::new("deg", 0, 0, 0, 1, DEGREE);
+    /// Gram-force.
+    pub const GF: Unit = Unit::new("gf", 1, 1, -2, 0, GRAM_FORCE);
+}
+
 /// A Real SimpleType of TypeDefinitions.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SimpleType {
@@ -181,6 +213,17 @@ pub struct SimpleType {
     pub quantity: &'static str,
     /// Unit (one of the FMU's [`Unit`]s).
     pub unit: &'static str,
+}
+
+impl SimpleType {
+    /// A type of `quantity` in `unit`.
+    pub const fn new(name: &'static str, quantity: &'static str, unit: &'static str) -> Self {
+        SimpleType {
+            name,
+            quantity,
+            unit,
+        }
+    }
 }
 
 /// DefaultExperiment of modelDescription.xml.

@@ -13,44 +13,17 @@ use crate::pulse_step::SaccadeCommand;
 /// GUID of this build of the interface; change it whenever the variable table changes.
 pub const GUID: &str = "{3c9e4b71-52d8-4f0a-b6e2-9a1d7c5f0e39}";
 
-/// gram-force in newton.
-const GF: f64 = 0.009_806_65;
-/// degree in radian.
-const DEG: f64 = std::f64::consts::PI / 180.0;
-
-const fn unit(name: &'static str, kg: i32, m: i32, s: i32, rad: i32, factor: f64) -> Unit {
-    Unit {
-        name,
-        kg,
-        m,
-        s,
-        rad,
-        factor,
-    }
-}
+use fmi2::schema::units;
 
 /// UnitDefinitions (the same names and factors as the plant's).
-pub static UNITS: [Unit; 4] = [
-    unit("1", 0, 0, 0, 0, 1.0),
-    unit("s", 0, 0, 1, 0, 1.0),
-    unit("deg", 0, 0, 0, 1, DEG),
-    unit("gf", 1, 1, -2, 0, GF),
-];
-
-const fn simple(name: &'static str, quantity: &'static str, unit: &'static str) -> SimpleType {
-    SimpleType {
-        name,
-        quantity,
-        unit,
-    }
-}
+pub static UNITS: [Unit; 4] = [units::ONE, units::SECOND, units::DEG, units::GF];
 
 /// TypeDefinitions.
 pub static TYPES: [SimpleType; 4] = [
-    simple("Angle", "Angle", "deg"),
-    simple("Force", "Force", "gf"),
-    simple("Time", "Time", "s"),
-    simple("Flag", "Dimensionless", "1"),
+    SimpleType::new("Angle", "Angle", "deg"),
+    SimpleType::new("Force", "Force", "gf"),
+    SimpleType::new("Time", "Time", "s"),
+    SimpleType::new("Flag", "Dimensionless", "1"),
 ];
 
 /// A neural-drive output.
