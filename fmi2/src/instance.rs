@@ -521,6 +521,7 @@ impl<M: Model> Instance<M> {
         }
         self.core.time = start_time;
         self.core.stop_time = stop_time;
+        self.core.model.set_start_time(start_time);
         Ok(Status::Ok)
     }
 

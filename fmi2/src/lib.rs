@@ -49,6 +49,10 @@ pub trait Model: Clone + Send + 'static {
     /// A model with every variable at its start value (after fmi2Instantiate and fmi2Reset).
     fn new() -> Self;
 
+    /// The start time of fmi2SetupExperiment (0 unless the environment says otherwise), s: for
+    /// models whose outputs depend on time before the first step.
+    fn set_start_time(&mut self, _start_time: f64) {}
+
     /// Recomputes the values that initialization calculates (the initial state, outputs) from the
     /// parameters in force. Called on entering initialization mode and after every value set
     /// before initialization ends, so that fmi2GetReal in initialization mode is consistent.

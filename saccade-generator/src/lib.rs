@@ -128,6 +128,11 @@ impl fmi2::Model for Generator {
         Ok(Outcome::Ok)
     }
 
+    /// Outputs before the first step are the drives at the start time.
+    fn set_start_time(&mut self, start_time: f64) {
+        self.time = start_time;
+    }
+
     fn do_step(&mut self, time: f64, step: f64, _log: &dyn Log) -> Result<Outcome, GeneratorError> {
         self.time = time + step;
         Ok(Outcome::Ok)
@@ -135,3 +140,44 @@ impl fmi2::Model for Generator {
 }
 
 fmi2::export_fmi2!(Generator);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fmi2::instance::{Interface, Logger};
+
+    #[test]
+    fn outputs_follow_the_start_time_of_the_experiment() {
+        // An experiment starting at 2 s: with the onset (vr 101) at 1 s the saccade is over
+        // before the start, so the outputs in initialization are already the 10 deg step; with
+        // the onset at 2.05 s they are at rest until then, then the pulse.
+        let initialized = |onset: f64| {
+            let mut instance = fmi2::Instance::<Generator>::new(
+                "g".into(),
+                Interface::CoSimulation,
+                Logger::new(None, false),
+            );
+            instance.setup_experiment(2.0, None).unwrap();
+            instance.set_real(&[101], &[onset]).unwrap();
+            instance.enter_initialization_mode().unwrap();
+            instance.exit_initialization_mode().unwrap();
+            instance
+        };
+        let drives = |instance: &fmi2::Instance<Generator>| {
+            let mut values = [0.0; 2];
+            instance.get_real(&[1, 2], &mut values).unwrap();
+            values
+        };
+        let past = initialized(1.0);
+        let [n1, n2] = drives(&past);
+        assert!((n1 - 44.1).abs() < 1e-12 && (n2 - 13.2).abs() < 1e-12, "{n1} {n2}");
+        let mut later = initialized(2.05);
+        assert_eq!(drives(&later), [20.6, 20.6]);
+        let mut t = 2.0;
+        for _ in 0..50 {
+            later.do_step(t, 1e-3).unwrap();
+            t += 1e-3;
+        }
+        assert_eq!(drives(&later), [165.0, 0.5]);
+    }
+}
