@@ -136,6 +136,24 @@ def test_me_cvode_matches_cs_and_reference(fmu_path, saccade_input, cs_result, r
     assert ok, "\n".join(report)
 
 
+def test_me_command_line_cvode_matches_cs(fmu_path, input_csv, cs_result, tmp_path):
+    """The command line users type: ``fmpy simulate --interface-type ModelExchange``."""
+    from fmpy.util import read_csv
+    out = tmp_path / "me.csv"
+    r = subprocess.run(
+        [sys.executable, "-m", "fmpy", "simulate", str(fmu_path),
+         "--interface-type", "ModelExchange", "--solver", "CVode",
+         "--relative-tolerance", "1e-10", "--input-file", str(input_csv),
+         "--output-interval", str(DT), "--stop-time", str(STOP),
+         "--output-variables", *OUTPUTS, "--output-file", str(out)],
+        capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stdout + r.stderr
+    me = drop_event_duplicates(read_csv(str(out)))
+    np.testing.assert_array_equal(me["time"], cs_result["time"])
+    for name in TOL:
+        assert max_err(me, cs_result, name) < TOL[name], name
+
+
 def test_me_euler(fmu_path, saccade_input, cs_result):
     """fmpy's forward Euler takes one step per output interval, so the output
     interval is the step; first-order convergence to the CS result (stop at
