@@ -559,65 +559,11 @@ pub static INFO: ModelInfo<Plant> = ModelInfo {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use fmi2::Model;
-    use std::collections::HashSet;
 
     #[test]
-    fn names_and_value_references_are_unique() {
-        let names: HashSet<_> = VARIABLES.iter().map(|v| v.name).collect();
-        let vrs: HashSet<_> = VARIABLES.iter().map(|v| v.value_reference).collect();
-        assert_eq!(names.len(), VARIABLES.len());
-        assert_eq!(vrs.len(), VARIABLES.len());
-    }
-
-    #[test]
-    fn start_values_are_what_a_new_plant_holds() {
-        let plant = Plant::new();
-        for v in VARIABLES.iter() {
-            let settable = matches!(v.causality, Causality::Input | Causality::Parameter);
-            assert_eq!(v.start.is_some(), settable, "{}", v.name);
-            assert_eq!(v.set.is_some(), settable, "{}", v.name);
-            if let Some(start) = v.start {
-                assert_eq!((v.get)(&plant), start, "{}", v.name);
-                assert!(v.bound.admits(start), "{}", v.name);
-            }
-        }
-    }
-
-    #[test]
-    fn setters_write_what_getters_read() {
-        for v in VARIABLES.iter() {
-            if let Some(set) = v.set {
-                let mut plant = Plant::new();
-                let value = v.start.unwrap() * 1.5 + 0.25;
-                set(&mut plant, value);
-                assert_eq!((v.get)(&plant), value, "{}", v.name);
-                // and nothing else changed
-                for other in VARIABLES
-                    .iter()
-                    .filter(|o| o.value_reference != v.value_reference)
-                {
-                    if other.set.is_some() {
-                        assert_eq!(
-                            (other.get)(&plant),
-                            other.start.unwrap(),
-                            "{} touched {}",
-                            v.name,
-                            other.name
-                        );
-                    }
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn every_declared_type_and_unit_exists() {
-        for v in VARIABLES.iter() {
-            let ty = TYPES.iter().find(|t| t.name == v.declared_type);
-            let ty = ty.unwrap_or_else(|| panic!("{}: no type {}", v.name, v.declared_type));
-            assert!(UNITS.iter().any(|u| u.name == ty.unit), "{}", ty.unit);
-        }
+    fn the_variable_table_is_consistent() {
+        let problems = fmi2::table_problems::<Plant>();
+        assert!(problems.is_empty(), "{problems:#?}");
     }
 
     #[test]

@@ -1330,6 +1330,11 @@ mod tests {
     }
 
     #[test]
+    fn the_toy_table_is_consistent() {
+        assert_eq!(crate::table_problems::<Decay>(), Vec::<String>::new());
+    }
+
+    #[test]
     fn debug_logging_categories() {
         let mut logger = Logger::new(Some(Box::new(|_, _, _| {})), false);
         assert!(!logger.enabled(LogCategory::Events));

@@ -148,3 +148,74 @@ pub fn load_variable<M: Model>(
     set(model, value);
     Ok(())
 }
+
+/// Consistency checks of a model's variable table, for each FMU's tests: unique names and value
+/// references, start values exactly for settable variables and equal to what [`Model::new`]
+/// holds, start values admitted by their bounds, every setter writing what its getter reads and
+/// nothing else, every declared type and unit defined, every continuous state and derivative in
+/// the table. Returns the problems found (empty when the table is consistent).
+pub fn table_problems<M: Model>() -> Vec<String> {
+    let info = M::info();
+    let mut problems = Vec::new();
+    let variables = info.variables;
+    for (i, v) in variables.iter().enumerate() {
+        for w in &variables[..i] {
+            if w.name == v.name || w.value_reference == v.value_reference {
+                problems.push(format!(
+                    "{} and {} share a name or value reference",
+                    w.name, v.name
+                ));
+            }
+        }
+        let settable = matches!(v.causality, Causality::Input | Causality::Parameter);
+        if v.start.is_some() != settable || v.set.is_some() != settable {
+            problems.push(format!(
+                "{}: start/setter must be present exactly when settable",
+                v.name
+            ));
+        }
+        if let Some(start) = v.start {
+            if (v.get)(&M::new()) != start {
+                problems.push(format!(
+                    "{}: a new model does not hold the start value {start}",
+                    v.name
+                ));
+            }
+            if !v.bound.admits(start) {
+                problems.push(format!("{}: start {start} is outside its bound", v.name));
+            }
+        }
+        if let (Some(set), Some(start)) = (v.set, v.start) {
+            let mut model = M::new();
+            let value = if start == 0.0 { 0.75 } else { start * 1.5 };
+            set(&mut model, value);
+            if (v.get)(&model) != value {
+                problems.push(format!(
+                    "{}: the getter does not read what the setter wrote",
+                    v.name
+                ));
+            }
+            for other in variables
+                .iter()
+                .filter(|o| o.set.is_some() && o.name != v.name)
+            {
+                if (other.get)(&model) != other.start.unwrap_or(f64::NAN) {
+                    problems.push(format!("setting {} changed {}", v.name, other.name));
+                }
+            }
+        }
+        match info.types.iter().find(|t| t.name == v.declared_type) {
+            None => problems.push(format!("{}: no type {}", v.name, v.declared_type)),
+            Some(t) if !info.units.iter().any(|u| u.name == t.unit) => {
+                problems.push(format!("type {}: no unit {}", t.name, t.unit))
+            }
+            Some(_) => {}
+        }
+    }
+    for state in M::CONTINUOUS_STATES {
+        if info.variable(state.state).is_none() || info.variable(state.derivative).is_none() {
+            problems.push(format!("continuous state {state:?} not in the table"));
+        }
+    }
+    problems
+}

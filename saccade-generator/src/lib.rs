@@ -170,7 +170,10 @@ mod tests {
         };
         let past = initialized(1.0);
         let [n1, n2] = drives(&past);
-        assert!((n1 - 44.1).abs() < 1e-12 && (n2 - 13.2).abs() < 1e-12, "{n1} {n2}");
+        assert!(
+            (n1 - 44.1).abs() < 1e-12 && (n2 - 13.2).abs() < 1e-12,
+            "{n1} {n2}"
+        );
         let mut later = initialized(2.05);
         assert_eq!(drives(&later), [20.6, 20.6]);
         let mut t = 2.0;

@@ -243,48 +243,11 @@ mod tests {
     use super::*;
     use crate::GeneratorError;
     use fmi2::Model;
-    use std::collections::HashSet;
 
     #[test]
-    fn names_and_value_references_are_unique() {
-        let names: HashSet<_> = VARIABLES.iter().map(|v| v.name).collect();
-        let vrs: HashSet<_> = VARIABLES.iter().map(|v| v.value_reference).collect();
-        assert_eq!(names.len(), VARIABLES.len());
-        assert_eq!(vrs.len(), VARIABLES.len());
-    }
-
-    #[test]
-    fn start_values_are_what_a_new_generator_holds() {
-        let generator = Generator::new();
-        for v in VARIABLES.iter() {
-            let settable = v.causality == Causality::Parameter;
-            assert_eq!(v.start.is_some(), settable, "{}", v.name);
-            assert_eq!(v.set.is_some(), settable, "{}", v.name);
-            if let Some(start) = v.start {
-                assert_eq!((v.get)(&generator), start, "{}", v.name);
-                assert!(v.bound.admits(start), "{}", v.name);
-            }
-        }
-    }
-
-    #[test]
-    fn setters_write_what_getters_read() {
-        for v in VARIABLES.iter() {
-            if let Some(set) = v.set {
-                let mut generator = Generator::new();
-                set(&mut generator, 0.75);
-                assert_eq!((v.get)(&generator), 0.75, "{}", v.name);
-            }
-        }
-    }
-
-    #[test]
-    fn every_declared_type_and_unit_exists() {
-        for v in VARIABLES.iter() {
-            let ty = TYPES.iter().find(|t| t.name == v.declared_type);
-            let ty = ty.unwrap_or_else(|| panic!("{}: no type {}", v.name, v.declared_type));
-            assert!(UNITS.iter().any(|u| u.name == ty.unit), "{}", ty.unit);
-        }
+    fn the_variable_table_is_consistent() {
+        let problems = fmi2::table_problems::<Generator>();
+        assert!(problems.is_empty(), "{problems:#?}");
     }
 
     #[test]
