@@ -1127,8 +1127,8 @@ mod tests {
         description: "toy",
         version: "0",
         license: "none",
-        units: &[],
-        types: &[],
+        units: &[crate::schema::units::ONE],
+        types: &[crate::SimpleType::new("T", "Dimensionless", "1")],
         default_experiment: DefaultExperiment {
             start_time: 0.0,
             stop_time: 1.0,
@@ -1331,6 +1331,7 @@ mod tests {
 
     #[test]
     fn the_toy_table_is_consistent() {
+        // (Without its TypeDefinitions the check reports "x: no type T" for every variable.)
         assert_eq!(crate::table_problems::<Decay>(), Vec::<String>::new());
     }
 
