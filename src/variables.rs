@@ -21,7 +21,7 @@ pub static UNITS: [Unit; 14] = [
     units::ONE,
     units::SECOND,
     units::DEG,
-    Unit::new("deg/s", 0, 0, -1, 1, DEG),
+    units::DEG_PER_S,
     Unit::new("deg/s2", 0, 0, -2, 1, DEG),
     Unit::new("gf/s", 1, 1, -3, 0, GF),
     Unit::new("1/deg", 0, 0, 0, -1, 1.0 / DEG),

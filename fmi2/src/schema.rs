@@ -200,6 +200,8 @@ pub mod units {
     pub const SECOND: Unit = Unit::new("s", 0, 0, 1, 0, 1.0);
     /// Degree (also the degree-equivalent of muscle-path lengths).
     pub const DEG: Unit = Unit::new("deg", 0, 0, 0, 1, DEGREE);
+    /// Degree per second.
+    pub const DEG_PER_S: Unit = Unit::new("deg/s", 0, 0, -1, 1, DEGREE);
     /// Gram-force.
     pub const GF: Unit = Unit::new("gf", 1, 1, -2, 0, GRAM_FORCE);
 }

@@ -81,30 +81,42 @@ fn write_document<M: Model>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io:
     Ok(())
 }
 
+/// The capability attributes that ModelExchange and CoSimulation share, in schema order.
+fn shared_capabilities<M: Model>(info: &ModelInfo<M>) -> [(&'static str, &'static str); 2] {
+    [
+        ("modelIdentifier", info.model_identifier),
+        ("needsExecutionTool", "false"),
+    ]
+}
+
+/// The capability attributes that follow the interface-specific ones, in schema order.
+fn shared_memory_and_state_capabilities<M: Model>() -> [(&'static str, &'static str); 5] {
+    [
+        ("canBeInstantiatedOnlyOncePerProcess", "false"),
+        ("canNotUseMemoryManagementFunctions", "true"),
+        (
+            "canGetAndSetFMUstate",
+            flag(Capabilities::GET_AND_SET_FMU_STATE),
+        ),
+        (
+            "canSerializeFMUstate",
+            flag(Capabilities::SERIALIZE_FMU_STATE),
+        ),
+        (
+            "providesDirectionalDerivative",
+            flag(M::PROVIDES_DIRECTIONAL_DERIVATIVE),
+        ),
+    ]
+}
+
 fn write_model_exchange<M: Model>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result<()> {
     w.create_element("ModelExchange")
-        .with_attributes([
-            ("modelIdentifier", info.model_identifier),
-            ("needsExecutionTool", "false"),
-            (
-                "completedIntegratorStepNotNeeded",
-                flag(Capabilities::COMPLETED_INTEGRATOR_STEP_NOT_NEEDED),
-            ),
-            ("canBeInstantiatedOnlyOncePerProcess", "false"),
-            ("canNotUseMemoryManagementFunctions", "true"),
-            (
-                "canGetAndSetFMUstate",
-                flag(Capabilities::GET_AND_SET_FMU_STATE),
-            ),
-            (
-                "canSerializeFMUstate",
-                flag(Capabilities::SERIALIZE_FMU_STATE),
-            ),
-            (
-                "providesDirectionalDerivative",
-                flag(M::PROVIDES_DIRECTIONAL_DERIVATIVE),
-            ),
-        ])
+        .with_attributes(shared_capabilities(info))
+        .with_attribute((
+            "completedIntegratorStepNotNeeded",
+            flag(Capabilities::COMPLETED_INTEGRATOR_STEP_NOT_NEEDED),
+        ))
+        .with_attributes(shared_memory_and_state_capabilities::<M>())
         .write_empty()?;
     Ok(())
 }
@@ -112,9 +124,8 @@ fn write_model_exchange<M: Model>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) 
 fn write_co_simulation<M: Model>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result<()> {
     let max_order = Capabilities::MAX_OUTPUT_DERIVATIVE_ORDER.to_string();
     w.create_element("CoSimulation")
+        .with_attributes(shared_capabilities(info))
         .with_attributes([
-            ("modelIdentifier", info.model_identifier),
-            ("needsExecutionTool", "false"),
             (
                 "canHandleVariableCommunicationStepSize",
                 flag(Capabilities::VARIABLE_STEP),
@@ -125,22 +136,40 @@ fn write_co_simulation<M: Model>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -
             ),
             ("maxOutputDerivativeOrder", max_order.as_str()),
             ("canRunAsynchronuously", "false"),
-            ("canBeInstantiatedOnlyOncePerProcess", "false"),
-            ("canNotUseMemoryManagementFunctions", "true"),
-            (
-                "canGetAndSetFMUstate",
-                flag(Capabilities::GET_AND_SET_FMU_STATE),
-            ),
-            (
-                "canSerializeFMUstate",
-                flag(Capabilities::SERIALIZE_FMU_STATE),
-            ),
-            (
-                "providesDirectionalDerivative",
-                flag(M::PROVIDES_DIRECTIONAL_DERIVATIVE),
-            ),
         ])
+        .with_attributes(shared_memory_and_state_capabilities::<M>())
         .write_empty()?;
+    Ok(())
+}
+
+/// Writes one unit as `<{unit_tag} name=..><{base_tag} kg=.. m=.. s=.. rad=.. factor=../>` (the
+/// shape shared by FMI's UnitDefinitions and SSP's ssc:Unit).
+pub fn write_unit(
+    w: &mut Writer<Vec<u8>>,
+    unit_tag: &str,
+    base_tag: &str,
+    unit: &crate::Unit,
+) -> io::Result<()> {
+    w.create_element(unit_tag)
+        .with_attribute(("name", unit.name))
+        .write_inner_content(|w| {
+            let mut base = w.create_element(base_tag);
+            for (name, exponent) in [
+                ("kg", unit.kg),
+                ("m", unit.m),
+                ("s", unit.s),
+                ("rad", unit.rad),
+            ] {
+                if exponent != 0 {
+                    base = base.with_attribute((name, exponent.to_string().as_str()));
+                }
+            }
+            if unit.factor != 1.0 {
+                base = base.with_attribute(("factor", real(unit.factor).as_str()));
+            }
+            base.write_empty()?;
+            Ok(())
+        })?;
     Ok(())
 }
 
@@ -148,26 +177,7 @@ fn write_units<M: Model>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Re
     w.create_element("UnitDefinitions")
         .write_inner_content(|w| {
             for unit in info.units {
-                w.create_element("Unit")
-                    .with_attribute(("name", unit.name))
-                    .write_inner_content(|w| {
-                        let mut base = w.create_element("BaseUnit");
-                        for (name, exponent) in [
-                            ("kg", unit.kg),
-                            ("m", unit.m),
-                            ("s", unit.s),
-                            ("rad", unit.rad),
-                        ] {
-                            if exponent != 0 {
-                                base = base.with_attribute((name, exponent.to_string().as_str()));
-                            }
-                        }
-                        if unit.factor != 1.0 {
-                            base = base.with_attribute(("factor", real(unit.factor).as_str()));
-                        }
-                        base.write_empty()?;
-                        Ok(())
-                    })?;
+                write_unit(w, "Unit", "BaseUnit", unit)?;
             }
             Ok(())
         })?;

@@ -7,6 +7,7 @@
 
 use std::io::{self, Write};
 
+use fmi2::schema::units;
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, Event};
 use zip::CompressionMethod;
@@ -119,19 +120,14 @@ const SYSTEM_OUTPUTS: &[(&str, &str, &str)] = &[
 ];
 
 /// A unit: name, SI base-unit exponents, factor to SI.
-type UnitDefinition = (&'static str, &'static [(&'static str, i32)], f64);
-
-/// Units (SSP's ssc:Unit with SI base-unit exponents), the same as the FMUs'.
-const UNITS: &[UnitDefinition] = &[
-    ("1", &[], 1.0),
-    ("s", &[("s", 1)], 1.0),
-    ("deg", &[("rad", 1)], std::f64::consts::PI / 180.0),
-    (
-        "deg/s",
-        &[("s", -1), ("rad", 1)],
-        std::f64::consts::PI / 180.0,
-    ),
-    ("gf", &[("kg", 1), ("m", 1), ("s", -2)], 0.009_806_65),
+/// The units of the SSD's connectors: the FMUs' own (fmi2's shared units), so that names and
+/// factors agree with their modelDescription.xml.
+const UNITS: [fmi2::Unit; 5] = [
+    units::ONE,
+    units::SECOND,
+    units::DEG,
+    units::DEG_PER_S,
+    units::GF,
 ];
 
 fn real(value: f64) -> String {
@@ -320,20 +316,8 @@ fn parameter_binding(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
 
 fn write_units(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
     w.create_element("ssd:Units").write_inner_content(|w| {
-        for &(name, exponents, factor) in UNITS {
-            w.create_element("ssc:Unit")
-                .with_attribute(("name", name))
-                .write_inner_content(|w| {
-                    let mut base = w.create_element("ssc:BaseUnit");
-                    for &(base_name, exponent) in exponents {
-                        base = base.with_attribute((base_name, exponent.to_string().as_str()));
-                    }
-                    if factor != 1.0 {
-                        base = base.with_attribute(("factor", real(factor).as_str()));
-                    }
-                    base.write_empty()?;
-                    Ok(())
-                })?;
+        for unit in &UNITS {
+            fmi2::xml::write_unit(w, "ssc:Unit", "ssc:BaseUnit", unit)?;
         }
         Ok(())
     })?;
