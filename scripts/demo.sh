@@ -7,7 +7,5 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
-scripts/setup-system.sh
-cargo run --release -q -p fmu-build
-scripts/setup-venv.sh >/dev/null
+scripts/prepare.sh
 .venv/bin/python scripts/saccade_demo.py "$@"
