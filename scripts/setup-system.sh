@@ -1,10 +1,15 @@
 #!/usr/bin/env bash
 # System packages the build needs on a fresh machine: libclang for fmi-sys's bindgen.
-# Idempotent: does nothing when libclang is already there.
+# Idempotent: does nothing when libclang-dev (or a LIBCLANG_PATH of the user's) is there.
+#
+# The check looks for the development link libclang.so of libclang-dev: a fresh Debian machine
+# already has libclang-cpp.so.14 (another library, of no use to bindgen), so a loose pattern such
+# as libclang*.so* would skip the install and the build would fail.
 set -euo pipefail
 
 have_libclang() {
-    ls /usr/lib/llvm-*/lib/libclang.so* /usr/lib/x86_64-linux-gnu/libclang*.so* >/dev/null 2>&1
+    [ -n "${LIBCLANG_PATH:-}" ] && return 0
+    ls /usr/lib/llvm-*/lib/libclang.so /usr/lib/x86_64-linux-gnu/libclang.so >/dev/null 2>&1
 }
 
 if have_libclang; then
