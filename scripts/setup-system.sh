@@ -8,8 +8,16 @@
 set -euo pipefail
 
 have_libclang() {
-    [ -n "${LIBCLANG_PATH:-}" ] && return 0
-    ls /usr/lib/llvm-*/lib/libclang.so /usr/lib/x86_64-linux-gnu/libclang.so >/dev/null 2>&1
+    if [ -n "${LIBCLANG_PATH:-}" ]; then
+        return 0
+    fi
+    local candidate
+    for candidate in /usr/lib/llvm-*/lib/libclang.so /usr/lib/x86_64-linux-gnu/libclang.so; do
+        if [ -e "$candidate" ]; then
+            return 0
+        fi
+    done
+    return 1
 }
 
 if have_libclang; then
