@@ -1240,11 +1240,7 @@ fn a_negative_tendon_force_warns_once_and_stepping_continues() {
     let mut first_negative = None;
     for ms in 0..400 {
         // The 30 deg pulse-step, then all drive cut at 150 ms.
-        let (n1, n2) = if ms < 150 {
-            pulse_step(amplitude, ms)
-        } else {
-            (0.0, 0.0)
-        };
+        let (n1, n2) = pulse_step_then_drive_cut(amplitude, ms);
         assert_eq!(inst.set(&[(vr::N1, n1), (vr::N2, n2)]), OK);
         let status = inst.do_step(t, h);
         t += h;

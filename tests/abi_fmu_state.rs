@@ -253,13 +253,7 @@ fn the_warn_once_flag_is_part_of_the_fmu_state() {
         1.0,
         &[(vr::TAU1_ACT, (11.7 - 0.2 * amplitude) * 1e-3)],
     );
-    let drive = |ms: u32| {
-        if ms < 150 {
-            pulse_step(amplitude, ms)
-        } else {
-            (0.0, 0.0)
-        }
-    };
+    let drive = |ms: u32| pulse_step_then_drive_cut(amplitude, ms);
     let go = |inst: &mut Instance, range: std::ops::Range<u32>| -> (Vec<f64>, Vec<u32>) {
         let mut warned = Vec::new();
         for ms in range {

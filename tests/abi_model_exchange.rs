@@ -807,11 +807,7 @@ fn model_exchange_negative_tendon_force_warns_once_with_the_time() {
     let mut cs = Instance::initialized("cs-negative", 1.0, &tau);
     let mut found = None;
     for ms in 0..400 {
-        let (n1, n2) = if ms < 150 {
-            pulse_step(amplitude, ms)
-        } else {
-            (0.0, 0.0)
-        };
+        let (n1, n2) = pulse_step_then_drive_cut(amplitude, ms);
         assert_eq!(cs.set(&[(vr::N1, n1), (vr::N2, n2)]), OK);
         let (_, now) = cs.real_status(fmi2StatusKind_fmi2LastSuccessfulTime);
         if cs.do_step(now, H) == fmi2Status_fmi2Warning {

@@ -645,6 +645,16 @@ pub fn pulse_step(amplitude: f64, ms: u32) -> (f64, f64) {
     (n1, n2)
 }
 
+/// The negative-tendon-force scenario (model.md §2, forces are not clamped): the pulse-step of
+/// `amplitude`, then all drive cut at 150 ms.
+pub fn pulse_step_then_drive_cut(amplitude: f64, ms: u32) -> (f64, f64) {
+    if ms < 150 {
+        pulse_step(amplitude, ms)
+    } else {
+        (0.0, 0.0)
+    }
+}
+
 /// The committed modelDescription.xml of the FMU (kept in sync with the binary by
 /// tests/model_description.rs).
 pub fn model_description() -> String {
