@@ -1,10 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="saccade_generator" guid="{3c9e4b71-52d8-4f0a-b6e2-9a1d7c5f0e39}" description="Pulse-step saccade generator (Martin &amp; Schovanec 1998, section 4.2 of docs/model.md): neural drives N1, N2 of the eye plant&apos;s two recti for one saccade, with an optional pulse-height cap and antagonist floor" version="0.1.0" license="MIT OR Apache-2.0" generationTool="oculomotor-fmu fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="saccade_generator" guid="{3c9e4b71-52d8-4f0a-b6e2-9a1d7c5f0e40}" description="Pulse-step saccade generator (Martin &amp; Schovanec 1998, section 4.2 of docs/model.md): neural drives N1, N2 of the eye plant&apos;s two recti for one saccade, with an optional pulse-height cap and antagonist floor" version="0.1.0" license="MIT OR Apache-2.0" generationTool="oculomotor-fmu fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="saccade_generator" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
-    <Unit name="1">
-      <BaseUnit/>
-    </Unit>
     <Unit name="s">
       <BaseUnit s="1"/>
     </Unit>
@@ -24,9 +21,6 @@
     </SimpleType>
     <SimpleType name="Time">
       <Real quantity="Time" unit="s"/>
-    </SimpleType>
-    <SimpleType name="Flag">
-      <Real quantity="Dimensionless" unit="1"/>
     </SimpleType>
   </TypeDefinitions>
   <LogCategories>
@@ -63,8 +57,8 @@
       <Real declaredType="Force" unit="gf" start="0.0" min="0.0"/>
     </ScalarVariable>
     <!-- index 7 -->
-    <ScalarVariable name="antagonist_floor" valueReference="104" description="1 = floor the antagonist step at 0 and add the deficit to the agonist step (keeps N1s - N2s = 3.09|A|); 0 = the seed&apos;s 20.6 - 0.74|A|, negative above 27.8 deg" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Flag" unit="1" start="0.0" min="0.0" max="1.0"/>
+    <ScalarVariable name="antagonist_floor" valueReference="104" description="true = floor the antagonist step at 0 and add the deficit to the agonist step (keeps N1s - N2s = 3.09|A|); false = the seed&apos;s 20.6 - 0.74|A|, negative above 27.8 deg" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 8 -->
     <ScalarVariable name="N0" valueReference="105" description="Drive of both muscles at rest (the plant&apos;s N0)" causality="parameter" variability="fixed" initial="exact">

@@ -57,7 +57,7 @@ def main(argv=None) -> int:
 
     import numpy as np
 
-    options = {"pulse_max": args.pulse_max, "antagonist_floor": float(args.antagonist_floor)}
+    options = {"pulse_max": args.pulse_max, "antagonist_floor": args.antagonist_floor}
     r = ss.simulate_ssp_saccade(args.amplitude, step_size=args.step, stop_time=args.stop_time,
                                 ssp=args.ssp, **options)
     t = r["time"]

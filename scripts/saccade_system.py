@@ -81,7 +81,13 @@ class Slave:
         self.fmu.exitInitializationMode()
 
     def set(self, values: Mapping[str, float]):
-        self.fmu.setReal(self.refs(values), [float(v) for v in values.values()])
+        types = {v.name: v.type for v in self.model_description.modelVariables}
+        flags = {k: v for k, v in values.items() if types[k] == "Boolean"}
+        reals = {k: v for k, v in values.items() if k not in flags}
+        if reals:
+            self.fmu.setReal(self.refs(reals), [float(v) for v in reals.values()])
+        if flags:
+            self.fmu.setBoolean(self.refs(flags), [bool(v) for v in flags.values()])
 
     def get(self, names: Iterable[str]) -> list[float]:
         names = list(names)

@@ -195,10 +195,11 @@ impl fmi2::Model for Plant {
                 .iter()
                 .position(|s| s.derivative == vr)
         };
-        let input_index = |vr: u32| match vr {
-            10 => Some(0),
-            11 => Some(1),
-            _ => None,
+        let info = &variables::INFO;
+        let input_index = |vr: u32| {
+            variables::DRIVE_INPUTS
+                .iter()
+                .position(|name| info.value_reference(name) == vr)
         };
         for (unknown, result) in unknowns.iter().zip(out.iter_mut()) {
             let mut sum = 0.0;
@@ -227,8 +228,8 @@ impl fmi2::Model for Plant {
 
     /// Every settable variable (table order), then the 10 states and the warn-once flag.
     fn save(&self, out: &mut Vec<f64>) {
-        for variable in variables::VARIABLES.iter().filter(|v| v.set.is_some()) {
-            out.push((variable.get)(self));
+        for variable in variables::VARIABLES.iter().filter(|v| v.settable()) {
+            out.push(fmi2::value_bits(variable.read(self, 0.0)));
         }
         out.extend_from_slice(&self.state.to_array());
         out.push(if self.negative_tendon_reported {
@@ -241,7 +242,7 @@ impl fmi2::Model for Plant {
     fn load(&mut self, values: &[f64]) -> Result<(), String> {
         let mut values = values.iter().copied();
         let mut next = || values.next().ok_or("too few values".to_owned());
-        for variable in variables::VARIABLES.iter().filter(|v| v.set.is_some()) {
+        for variable in variables::VARIABLES.iter().filter(|v| v.settable()) {
             fmi2::load_variable(self, variable, next()?)?;
         }
         let mut z = [0.0; STATE_COUNT];

@@ -2,10 +2,7 @@
 //! causality, unit, start value, admissible range, and how it maps onto [`Plant`]) is declared.
 //! Getters, setters, start values, range checks and modelDescription.xml all derive from it.
 
-use fmi2::{
-    Bound, Causality, ContinuousState, DefaultExperiment, Initial, ModelInfo, SimpleType, Unit,
-    Variability, Variable,
-};
+use fmi2::{Bound, ContinuousState, DefaultExperiment, ModelInfo, SimpleType, Unit, Variable};
 
 use crate::model::Parameters;
 use crate::{Plant, SolverSettings};
@@ -59,427 +56,295 @@ pub static TYPES: [SimpleType; 17] = [
     SimpleType::new("ForceRate", "ForceRate", "gf/s"),
 ];
 
-/// An output (initial calculated) read from the plant.
-macro_rules! output {
-    ($name:literal, $vr:literal, $ty:literal, $desc:literal, |$p:ident| $get:expr) => {
-        Variable {
-            name: $name,
-            value_reference: $vr,
-            description: $desc,
-            causality: Causality::Output,
-            variability: Variability::Continuous,
-            initial: Some(Initial::Calculated),
-            declared_type: $ty,
-            start: None,
-            bound: Bound::Finite,
-            get: |$p: &Plant| $get,
-            set: None,
-        }
-    };
-}
-
-/// A local (inspection only) state read from the plant.
-macro_rules! local {
-    ($name:literal, $vr:literal, $ty:literal, $desc:literal, |$p:ident| $get:expr) => {
-        Variable {
-            causality: Causality::Local,
-            ..output!($name, $vr, $ty, $desc, |$p| $get)
-        }
-    };
-}
-
-/// A neural-drive input.
-macro_rules! input {
-    ($name:literal, $vr:literal, $desc:literal, $field:ident) => {
-        Variable {
-            name: $name,
-            value_reference: $vr,
-            description: $desc,
-            causality: Causality::Input,
-            variability: Variability::Continuous,
-            initial: None,
-            declared_type: "Force",
-            start: Some(Parameters::ADOPTED.primary_drive),
-            bound: Bound::Finite,
-            get: |p: &Plant| p.drives.$field,
-            set: Some(|p: &mut Plant, v| p.drives.$field = v),
-        }
-    };
-}
-
-/// A parameter stored at `$group.$path` of [`Plant`], whose start value is the same path of
-/// `$defaults` (the physics' adopted constants, or the solver defaults).
-macro_rules! parameter {
-    ($name:literal, $vr:literal, $ty:literal, $variability:ident, $bound:expr, $desc:literal,
-     $group:ident, $defaults:expr, $($path:ident).+) => {
-        Variable {
-            name: $name,
-            value_reference: $vr,
-            description: $desc,
-            causality: Causality::Parameter,
-            variability: Variability::$variability,
-            initial: Some(Initial::Exact),
-            declared_type: $ty,
-            start: Some($defaults.$($path).+),
-            bound: $bound,
-            get: |p: &Plant| p.$group.$($path).+,
-            set: Some(|p: &mut Plant, v| p.$group.$($path).+ = v),
-        }
-    };
-}
-
-/// A physical parameter of table 4.1 (model.md).
-macro_rules! physical {
-    ($name:literal, $vr:literal, $ty:literal, $variability:ident, $bound:expr, $desc:literal,
-     $($path:ident).+) => {
-        parameter!($name, $vr, $ty, $variability, $bound, $desc,
-                   parameters, Parameters::ADOPTED, $($path).+)
-    };
-}
-
-/// The time derivative of a state (Model Exchange), computed from the current states and inputs.
-macro_rules! state_derivative {
-    ($name:literal, $vr:literal, $ty:literal, $desc:literal, $field:ident) => {
-        Variable {
-            name: $name,
-            value_reference: $vr,
-            description: $desc,
-            causality: Causality::Local,
-            variability: Variability::Continuous,
-            initial: Some(Initial::Calculated),
-            declared_type: $ty,
-            start: None,
-            bound: Bound::Finite,
-            get: |p: &Plant| p.state_derivative().$field,
-            set: None,
-        }
-    };
-}
+use fmi2::Variability::{Fixed, Tunable};
+use fmi2::declare::{calculated_parameter, input, local, output, parameter};
 
 /// Number of variables.
 pub const VARIABLE_COUNT: usize = 44;
 
+/// Start value of the drive inputs: the primary-position drive N0, gf.
+const N0: f64 = Parameters::ADOPTED.primary_drive;
+/// The physics' adopted constants (start values of the physical parameters).
+const P: Parameters = Parameters::ADOPTED;
+/// The solver defaults (start values of the solver parameters).
+const S: SolverSettings = SolverSettings::DEFAULT;
+
 /// ModelVariables, in document order.
 pub static VARIABLES: [Variable<Plant>; VARIABLE_COUNT] = [
-    output!(
-        "theta",
-        1,
-        "Angle",
-        "Eye angle (z1), positive towards muscle 1",
-        |p| p.state.theta
-    ),
-    output!(
-        "theta_dot",
-        2,
-        "AngularVelocity",
-        "Eye angular velocity (z2)",
-        |p| p.state.theta_dot
-    ),
-    output!("F_t1", 3, "Force", "Tendon tension of muscle 1 (z7)", |p| p
-        .state
-        .tendon_force1),
-    output!("F_t2", 4, "Force", "Tendon tension of muscle 2 (z8)", |p| p
-        .state
-        .tendon_force2),
-    output!(
-        "a1",
-        5,
-        "Force",
-        "Activation of muscle 1 (z9), in force units",
-        |p| p.state.activation1
-    ),
-    output!(
-        "a2",
-        6,
-        "Force",
-        "Activation of muscle 2 (z10), in force units",
-        |p| p.state.activation2
-    ),
-    input!(
+    output("theta", 1, "Eye angle (z1), positive towards muscle 1")
+        .real("Angle", |p: &Plant| p.state.theta),
+    output("theta_dot", 2, "Eye angular velocity (z2)")
+        .real("AngularVelocity", |p: &Plant| p.state.theta_dot),
+    output("F_t1", 3, "Tendon tension of muscle 1 (z7)")
+        .real("Force", |p: &Plant| p.state.tendon_force1),
+    output("F_t2", 4, "Tendon tension of muscle 2 (z8)")
+        .real("Force", |p: &Plant| p.state.tendon_force2),
+    output("a1", 5, "Activation of muscle 1 (z9), in force units")
+        .real("Force", |p: &Plant| p.state.activation1),
+    output("a2", 6, "Activation of muscle 2 (z10), in force units")
+        .real("Force", |p: &Plant| p.state.activation2),
+    input(
         "N1",
         10,
         "Neural drive of muscle 1 (agonist of a positive saccade); negative values act as 0",
-        muscle1
-    ),
-    input!(
+    )
+    .real("Force", N0, Bound::Finite, |p: &Plant| p.drives.muscle1, |p, v| p.drives.muscle1 = v),
+    input(
         "N2",
         11,
         "Neural drive of muscle 2 (antagonist of a positive saccade); negative values act as 0",
-        muscle2
-    ),
-    local!(
+    )
+    .real("Force", N0, Bound::Finite, |p: &Plant| p.drives.muscle2, |p, v| p.drives.muscle2 = v),
+    local(
         "s1",
         20,
-        "NodeDisplacement",
         "Muscle-tendon node 1 displacement in the +theta direction (z3), deg-equivalent",
-        |p| p.state.node1
-    ),
-    local!("s1_dot", 21, "NodeVelocity", "Node 1 velocity (z4)", |p| p
-        .state
-        .node1_dot),
-    local!(
+    )
+    .real("NodeDisplacement", |p: &Plant| p.state.node1),
+    local("s1_dot", 21, "Node 1 velocity (z4)").real("NodeVelocity", |p: &Plant| p.state.node1_dot),
+    local(
         "s2",
         22,
-        "NodeDisplacement",
         "Muscle-tendon node 2 displacement in the +theta direction (z5), deg-equivalent",
-        |p| p.state.node2
-    ),
-    local!("s2_dot", 23, "NodeVelocity", "Node 2 velocity (z6)", |p| p
-        .state
-        .node2_dot),
-    Variable {
-        name: "T0",
-        value_reference: 30,
-        description: "Tendon tension at the primary position, N0*F_l(-s0) + F_pe(-s0)",
-        causality: Causality::CalculatedParameter,
-        variability: Variability::Fixed,
-        initial: Some(Initial::Calculated),
-        declared_type: "Force",
-        start: None,
-        bound: Bound::Finite,
-        get: |p: &Plant| p.parameters.primary_tendon_force(),
-        set: None,
-    },
-    state_derivative!(
-        "der(theta)",
-        40,
-        "AngularVelocity",
-        "S1: d(theta)/dt",
-        theta
-    ),
-    state_derivative!(
-        "der(theta_dot)",
-        41,
-        "AngularAcceleration",
-        "S2: d(theta_dot)/dt",
-        theta_dot
-    ),
-    state_derivative!("der(s1)", 42, "NodeVelocity", "S3: d(s1)/dt", node1),
-    state_derivative!(
-        "der(s1_dot)",
-        43,
-        "NodeAcceleration",
-        "S4: d(s1_dot)/dt",
-        node1_dot
-    ),
-    state_derivative!("der(s2)", 44, "NodeVelocity", "S5: d(s2)/dt", node2),
-    state_derivative!(
-        "der(s2_dot)",
-        45,
-        "NodeAcceleration",
-        "S6: d(s2_dot)/dt",
-        node2_dot
-    ),
-    state_derivative!(
-        "der(F_t1)",
-        46,
-        "ForceRate",
-        "S7: d(F_t1)/dt",
-        tendon_force1
-    ),
-    state_derivative!(
-        "der(F_t2)",
-        47,
-        "ForceRate",
-        "S8: d(F_t2)/dt",
-        tendon_force2
-    ),
-    state_derivative!("der(a1)", 48, "ForceRate", "S9: d(a1)/dt", activation1),
-    state_derivative!("der(a2)", 49, "ForceRate", "S10: d(a2)/dt", activation2),
-    physical!(
-        "J",
-        100,
+    )
+    .real("NodeDisplacement", |p: &Plant| p.state.node2),
+    local("s2_dot", 23, "Node 2 velocity (z6)").real("NodeVelocity", |p: &Plant| p.state.node2_dot),
+    calculated_parameter(
+        "T0",
+        30,
+        "Tendon tension at the primary position, N0*F_l(-s0) + F_pe(-s0)",
+    )
+    .real("Force", |p: &Plant| p.parameters.primary_tendon_force()),
+    local("der(theta)", 40, "S1: d(theta)/dt")
+        .real("AngularVelocity", |p: &Plant| p.state_derivative().theta),
+    local("der(theta_dot)", 41, "S2: d(theta_dot)/dt")
+        .real("AngularAcceleration", |p: &Plant| p.state_derivative().theta_dot),
+    local("der(s1)", 42, "S3: d(s1)/dt").real("NodeVelocity", |p: &Plant| p.state_derivative().node1),
+    local("der(s1_dot)", 43, "S4: d(s1_dot)/dt")
+        .real("NodeAcceleration", |p: &Plant| p.state_derivative().node1_dot),
+    local("der(s2)", 44, "S5: d(s2)/dt").real("NodeVelocity", |p: &Plant| p.state_derivative().node2),
+    local("der(s2_dot)", 45, "S6: d(s2_dot)/dt")
+        .real("NodeAcceleration", |p: &Plant| p.state_derivative().node2_dot),
+    local("der(F_t1)", 46, "S7: d(F_t1)/dt")
+        .real("ForceRate", |p: &Plant| p.state_derivative().tendon_force1),
+    local("der(F_t2)", 47, "S8: d(F_t2)/dt")
+        .real("ForceRate", |p: &Plant| p.state_derivative().tendon_force2),
+    local("der(a1)", 48, "S9: d(a1)/dt")
+        .real("ForceRate", |p: &Plant| p.state_derivative().activation1),
+    local("der(a2)", 49, "S10: d(a2)/dt")
+        .real("ForceRate", |p: &Plant| p.state_derivative().activation2),
+    parameter("J", 100, Fixed, "Globe inertia J_g").real(
         "Inertia",
-        Fixed,
+        P.globe_inertia,
         Bound::Positive,
-        "Globe inertia J_g",
-        globe_inertia
+        |p: &Plant| p.parameters.globe_inertia,
+        |p, v| p.parameters.globe_inertia = v,
     ),
-    physical!(
-        "B",
-        101,
+    parameter("B", 101, Fixed, "Globe viscosity B_g").real(
         "Damping",
-        Fixed,
+        P.globe_damping,
         Bound::NonNegative,
-        "Globe viscosity B_g",
-        globe_damping
+        |p: &Plant| p.parameters.globe_damping,
+        |p, v| p.parameters.globe_damping = v,
     ),
-    physical!(
-        "K",
-        102,
+    parameter("K", 102, Fixed, "Globe stiffness K_g").real(
         "Stiffness",
-        Fixed,
+        P.globe_stiffness,
         Bound::NonNegative,
-        "Globe stiffness K_g",
-        globe_stiffness
+        |p: &Plant| p.parameters.globe_stiffness,
+        |p, v| p.parameters.globe_stiffness = v,
     ),
-    physical!(
-        "Kt",
-        103,
+    parameter("Kt", 103, Fixed, "Tendon (series elastic) stiffness K_t").real(
         "Stiffness",
-        Fixed,
+        P.tendon_stiffness,
         Bound::Positive,
-        "Tendon (series elastic) stiffness K_t",
-        tendon_stiffness
+        |p: &Plant| p.parameters.tendon_stiffness,
+        |p, v| p.parameters.tendon_stiffness = v,
     ),
-    physical!(
-        "M",
-        104,
+    parameter("M", 104, Fixed, "Muscle mass lumped at the node M_m").real(
         "Inertia",
-        Fixed,
+        P.node_mass,
         Bound::Positive,
-        "Muscle mass lumped at the node M_m",
-        node_mass
+        |p: &Plant| p.parameters.node_mass,
+        |p, v| p.parameters.node_mass = v,
     ),
-    physical!(
-        "Bm",
-        105,
+    parameter("Bm", 105, Fixed, "Passive muscle viscosity B_m").real(
         "Damping",
-        Fixed,
+        P.muscle_viscosity,
         Bound::NonNegative,
-        "Passive muscle viscosity B_m",
-        muscle_viscosity
+        |p: &Plant| p.parameters.muscle_viscosity,
+        |p, v| p.parameters.muscle_viscosity = v,
     ),
-    physical!(
+    parameter(
         "pe_a",
         106,
-        "Stiffness",
         Fixed,
-        Bound::Finite,
         "F_pe(l) = pe_a*l + sqrt(pe_b*l^2 + pe_c): linear coefficient",
-        passive_linear
+    )
+    .real(
+        "Stiffness",
+        P.passive_linear,
+        Bound::Finite,
+        |p: &Plant| p.parameters.passive_linear,
+        |p, v| p.parameters.passive_linear = v,
     ),
-    physical!(
-        "pe_b",
-        107,
+    parameter("pe_b", 107, Fixed, "F_pe: quadratic coefficient under the root").real(
         "ForceSquaredPerAngleSquared",
-        Fixed,
+        P.passive_quadratic,
         Bound::NonNegative,
-        "F_pe: quadratic coefficient under the root",
-        passive_quadratic
+        |p: &Plant| p.parameters.passive_quadratic,
+        |p, v| p.parameters.passive_quadratic = v,
     ),
-    physical!(
+    parameter(
         "pe_c",
         108,
-        "ForceSquared",
         Fixed,
-        Bound::Positive,
         "F_pe: constant under the root (passive tension at reference length squared)",
-        passive_constant
+    )
+    .real(
+        "ForceSquared",
+        P.passive_constant,
+        Bound::Positive,
+        |p: &Plant| p.parameters.passive_constant,
+        |p, v| p.parameters.passive_constant = v,
     ),
-    physical!(
-        "fl_k",
-        109,
+    parameter("fl_k", 109, Fixed, "Active force-length slope: F_l(l) = 1 + fl_k*l").real(
         "PerAngle",
-        Fixed,
+        P.force_length_slope,
         Bound::Finite,
-        "Active force-length slope: F_l(l) = 1 + fl_k*l",
-        force_length_slope
+        |p: &Plant| p.parameters.force_length_slope,
+        |p, v| p.parameters.force_length_slope = v,
     ),
-    physical!(
+    parameter(
         "hill_A",
         110,
-        "Dimensionless",
         Fixed,
-        Bound::NonNegative,
         "Hill constant A_H: F_v(v) = max(0, 1 - A_H*v/(b_H + v)) for shortening v >= 0",
-        hill_a
+    )
+    .real(
+        "Dimensionless",
+        P.hill_a,
+        Bound::NonNegative,
+        |p: &Plant| p.parameters.hill_a,
+        |p, v| p.parameters.hill_a = v,
     ),
-    physical!(
-        "hill_b",
-        111,
+    parameter("hill_b", 111, Fixed, "Hill constant b_H").real(
         "AngularVelocity",
-        Fixed,
+        P.hill_b,
         Bound::Positive,
-        "Hill constant b_H",
-        hill_b
+        |p: &Plant| p.parameters.hill_b,
+        |p, v| p.parameters.hill_b = v,
     ),
-    physical!(
+    parameter(
         "ecc_k",
         112,
-        "InverseAngularVelocity",
         Fixed,
-        Bound::NonNegative,
         "Eccentric slope: F_v(v) = 1 + ecc_k*|v| for lengthening v < 0",
-        eccentric_slope
+    )
+    .real(
+        "InverseAngularVelocity",
+        P.eccentric_slope,
+        Bound::NonNegative,
+        |p: &Plant| p.parameters.eccentric_slope,
+        |p, v| p.parameters.eccentric_slope = v,
     ),
-    physical!(
+    parameter(
         "N0",
         113,
-        "Force",
         Fixed,
-        Bound::NonNegative,
         "Drive and activation of both muscles at the primary position",
-        primary_drive
+    )
+    .real(
+        "Force",
+        P.primary_drive,
+        Bound::NonNegative,
+        |p: &Plant| p.parameters.primary_drive,
+        |p, v| p.parameters.primary_drive = v,
     ),
-    physical!(
+    parameter(
         "s0",
         114,
-        "NodeDisplacement",
         Fixed,
-        Bound::Finite,
         "Shortening of both muscles at the primary position, deg-equivalent",
-        primary_shortening
+    )
+    .real(
+        "NodeDisplacement",
+        P.primary_shortening,
+        Bound::Finite,
+        |p: &Plant| p.parameters.primary_shortening,
+        |p, v| p.parameters.primary_shortening = v,
     ),
-    physical!(
+    parameter(
         "tau1_act",
         115,
-        "Time",
         Tunable,
-        Bound::Positive,
         "Muscle 1 activation time constant (drive above activation); seed: (11.7 - 0.2*A) ms for an A-degree saccade",
-        muscle1_time_constants.activation
+    )
+    .real(
+        "Time",
+        P.muscle1_time_constants.activation,
+        Bound::Positive,
+        |p: &Plant| p.parameters.muscle1_time_constants.activation,
+        |p, v| p.parameters.muscle1_time_constants.activation = v,
     ),
-    physical!(
+    parameter(
         "tau1_deact",
         116,
-        "Time",
         Tunable,
-        Bound::Positive,
         "Muscle 1 deactivation time constant (drive at or below activation)",
-        muscle1_time_constants.deactivation
-    ),
-    physical!(
-        "tau2_act",
-        117,
+    )
+    .real(
         "Time",
-        Tunable,
+        P.muscle1_time_constants.deactivation,
         Bound::Positive,
-        "Muscle 2 activation time constant",
-        muscle2_time_constants.activation
+        |p: &Plant| p.parameters.muscle1_time_constants.deactivation,
+        |p, v| p.parameters.muscle1_time_constants.deactivation = v,
     ),
-    physical!(
-        "tau2_deact",
-        118,
+    parameter("tau2_act", 117, Tunable, "Muscle 2 activation time constant").real(
         "Time",
-        Tunable,
+        P.muscle2_time_constants.activation,
         Bound::Positive,
-        "Muscle 2 deactivation time constant",
-        muscle2_time_constants.deactivation
+        |p: &Plant| p.parameters.muscle2_time_constants.activation,
+        |p, v| p.parameters.muscle2_time_constants.activation = v,
     ),
-    parameter!(
+    parameter("tau2_deact", 118, Tunable, "Muscle 2 deactivation time constant").real(
+        "Time",
+        P.muscle2_time_constants.deactivation,
+        Bound::Positive,
+        |p: &Plant| p.parameters.muscle2_time_constants.deactivation,
+        |p, v| p.parameters.muscle2_time_constants.deactivation = v,
+    ),
+    parameter(
         "theta_max",
         119,
-        "Angle",
         Fixed,
-        Bound::Positive,
         "A step ending with |theta| above this is discarded (state kept)",
-        solver,
-        SolverSettings::DEFAULT,
-        theta_max
+    )
+    .real(
+        "Angle",
+        S.theta_max,
+        Bound::Positive,
+        |p: &Plant| p.solver.theta_max,
+        |p, v| p.solver.theta_max = v,
     ),
-    parameter!(
+    parameter(
         "rk4_substep",
         120,
-        "Time",
         Fixed,
-        Bound::Range(1e-8, 1e-2),
         "Largest RK4 substep; each communication step uses ceil(h/rk4_substep) equal substeps",
-        solver,
-        SolverSettings::DEFAULT,
-        rk4_substep
+    )
+    .real(
+        "Time",
+        S.rk4_substep,
+        Bound::Range(1e-8, 1e-2),
+        |p: &Plant| p.solver.rk4_substep,
+        |p, v| p.solver.rk4_substep = v,
     ),
 ];
+
+/// The drive inputs in the order of [`crate::model::Drives`] (the columns of the Jacobian's B),
+/// by name: the plant finds their value references in the table.
+pub const DRIVE_INPUTS: [&str; 2] = ["N1", "N2"];
 
 /// The continuous states z1..z10 (Model Exchange), with their derivative variables and nominal
 /// magnitudes (a 10-20 deg saccade: angles ~10 deg, velocities ~400 deg/s, forces ~20-100 gf).

@@ -30,8 +30,8 @@ fn start_value(vr: u32) -> Option<f64> {
     eye::variables::VARIABLES
         .iter()
         .find(|v| v.value_reference == vr)
+        .map(real_start)
         .expect("known vr")
-        .start
 }
 
 #[test]
@@ -85,7 +85,7 @@ fn whole_call_sequence() {
     assert_eq!(value(vr::S2_DOT), 0.0);
     assert_eq!(value(vr::THETA_MAX), 45.0);
     for v in &eye::variables::VARIABLES {
-        if let Some(start) = v.start
+        if let Some(start) = real_start(v)
             && v.value_reference != vr::THETA_MAX
         {
             assert_eq!(value(v.value_reference), start, "start value of {}", v.name);
@@ -136,7 +136,7 @@ fn whole_call_sequence() {
     assert_eq!(inst.enter_init(), OK);
     let after_reset = inst.get(&all);
     for (v, value) in eye::variables::VARIABLES.iter().zip(&after_reset) {
-        if let Some(start) = v.start {
+        if let Some(start) = real_start(v) {
             assert_eq!(*value, start, "{} after reset", v.name);
         }
     }
@@ -415,7 +415,7 @@ fn unknown_value_references_are_refused_and_change_nothing() {
 }
 
 #[test]
-fn integer_boolean_and_string_access_is_refused() {
+fn integer_boolean_and_string_access_to_a_real_is_refused() {
     let api = api();
     let inst = Instance::initialized("non-real", 1.0, &[]);
     let c = inst.c;
@@ -455,8 +455,10 @@ fn integer_boolean_and_string_access_is_refused() {
     };
     for (function, status) in results {
         assert_eq!(status, ERROR, "{function}");
-        inst.log
-            .assert_logged(ERROR, &[function, "unknown value reference 1"]);
+        inst.log.assert_logged(
+            ERROR,
+            &[function, "value reference 1 is theta, a Real variable"],
+        );
     }
     assert_eq!(int, [7]);
     assert_eq!(boolean, [7]);
@@ -691,7 +693,7 @@ fn out_of_range_parameters_are_rejected_naming_the_parameter() {
     assert_eq!(inst.setup(0.0, Some(1.0)), OK);
     assert_eq!(inst.enter_init(), OK);
     for v in &eye::variables::VARIABLES {
-        if let Some(start) = v.start {
+        if let Some(start) = real_start(v) {
             assert_eq!(inst.get1(v.value_reference), start, "{}", v.name);
         }
     }

@@ -819,7 +819,7 @@ fn reset_returns_to_the_instantiated_state_and_its_fmu_state_works() {
         let all = all_value_references();
         let values = i.get(&all);
         for (v, value) in eye::variables::VARIABLES.iter().zip(&values) {
-            if let Some(start) = v.start {
+            if let Some(start) = real_start(v) {
                 assert_eq!(value.to_bits(), start.to_bits(), "{} after reset", v.name);
             }
         }

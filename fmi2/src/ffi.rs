@@ -476,41 +476,197 @@ pub unsafe fn set_real<M: Model>(
     }
 }
 
-macro_rules! non_real_call {
-    ($name:ident, $fmi:literal, $setter:expr, $value:ty) => {
-        #[doc = concat!($fmi, ": this FMU has no variables of this type.")]
-        ///
-        /// # Safety
-        /// As the FMI 2.0 standard describes: `vr` and `value` hold `nvr` elements.
-        pub unsafe fn $name<M: Model>(
-            c: fmi2Component,
-            vr: *const fmi2ValueReference,
-            nvr: usize,
-            value: $value,
-        ) -> fmi2Status {
-            // SAFETY: forwarded contract.
-            unsafe {
-                call::<M>(
-                    c,
-                    $fmi,
-                    || format!("nvr={nvr}"),
-                    |instance| {
-                        let vrs = slice(vr, nvr, $fmi, "vr")?;
-                        slice(value, nvr, $fmi, "value")?;
-                        instance.non_real_access($fmi, $setter, vrs)
-                    },
-                )
-            }
-        }
-    };
+/// fmi2GetInteger.
+///
+/// # Safety
+/// As the FMI 2.0 standard describes: `vr` and `value` hold `nvr` elements.
+pub unsafe fn get_integer<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    const F: &str = "fmi2GetInteger";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            F,
+            || format!("nvr={nvr}"),
+            |instance| {
+                let vrs = slice(vr, nvr, F, "vr")?;
+                let values = slice_mut(value, nvr, F, "value")?;
+                instance.get_integer(vrs, values)
+            },
+        )
+    }
 }
 
-non_real_call!(get_integer, "fmi2GetInteger", false, *mut fmi2Integer);
-non_real_call!(get_boolean, "fmi2GetBoolean", false, *mut fmi2Boolean);
-non_real_call!(get_string, "fmi2GetString", false, *mut fmi2String);
-non_real_call!(set_integer, "fmi2SetInteger", true, *const fmi2Integer);
-non_real_call!(set_boolean, "fmi2SetBoolean", true, *const fmi2Boolean);
-non_real_call!(set_string, "fmi2SetString", true, *const fmi2String);
+/// fmi2GetBoolean: writes fmi2True (1) or fmi2False (0).
+///
+/// # Safety
+/// As the FMI 2.0 standard describes: `vr` and `value` hold `nvr` elements.
+pub unsafe fn get_boolean<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    const F: &str = "fmi2GetBoolean";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            F,
+            || format!("nvr={nvr}"),
+            |instance| {
+                let vrs = slice(vr, nvr, F, "vr")?;
+                let out = slice_mut(value, nvr, F, "value")?;
+                let mut flags = vec![false; nvr];
+                let status = instance.get_boolean(vrs, &mut flags)?;
+                for (slot, flag) in out.iter_mut().zip(flags) {
+                    *slot = fmi2Boolean::from(flag);
+                }
+                Ok(status)
+            },
+        )
+    }
+}
+
+/// fmi2GetString: this FMU has no String variables.
+///
+/// # Safety
+/// As the FMI 2.0 standard describes: `vr` and `value` hold `nvr` elements.
+pub unsafe fn get_string<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    const F: &str = "fmi2GetString";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            F,
+            || format!("nvr={nvr}"),
+            |instance| {
+                let vrs = slice(vr, nvr, F, "vr")?;
+                slice_mut(value, nvr, F, "value")?;
+                instance.get_string(vrs)
+            },
+        )
+    }
+}
+
+/// fmi2SetInteger (Integer and Enumeration variables).
+///
+/// # Safety
+/// As the FMI 2.0 standard describes: `vr` and `value` hold `nvr` elements.
+pub unsafe fn set_integer<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status {
+    const F: &str = "fmi2SetInteger";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            F,
+            || {
+                let vrs = slice(vr, nvr, F, "vr").unwrap_or_default();
+                let values = slice(value, nvr, F, "value").unwrap_or_default();
+                format!("vr={vrs:?}, value={values:?}")
+            },
+            |instance| {
+                let vrs = slice(vr, nvr, F, "vr")?;
+                let values = slice(value, nvr, F, "value")?;
+                instance.set_integer(vrs, values)
+            },
+        )
+    }
+}
+
+/// fmi2SetBoolean: each value must be fmi2True (1) or fmi2False (0).
+///
+/// # Safety
+/// As the FMI 2.0 standard describes: `vr` and `value` hold `nvr` elements.
+pub unsafe fn set_boolean<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Boolean,
+) -> fmi2Status {
+    const F: &str = "fmi2SetBoolean";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            F,
+            || {
+                let vrs = slice(vr, nvr, F, "vr").unwrap_or_default();
+                let values = slice(value, nvr, F, "value").unwrap_or_default();
+                format!("vr={vrs:?}, value={values:?}")
+            },
+            |instance| {
+                let vrs = slice(vr, nvr, F, "vr")?;
+                let values = slice(value, nvr, F, "value")?;
+                let mut flags = Vec::with_capacity(nvr);
+                for (vr, value) in vrs.iter().zip(values) {
+                    flags.push(match *value {
+                        0 => false,
+                        1 => true,
+                        // an unknown or non-Boolean value reference is reported as such by the
+                        // instance
+                        _ if M::info()
+                            .variable(*vr)
+                            .is_none_or(|v| v.scalar_type != crate::ScalarType::Boolean) =>
+                        {
+                            false
+                        }
+                        other => {
+                            let name = M::info().variable(*vr).map_or("?", |v| v.name);
+                            return Err(Fmi2Error::ValueRejected {
+                                name,
+                                value: other.to_string(),
+                                rule: "fmi2True (1) or fmi2False (0)".to_owned(),
+                            });
+                        }
+                    });
+                }
+                instance.set_boolean(vrs, &flags)
+            },
+        )
+    }
+}
+
+/// fmi2SetString: this FMU has no String variables.
+///
+/// # Safety
+/// As the FMI 2.0 standard describes: `vr` and `value` hold `nvr` elements.
+pub unsafe fn set_string<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> fmi2Status {
+    const F: &str = "fmi2SetString";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            F,
+            || format!("nvr={nvr}"),
+            |instance| {
+                let vrs = slice(vr, nvr, F, "vr")?;
+                slice(value, nvr, F, "value")?;
+                instance.set_string(vrs)
+            },
+        )
+    }
+}
 
 /// fmi2DoStep.
 ///

@@ -2,7 +2,7 @@
 //! implementation of every fmi2* function. Nothing here is `unsafe`; the C shell in
 //! [`crate::ffi`] converts pointers to slices and strings, and status codes back.
 
-use crate::schema::{Causality, LogCategory, Variability};
+use crate::schema::{Causality, LogCategory, ScalarType, Value, Variability, Variable};
 use crate::state::{Snapshot, StateError};
 use crate::{Log, Model, Outcome};
 
@@ -177,6 +177,21 @@ pub enum Fmi2Error {
         /// The offending value reference.
         value_reference: u32,
     },
+    /// A value reference of a variable of another type than the function's.
+    #[error(
+        "{function}: value reference {value_reference} is {name}, a {scalar_type} variable \
+         (see modelDescription.xml); nothing was changed"
+    )]
+    WrongType {
+        /// The fmi2 function.
+        function: &'static str,
+        /// Variable name.
+        name: &'static str,
+        /// The offending value reference.
+        value_reference: u32,
+        /// The variable's type.
+        scalar_type: &'static str,
+    },
     /// A variable that may not be set now (or never).
     #[error("variable {name} ({causality}, {variability}) may not be set in state {phase}")]
     NotSettable {
@@ -195,7 +210,7 @@ pub enum Fmi2Error {
         /// Variable name.
         name: &'static str,
         /// The value given.
-        value: f64,
+        value: String,
         /// The rule it breaks.
         rule: String,
     },
@@ -571,64 +586,148 @@ impl<M: Model> Instance<M> {
         Ok(Status::Ok)
     }
 
-    /// fmi2GetReal.
-    pub fn get_real(&self, vrs: &[u32], values: &mut [f64]) -> CallResult {
-        const F: &str = "fmi2GetReal";
-        self.require(F, allowed::GET)?;
-        let info = M::info();
-        for (vr, value) in vrs.iter().zip(values.iter_mut()) {
-            let variable = info.variable(*vr).ok_or(Fmi2Error::UnknownValueReference {
-                function: F,
-                value_reference: *vr,
+    /// The variable of `vr` if it is of one of the `types` that `function` accesses.
+    fn variable_for(
+        function: &'static str,
+        vr: u32,
+        types: &[ScalarType],
+    ) -> CallResult<&'static Variable<M>> {
+        let variable = M::info()
+            .variable(vr)
+            .ok_or(Fmi2Error::UnknownValueReference {
+                function,
+                value_reference: vr,
             })?;
-            *value = (variable.get)(&self.core.model);
+        if types.contains(&variable.scalar_type) {
+            Ok(variable)
+        } else {
+            Err(Fmi2Error::WrongType {
+                function,
+                name: variable.name,
+                value_reference: vr,
+                scalar_type: variable.scalar_type.as_str(),
+            })
+        }
+    }
+
+    /// fmi2Get*: reads every variable of `vrs` (of the `types` of `function`) into `out`.
+    fn get_values<T>(
+        &self,
+        function: &'static str,
+        types: &[ScalarType],
+        vrs: &[u32],
+        out: &mut [T],
+        convert: fn(Value) -> Option<T>,
+    ) -> CallResult {
+        self.require(function, allowed::GET)?;
+        let time = self.core.time;
+        for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
+            let variable = Self::variable_for(function, *vr, types)?;
+            *slot = convert(variable.read(&self.core.model, time)).ok_or_else(|| {
+                Fmi2Error::WrongType {
+                    function,
+                    name: variable.name,
+                    value_reference: *vr,
+                    scalar_type: variable.scalar_type.as_str(),
+                }
+            })?;
         }
         Ok(Status::Ok)
     }
 
-    /// fmi2SetReal. All-or-nothing: every value is checked before any is applied.
-    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
-        const F: &str = "fmi2SetReal";
-        self.require(F, allowed::SET)?;
-        let info = M::info();
+    /// fmi2GetReal.
+    pub fn get_real(&self, vrs: &[u32], values: &mut [f64]) -> CallResult {
+        self.get_values(
+            "fmi2GetReal",
+            &[ScalarType::Real],
+            vrs,
+            values,
+            |v| match v {
+                Value::Real(x) => Some(x),
+                _ => None,
+            },
+        )
+    }
+
+    /// fmi2GetInteger (Integer and Enumeration variables).
+    pub fn get_integer(&self, vrs: &[u32], values: &mut [i32]) -> CallResult {
+        self.get_values(
+            "fmi2GetInteger",
+            &[ScalarType::Integer, ScalarType::Enumeration],
+            vrs,
+            values,
+            |v| match v {
+                Value::Integer(x) => Some(x),
+                _ => None,
+            },
+        )
+    }
+
+    /// fmi2GetBoolean.
+    pub fn get_boolean(&self, vrs: &[u32], values: &mut [bool]) -> CallResult {
+        self.get_values(
+            "fmi2GetBoolean",
+            &[ScalarType::Boolean],
+            vrs,
+            values,
+            |v| match v {
+                Value::Boolean(x) => Some(x),
+                _ => None,
+            },
+        )
+    }
+
+    /// fmi2GetString: the FMUs of this workspace have no String variables, so any value
+    /// reference is refused (an empty request is fine where the function is legal).
+    pub fn get_string(&self, vrs: &[u32]) -> CallResult {
+        self.get_values::<()>("fmi2GetString", &[], vrs, &mut vec![(); vrs.len()], |_| {
+            None
+        })
+    }
+
+    /// fmi2Set*: all-or-nothing, every value is checked (type, phase, rule) before any is
+    /// applied.
+    fn set_values(
+        &mut self,
+        function: &'static str,
+        phases: &[Phase],
+        types: &[ScalarType],
+        vrs: &[u32],
+        values: impl Iterator<Item = Value>,
+    ) -> CallResult {
+        self.require(function, phases)?;
         let phase = self.core.phase;
-        let mut setters = Vec::with_capacity(vrs.len());
+        let mut checked = Vec::with_capacity(vrs.len());
         for (vr, value) in vrs.iter().zip(values) {
-            let variable = info.variable(*vr).ok_or(Fmi2Error::UnknownValueReference {
-                function: F,
-                value_reference: *vr,
-            })?;
+            let variable = Self::variable_for(function, *vr, types)?;
             let input = variable.causality == Causality::Input;
             let tunable = variable.causality == Causality::Parameter
                 && variable.variability == Variability::Tunable;
             let settable_now = match phase {
                 Instantiated | InitializationMode => variable.start.is_some(),
                 // Model Exchange, continuous-time mode: continuous inputs only (FMI 2.0 §3.2.3).
-                ContinuousTimeMode => input,
+                ContinuousTimeMode => input && variable.variability == Variability::Continuous,
                 _ => input || tunable,
             };
-            let set = match (variable.set, settable_now) {
-                (Some(set), true) => set,
-                _ => {
-                    return Err(Fmi2Error::NotSettable {
-                        name: variable.name,
-                        causality: variable.causality.as_str(),
-                        variability: variable.variability.as_str(),
-                        phase,
-                    });
-                }
-            };
-            if !variable.bound.admits(*value) {
-                return Err(Fmi2Error::ValueRejected {
+            if !(variable.settable() && settable_now) {
+                return Err(Fmi2Error::NotSettable {
                     name: variable.name,
-                    value: *value,
-                    rule: variable.bound.describe(),
+                    causality: variable.causality.as_str(),
+                    variability: variable.variability.as_str(),
+                    phase,
                 });
             }
-            setters.push((variable, set, *value));
+            if !variable.admits(value) {
+                return Err(Fmi2Error::ValueRejected {
+                    name: variable.name,
+                    value: value.to_string(),
+                    rule: variable.rule(),
+                });
+            }
+            checked.push((variable, value));
         }
-        for (variable, set, value) in setters {
-            set(&mut self.core.model, value);
+        for (variable, value) in checked {
+            variable.write(&mut self.core.model, value);
             if variable.causality == Causality::Parameter {
                 self.logger
                     .event(&format!("parameter {} = {value}", variable.name));
@@ -640,18 +739,48 @@ impl<M: Model> Instance<M> {
         Ok(Status::Ok)
     }
 
-    /// fmi2GetInteger, fmi2GetBoolean, fmi2GetString, fmi2SetInteger, fmi2SetBoolean,
-    /// fmi2SetString: this crate's FMUs have Real variables only, so any value reference is
-    /// unknown; an empty request is fine in the states where the function is legal.
-    pub fn non_real_access(&self, function: &'static str, setter: bool, vrs: &[u32]) -> CallResult {
-        self.require(function, if setter { allowed::SET } else { allowed::GET })?;
-        match vrs.first() {
-            None => Ok(Status::Ok),
-            Some(vr) => Err(Fmi2Error::UnknownValueReference {
-                function,
-                value_reference: *vr,
-            }),
-        }
+    /// fmi2SetReal. All-or-nothing: every value is checked before any is applied.
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
+        self.set_values(
+            "fmi2SetReal",
+            allowed::SET,
+            &[ScalarType::Real],
+            vrs,
+            values.iter().map(|v| Value::Real(*v)),
+        )
+    }
+
+    /// fmi2SetInteger (Integer and Enumeration variables), all-or-nothing.
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
+        self.set_values(
+            "fmi2SetInteger",
+            allowed::SET,
+            &[ScalarType::Integer, ScalarType::Enumeration],
+            vrs,
+            values.iter().map(|v| Value::Integer(*v)),
+        )
+    }
+
+    /// fmi2SetBoolean, all-or-nothing.
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> CallResult {
+        self.set_values(
+            "fmi2SetBoolean",
+            allowed::SET,
+            &[ScalarType::Boolean],
+            vrs,
+            values.iter().map(|v| Value::Boolean(*v)),
+        )
+    }
+
+    /// fmi2SetString: no String variables, so any value reference is refused.
+    pub fn set_string(&mut self, vrs: &[u32]) -> CallResult {
+        self.set_values(
+            "fmi2SetString",
+            allowed::SET,
+            &[],
+            vrs,
+            std::iter::repeat(Value::Boolean(false)),
+        )
     }
 
     /// fmi2DoStep: integrates one communication step on a copy of the model and keeps it only if
@@ -952,7 +1081,7 @@ impl<M: Model> Instance<M> {
                 .map_or("?", |v| v.name);
             return Err(Fmi2Error::ValueRejected {
                 name,
-                value: *value,
+                value: value.to_string(),
                 rule: "a finite number (the integrator diverged?)".to_owned(),
             });
         }
@@ -1052,7 +1181,7 @@ mod tests {
     //! The state machine and the FMU state on a toy model (exponential decay ẋ = −k·x + u), so
     //! that this crate is tested without any FMU of the workspace.
     use super::*;
-    use crate::schema::{Bound, ContinuousState, DefaultExperiment, Initial, ModelInfo, Variable};
+    use crate::schema::{Bound, ContinuousState, DefaultExperiment, ModelInfo, Variable, declare};
 
     #[derive(Clone, Debug, PartialEq)]
     struct Decay {
@@ -1066,58 +1195,22 @@ mod tests {
     struct DecayError;
 
     static VARIABLES: [Variable<Decay>; 4] = [
-        Variable {
-            name: "x",
-            value_reference: 0,
-            description: "state",
-            causality: Causality::Output,
-            variability: Variability::Continuous,
-            initial: Some(Initial::Calculated),
-            declared_type: "T",
-            start: None,
-            bound: Bound::Finite,
-            get: |m: &Decay| m.x,
-            set: None,
-        },
-        Variable {
-            name: "der(x)",
-            value_reference: 1,
-            description: "derivative",
-            causality: Causality::Local,
-            variability: Variability::Continuous,
-            initial: Some(Initial::Calculated),
-            declared_type: "T",
-            start: None,
-            bound: Bound::Finite,
-            get: |m: &Decay| m.u - m.k * m.x,
-            set: None,
-        },
-        Variable {
-            name: "k",
-            value_reference: 2,
-            description: "rate",
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            initial: Some(Initial::Exact),
-            declared_type: "T",
-            start: Some(2.0),
-            bound: Bound::Positive,
-            get: |m: &Decay| m.k,
-            set: Some(|m: &mut Decay, v| m.k = v),
-        },
-        Variable {
-            name: "u",
-            value_reference: 3,
-            description: "input",
-            causality: Causality::Input,
-            variability: Variability::Continuous,
-            initial: None,
-            declared_type: "T",
-            start: Some(0.0),
-            bound: Bound::Finite,
-            get: |m: &Decay| m.u,
-            set: Some(|m: &mut Decay, v| m.u = v),
-        },
+        declare::output("x", 0, "state").real("T", |m: &Decay| m.x),
+        declare::local("der(x)", 1, "derivative").real("T", |m: &Decay| m.u - m.k * m.x),
+        declare::parameter("k", 2, Variability::Fixed, "rate").real(
+            "T",
+            2.0,
+            Bound::Positive,
+            |m: &Decay| m.k,
+            |m, v| m.k = v,
+        ),
+        declare::input("u", 3, "input").real(
+            "T",
+            0.0,
+            Bound::Finite,
+            |m: &Decay| m.u,
+            |m, v| m.u = v,
+        ),
     ];
 
     static INFO: ModelInfo<Decay> = ModelInfo {

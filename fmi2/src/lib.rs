@@ -15,8 +15,8 @@ pub mod xml;
 pub use fmi_sys::fmi2 as sys;
 pub use instance::{Fmi2Error, Instance, Phase, Status};
 pub use schema::{
-    Bound, Causality, ContinuousState, DefaultExperiment, Initial, LogCategory, ModelInfo,
-    SimpleType, Unit, Variability, Variable,
+    Bound, Causality, ContinuousState, DefaultExperiment, EnumerationItem, Initial, LogCategory,
+    ModelInfo, ScalarType, SimpleType, Unit, Value, Variability, Variable, declare,
 };
 
 /// Where a model sends its messages during a call (the host's logger, filtered by category).
@@ -111,8 +111,8 @@ pub trait Model: Clone + Send + 'static {
     /// without internal state.
     fn save(&self, out: &mut Vec<f64>) {
         for variable in Self::info().variables {
-            if variable.set.is_some() {
-                out.push((variable.get)(self));
+            if variable.settable() {
+                out.push(value_bits(variable.read(self, 0.0)));
             }
         }
     }
@@ -129,24 +129,85 @@ pub trait Model: Clone + Send + 'static {
     }
 }
 
-/// Sets `variable` to `value` after checking it against the variable's bound (for [`Model::load`]).
+/// The `main` of every FMU crate's model-description binary: prints the FMU's
+/// modelDescription.xml, generated from its variable table (fmu-build packages it), or with
+/// `--markdown` the variable table as the docs show it.
+pub fn model_description_tool<M: Model>() {
+    let info = M::info();
+    if std::env::args().any(|a| a == "--markdown") {
+        print!("{}", schema::markdown_table(info));
+    } else {
+        print!("{}", xml::model_description(info));
+    }
+}
+
+/// Compares the committed modelDescription.xml at `path` with what the variable table of `M`
+/// generates; the error says how to regenerate it. Every FMU crate's tests call this.
+pub fn check_committed_description<M: Model>(path: &std::path::Path) -> Result<(), String> {
+    let committed =
+        std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    if committed == xml::model_description(M::info()) {
+        Ok(())
+    } else {
+        Err(format!(
+            "{} is stale: run `cargo run -p fmu-build -- --update-model-description` and commit it",
+            path.display()
+        ))
+    }
+}
+
+/// A value as the f64 that [`Model::save`] stores (Integers exactly, Booleans as 0 or 1).
+pub fn value_bits(value: Value) -> f64 {
+    match value {
+        Value::Real(v) => v,
+        Value::Integer(v) => f64::from(v),
+        Value::Boolean(v) => f64::from(u8::from(v)),
+    }
+}
+
+/// Sets `variable` from the f64 that [`value_bits`] made, after checking it against the
+/// variable's type and rule (for [`Model::load`]).
 pub fn load_variable<M: Model>(
     model: &mut M,
     variable: &Variable<M>,
     value: f64,
 ) -> Result<(), String> {
-    let set = variable
-        .set
-        .ok_or_else(|| format!("{} cannot be set", variable.name))?;
-    if !variable.bound.admits(value) {
-        return Err(format!(
+    let typed = match variable.scalar_type {
+        ScalarType::Real => Some(Value::Real(value)),
+        ScalarType::Integer | ScalarType::Enumeration => (value.fract() == 0.0
+            && (f64::from(i32::MIN)..=f64::from(i32::MAX)).contains(&value))
+        .then_some(Value::Integer(value as i32)),
+        ScalarType::Boolean => match value {
+            0.0 => Some(Value::Boolean(false)),
+            1.0 => Some(Value::Boolean(true)),
+            _ => None,
+        },
+    };
+    match typed {
+        Some(typed) if variable.admits(typed) && variable.write(model, typed) => Ok(()),
+        _ if !variable.settable() => Err(format!("{} cannot be set", variable.name)),
+        _ => Err(format!(
             "{} = {value}, but it must be {}",
             variable.name,
-            variable.bound.describe()
-        ));
+            variable.rule()
+        )),
     }
-    set(model, value);
-    Ok(())
+}
+
+/// Another admitted value than `start`, to check that a setter writes what its getter reads.
+fn other_value<M>(variable: &Variable<M>, start: Value) -> Option<Value> {
+    let candidates = match start {
+        Value::Real(s) => vec![
+            Value::Real(if s == 0.0 { 0.75 } else { s * 1.5 }),
+            Value::Real(s * 0.5),
+        ],
+        Value::Integer(s) => vec![
+            Value::Integer(s.saturating_add(1)),
+            Value::Integer(s.saturating_sub(1)),
+        ],
+        Value::Boolean(s) => vec![Value::Boolean(!s)],
+    };
+    candidates.into_iter().find(|v| variable.admits(*v))
 }
 
 /// Consistency checks of a model's variable table, for each FMU's tests: unique names and value
@@ -174,42 +235,61 @@ pub fn table_problems<M: Model>() -> Vec<String> {
                 v.name
             ));
         }
+        if v.scalar_type != ScalarType::Real && v.variability == Variability::Continuous {
+            problems.push(format!("{}: only Reals can be continuous", v.name));
+        }
         if let Some(start) = v.start {
-            if (v.get)(&M::new()) != start {
+            if v.read(&M::new(), 0.0) != start {
                 problems.push(format!(
                     "{}: a new model does not hold the start value {start}",
                     v.name
                 ));
             }
-            if !v.bound.admits(start) {
-                problems.push(format!("{}: start {start} is outside its bound", v.name));
+            if !v.admits(start) {
+                problems.push(format!("{}: start {start} is outside its rule", v.name));
             }
-        }
-        if let (Some(set), Some(start)) = (v.set, v.start) {
             let mut model = M::new();
-            let value = if start == 0.0 { 0.75 } else { start * 1.5 };
-            set(&mut model, value);
-            if (v.get)(&model) != value {
-                problems.push(format!(
-                    "{}: the getter does not read what the setter wrote",
-                    v.name
-                ));
+            match other_value(v, start) {
+                None => problems.push(format!("{}: admits only its start value", v.name)),
+                Some(value) => {
+                    v.write(&mut model, value);
+                    if v.read(&model, 0.0) != value {
+                        problems.push(format!(
+                            "{}: the getter does not read what the setter wrote",
+                            v.name
+                        ));
+                    }
+                }
             }
             for other in variables
                 .iter()
-                .filter(|o| o.set.is_some() && o.name != v.name)
+                .filter(|o| o.settable() && o.name != v.name)
             {
-                if (other.get)(&model) != other.start.unwrap_or(f64::NAN) {
+                if Some(other.read(&model, 0.0)) != other.start {
                     problems.push(format!("setting {} changed {}", v.name, other.name));
                 }
             }
         }
-        match info.types.iter().find(|t| t.name == v.declared_type) {
-            None => problems.push(format!("{}: no type {}", v.name, v.declared_type)),
-            Some(t) if !info.units.iter().any(|u| u.name == t.unit) => {
-                problems.push(format!("type {}: no unit {}", t.name, t.unit))
-            }
-            Some(_) => {}
+        let needs_type = matches!(v.scalar_type, ScalarType::Real | ScalarType::Enumeration);
+        match v.declared_type {
+            None if needs_type => problems.push(format!("{}: no declared type", v.name)),
+            None => {}
+            Some(name) => match info.types.iter().find(|t| t.name == name) {
+                None => problems.push(format!("{}: no type {name}", v.name)),
+                Some(t) => match (t.kind, v.scalar_type) {
+                    (schema::TypeKind::Real { unit, .. }, ScalarType::Real) => {
+                        if !info.units.iter().any(|u| u.name == unit) {
+                            problems.push(format!("type {}: no unit {unit}", t.name));
+                        }
+                    }
+                    (schema::TypeKind::Enumeration { items }, ScalarType::Enumeration) => {
+                        if items.is_empty() || items != v.items {
+                            problems.push(format!("{}: items differ from type {name}", v.name));
+                        }
+                    }
+                    _ => problems.push(format!("{}: type {name} is of another kind", v.name)),
+                },
+            },
         }
     }
     for state in M::CONTINUOUS_STATES {

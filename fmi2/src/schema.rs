@@ -37,7 +37,9 @@ pub enum Variability {
     Fixed,
     /// May be changed between communication steps.
     Tunable,
-    /// Changes continuously in time.
+    /// Changes only at events (every non-Real input or output).
+    Discrete,
+    /// Changes continuously in time (Real only).
     Continuous,
 }
 
@@ -47,6 +49,7 @@ impl Variability {
         match self {
             Variability::Fixed => "fixed",
             Variability::Tunable => "tunable",
+            Variability::Discrete => "discrete",
             Variability::Continuous => "continuous",
         }
     }
@@ -71,13 +74,13 @@ impl Initial {
     }
 }
 
-/// The admissible values of a settable variable. Every real value must also be finite.
+/// The admissible values of a settable Real or Integer variable. Every real value must also be
+/// finite.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Bound {
     /// Any finite value.
     Finite,
-    /// Strictly positive (written as `min="0"` in the XML, since FMI's min is inclusive; zero
-    /// itself is refused by the FMU with a message).
+    /// Strictly positive (written as `min="0"`; zero itself is refused with a message).
     Positive,
     /// Zero or positive.
     NonNegative,
@@ -111,17 +114,102 @@ impl Bound {
     pub fn xml_limits(self) -> (Option<f64>, Option<f64>) {
         match self {
             Bound::Finite => (None, None),
-            Bound::Positive | Bound::NonNegative => (Some(0.0), None),
+            Bound::Positive => (Some(0.0), None),
+            Bound::NonNegative => (Some(0.0), None),
             Bound::Range(min, max) => (Some(min), Some(max)),
         }
     }
 }
 
-/// One Real ScalarVariable of an FMU, with how to read and write it on the model `M`.
+/// The FMI 2.0 type of a ScalarVariable (the name of its type element in the XML).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ScalarType {
+    /// fmi2Real.
+    Real,
+    /// fmi2Integer.
+    Integer,
+    /// fmi2Boolean.
+    Boolean,
+    /// An Integer restricted to the items of an enumeration type (values 1, 2, ...).
+    Enumeration,
+}
+
+impl ScalarType {
+    /// The element name in modelDescription.xml.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ScalarType::Real => "Real",
+            ScalarType::Integer => "Integer",
+            ScalarType::Boolean => "Boolean",
+            ScalarType::Enumeration => "Enumeration",
+        }
+    }
+}
+
+/// A value of a variable. Enumeration values are Integers (1 = the first item).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Value {
+    /// fmi2Real.
+    Real(f64),
+    /// fmi2Integer (and enumerations).
+    Integer(i32),
+    /// fmi2Boolean.
+    Boolean(bool),
+}
+
+impl std::fmt::Display for Value {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Value::Real(v) => write!(f, "{v}"),
+            Value::Integer(v) => write!(f, "{v}"),
+            Value::Boolean(v) => write!(f, "{v}"),
+        }
+    }
+}
+
+/// How a variable is read from the model `M`.
+pub enum Getter<M> {
+    /// A Real stored in (or computed from) the model.
+    Real(fn(&M) -> f64),
+    /// A Real that depends on the time the layer owns (s), e.g. a time-driven output.
+    RealAtTime(fn(&M, f64) -> f64),
+    /// An Integer or an enumeration value.
+    Integer(fn(&M) -> i32),
+    /// A Boolean.
+    Boolean(fn(&M) -> bool),
+}
+
+impl<M> Clone for Getter<M> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<M> Copy for Getter<M> {}
+
+/// How a settable variable is written into the model `M` (only with values its rule admits).
+pub enum Setter<M> {
+    /// A Real.
+    Real(fn(&mut M, f64)),
+    /// An Integer or an enumeration value.
+    Integer(fn(&mut M, i32)),
+    /// A Boolean.
+    Boolean(fn(&mut M, bool)),
+}
+
+impl<M> Clone for Setter<M> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<M> Copy for Setter<M> {}
+
+/// One ScalarVariable of an FMU, of any FMI 2.0 type, with how to read and write it on the
+/// model `M`. Declared with one builder expression of [`declare`], e.g.
+/// `declare::output("theta", 1, "Eye angle").real("Angle", |p| p.state.theta)`.
 pub struct Variable<M: 'static> {
     /// Name as in modelDescription.xml (flat naming convention).
     pub name: &'static str,
-    /// Value reference.
+    /// Value reference (unique over all types in this workspace's FMUs).
     pub value_reference: u32,
     /// Description, with units spelled out where helpful.
     pub description: &'static str,
@@ -131,16 +219,449 @@ pub struct Variable<M: 'static> {
     pub variability: Variability,
     /// Initial; `None` for inputs (whose initial is not given in FMI 2.0).
     pub initial: Option<Initial>,
-    /// Name of the SimpleType (a [`SimpleType`] of the same FMU) that gives quantity and unit.
-    pub declared_type: &'static str,
+    /// The FMI type.
+    pub scalar_type: ScalarType,
+    /// Name of the [`SimpleType`] of the same FMU (quantity and unit of a Real, items of an
+    /// enumeration); required for Reals and enumerations.
+    pub declared_type: Option<&'static str>,
     /// Start value; present exactly for parameters and inputs.
-    pub start: Option<f64>,
-    /// Admissible values when set.
+    pub start: Option<Value>,
+    /// Admissible values when set (Real and Integer; `Range(1, n)` for an enumeration of `n`
+    /// items; `Finite` for Booleans).
     pub bound: Bound,
+    /// The items of an enumeration variable (empty otherwise).
+    pub items: &'static [EnumerationItem],
     /// Reads the variable from the model.
-    pub get: fn(&M) -> f64,
+    pub get: Getter<M>,
     /// Writes it; `None` for variables the environment cannot set.
-    pub set: Option<fn(&mut M, f64)>,
+    pub set: Option<Setter<M>>,
+}
+
+impl<M> Variable<M> {
+    /// The current value, `time` being the instance's time (s).
+    pub fn read(&self, model: &M, time: f64) -> Value {
+        match self.get {
+            Getter::Real(get) => Value::Real(get(model)),
+            Getter::RealAtTime(get) => Value::Real(get(model, time)),
+            Getter::Integer(get) => Value::Integer(get(model)),
+            Getter::Boolean(get) => Value::Boolean(get(model)),
+        }
+    }
+
+    /// Whether the environment can ever set it.
+    pub fn settable(&self) -> bool {
+        self.set.is_some()
+    }
+
+    /// Whether `value` has this variable's type and is admitted by its rule.
+    pub fn admits(&self, value: Value) -> bool {
+        match (self.scalar_type, value) {
+            (ScalarType::Real, Value::Real(v)) => self.bound.admits(v),
+            (ScalarType::Integer | ScalarType::Enumeration, Value::Integer(v)) => {
+                self.bound.admits(f64::from(v))
+            }
+            (ScalarType::Boolean, Value::Boolean(_)) => true,
+            _ => false,
+        }
+    }
+
+    /// The rule a value must follow, in words (for error messages).
+    pub fn rule(&self) -> String {
+        match self.scalar_type {
+            ScalarType::Real => self.bound.describe(),
+            ScalarType::Integer => match self.bound {
+                Bound::Range(min, max) => format!("an integer in [{min}, {max}]"),
+                Bound::Positive => "an integer > 0".to_owned(),
+                Bound::NonNegative => "an integer >= 0".to_owned(),
+                Bound::Finite => "an integer".to_owned(),
+            },
+            ScalarType::Boolean => "fmi2True (1) or fmi2False (0)".to_owned(),
+            ScalarType::Enumeration => {
+                let items: Vec<String> = self
+                    .items
+                    .iter()
+                    .enumerate()
+                    .map(|(i, item)| format!("{} = {}", i + 1, item.name))
+                    .collect();
+                format!("one of {}", items.join(", "))
+            }
+        }
+    }
+
+    /// Writes `value` (which [`Variable::admits`]); returns false (and writes nothing) for a
+    /// variable that cannot be set or a value of another type.
+    pub fn write(&self, model: &mut M, value: Value) -> bool {
+        match (self.set, value) {
+            (Some(Setter::Real(set)), Value::Real(v)) => set(model, v),
+            (Some(Setter::Integer(set)), Value::Integer(v)) => set(model, v),
+            (Some(Setter::Boolean(set)), Value::Boolean(v)) => set(model, v),
+            _ => return false,
+        }
+        true
+    }
+}
+
+/// The builders of [`Variable`]: one short expression per variable. First the role (which fixes
+/// causality, variability and initial), then the type with its getter (and for settable roles its
+/// start value, rule and setter):
+///
+/// ```ignore
+/// declare::output("theta", 1, "Eye angle").real("Angle", |p: &Plant| p.state.theta)
+/// declare::parameter("J", 100, Fixed, "Globe inertia").real("Inertia", 4.3e-5, Bound::Positive,
+///     |p| p.parameters.globe_inertia, |p, v| p.parameters.globe_inertia = v)
+/// declare::parameter("antagonist_floor", 104, Fixed, "Floor the antagonist step")
+///     .boolean(false, |g| g.command.antagonist_floor, |g, v| g.command.antagonist_floor = v)
+/// ```
+///
+/// **Adding an enumeration parameter** takes one line in the FMU's TypeDefinitions and one in
+/// its variable table:
+///
+/// ```ignore
+/// pub const SOLVER: SimpleType = SimpleType::enumeration("Solver", &[
+///     EnumerationItem::new("rk4", "classical fixed-step RK4"),
+///     EnumerationItem::new("rosenbrock", "linearly implicit Rosenbrock"),
+/// ]);                                   // and list SOLVER in the FMU's `types`
+/// declare::parameter("solver", 121, Fixed, "Integrator")
+///     .enumeration(&SOLVER, 1, |p| p.method as i32, |p, v| p.method = Method::from_value(v))
+/// ```
+///
+/// Values are 1 for the first item, 2 for the second, ...; the layer refuses any other value
+/// before the setter is called, so the setter may assume `1 <= v <= items`.
+pub mod declare {
+    use super::*;
+
+    /// Name, value reference, description and role of a variable being declared.
+    #[derive(Debug, Clone, Copy)]
+    pub struct Role {
+        name: &'static str,
+        value_reference: u32,
+        description: &'static str,
+        causality: Causality,
+        variability: Variability,
+        initial: Option<Initial>,
+    }
+
+    /// A variable the FMU computes (output, local, calculated parameter): no start, no setter.
+    #[derive(Debug, Clone, Copy)]
+    pub struct Computed(Role);
+
+    /// A variable the environment sets (parameter, input): start value, rule and setter.
+    #[derive(Debug, Clone, Copy)]
+    pub struct Settable(Role);
+
+    const fn role(
+        name: &'static str,
+        value_reference: u32,
+        description: &'static str,
+        causality: Causality,
+        variability: Variability,
+        initial: Option<Initial>,
+    ) -> Role {
+        Role {
+            name,
+            value_reference,
+            description,
+            causality,
+            variability,
+            initial,
+        }
+    }
+
+    /// An output (initial calculated; continuous for Reals, discrete otherwise).
+    pub const fn output(name: &'static str, vr: u32, description: &'static str) -> Computed {
+        Computed(role(
+            name,
+            vr,
+            description,
+            Causality::Output,
+            Variability::Continuous,
+            Some(Initial::Calculated),
+        ))
+    }
+
+    /// A local variable exposed for inspection (initial calculated).
+    pub const fn local(name: &'static str, vr: u32, description: &'static str) -> Computed {
+        Computed(role(
+            name,
+            vr,
+            description,
+            Causality::Local,
+            Variability::Continuous,
+            Some(Initial::Calculated),
+        ))
+    }
+
+    /// A calculated parameter (fixed, computed from the parameters at initialization).
+    pub const fn calculated_parameter(
+        name: &'static str,
+        vr: u32,
+        description: &'static str,
+    ) -> Computed {
+        Computed(role(
+            name,
+            vr,
+            description,
+            Causality::CalculatedParameter,
+            Variability::Fixed,
+            Some(Initial::Calculated),
+        ))
+    }
+
+    /// A parameter (initial exact) of variability `Fixed` or `Tunable`.
+    pub const fn parameter(
+        name: &'static str,
+        vr: u32,
+        variability: Variability,
+        description: &'static str,
+    ) -> Settable {
+        Settable(role(
+            name,
+            vr,
+            description,
+            Causality::Parameter,
+            variability,
+            Some(Initial::Exact),
+        ))
+    }
+
+    /// An input (continuous for Reals, discrete otherwise).
+    pub const fn input(name: &'static str, vr: u32, description: &'static str) -> Settable {
+        Settable(role(
+            name,
+            vr,
+            description,
+            Causality::Input,
+            Variability::Continuous,
+            None,
+        ))
+    }
+
+    /// Non-Real variables cannot be continuous (FMI 2.0 §2.2.7).
+    const fn discrete(variability: Variability) -> Variability {
+        match variability {
+            Variability::Continuous => Variability::Discrete,
+            other => other,
+        }
+    }
+
+    const fn enumeration_items(simple_type: &SimpleType) -> &'static [EnumerationItem] {
+        match simple_type.kind {
+            TypeKind::Enumeration { items } => items,
+            TypeKind::Real { .. } => panic!("an enumeration variable needs an enumeration type"),
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    const fn variable<M>(
+        role: Role,
+        variability: Variability,
+        scalar_type: ScalarType,
+        declared_type: Option<&'static str>,
+        start: Option<Value>,
+        bound: Bound,
+        items: &'static [EnumerationItem],
+        get: Getter<M>,
+        set: Option<Setter<M>>,
+    ) -> Variable<M> {
+        Variable {
+            name: role.name,
+            value_reference: role.value_reference,
+            description: role.description,
+            causality: role.causality,
+            variability,
+            initial: role.initial,
+            scalar_type,
+            declared_type,
+            start,
+            bound,
+            items,
+            get,
+            set,
+        }
+    }
+
+    impl Computed {
+        /// A Real of SimpleType `declared_type`, read by `get`.
+        pub const fn real<M>(self, declared_type: &'static str, get: fn(&M) -> f64) -> Variable<M> {
+            let r = self.0;
+            variable(
+                r,
+                r.variability,
+                ScalarType::Real,
+                Some(declared_type),
+                None,
+                Bound::Finite,
+                &[],
+                Getter::Real(get),
+                None,
+            )
+        }
+
+        /// A Real that is a function of the model and of the layer's time (s).
+        pub const fn real_at_time<M>(
+            self,
+            declared_type: &'static str,
+            get: fn(&M, f64) -> f64,
+        ) -> Variable<M> {
+            let r = self.0;
+            variable(
+                r,
+                r.variability,
+                ScalarType::Real,
+                Some(declared_type),
+                None,
+                Bound::Finite,
+                &[],
+                Getter::RealAtTime(get),
+                None,
+            )
+        }
+
+        /// An Integer.
+        pub const fn integer<M>(self, get: fn(&M) -> i32) -> Variable<M> {
+            let r = self.0;
+            variable(
+                r,
+                discrete(r.variability),
+                ScalarType::Integer,
+                None,
+                None,
+                Bound::Finite,
+                &[],
+                Getter::Integer(get),
+                None,
+            )
+        }
+
+        /// A Boolean.
+        pub const fn boolean<M>(self, get: fn(&M) -> bool) -> Variable<M> {
+            let r = self.0;
+            variable(
+                r,
+                discrete(r.variability),
+                ScalarType::Boolean,
+                None,
+                None,
+                Bound::Finite,
+                &[],
+                Getter::Boolean(get),
+                None,
+            )
+        }
+
+        /// An enumeration of type `simple_type` (values 1..=items).
+        pub const fn enumeration<M>(
+            self,
+            simple_type: &SimpleType,
+            get: fn(&M) -> i32,
+        ) -> Variable<M> {
+            let r = self.0;
+            let items = enumeration_items(simple_type);
+            variable(
+                r,
+                discrete(r.variability),
+                ScalarType::Enumeration,
+                Some(simple_type.name),
+                None,
+                Bound::Range(1.0, items.len() as f64),
+                items,
+                Getter::Integer(get),
+                None,
+            )
+        }
+    }
+
+    impl Settable {
+        /// A Real of SimpleType `declared_type` starting at `start`, admitting `bound`.
+        pub const fn real<M>(
+            self,
+            declared_type: &'static str,
+            start: f64,
+            bound: Bound,
+            get: fn(&M) -> f64,
+            set: fn(&mut M, f64),
+        ) -> Variable<M> {
+            let r = self.0;
+            variable(
+                r,
+                r.variability,
+                ScalarType::Real,
+                Some(declared_type),
+                Some(Value::Real(start)),
+                bound,
+                &[],
+                Getter::Real(get),
+                Some(Setter::Real(set)),
+            )
+        }
+
+        /// An Integer starting at `start`, admitting `[min, max]`.
+        pub const fn integer<M>(
+            self,
+            start: i32,
+            min: i32,
+            max: i32,
+            get: fn(&M) -> i32,
+            set: fn(&mut M, i32),
+        ) -> Variable<M> {
+            let r = self.0;
+            variable(
+                r,
+                discrete(r.variability),
+                ScalarType::Integer,
+                None,
+                Some(Value::Integer(start)),
+                Bound::Range(min as f64, max as f64),
+                &[],
+                Getter::Integer(get),
+                Some(Setter::Integer(set)),
+            )
+        }
+
+        /// A Boolean starting at `start`.
+        pub const fn boolean<M>(
+            self,
+            start: bool,
+            get: fn(&M) -> bool,
+            set: fn(&mut M, bool),
+        ) -> Variable<M> {
+            let r = self.0;
+            variable(
+                r,
+                discrete(r.variability),
+                ScalarType::Boolean,
+                None,
+                Some(Value::Boolean(start)),
+                Bound::Finite,
+                &[],
+                Getter::Boolean(get),
+                Some(Setter::Boolean(set)),
+            )
+        }
+
+        /// An enumeration of type `simple_type` starting at item `start` (1 = the first item).
+        pub const fn enumeration<M>(
+            self,
+            simple_type: &SimpleType,
+            start: i32,
+            get: fn(&M) -> i32,
+            set: fn(&mut M, i32),
+        ) -> Variable<M> {
+            let r = self.0;
+            let items = enumeration_items(simple_type);
+            variable(
+                r,
+                discrete(r.variability),
+                ScalarType::Enumeration,
+                Some(simple_type.name),
+                Some(Value::Integer(start)),
+                Bound::Range(1.0, items.len() as f64),
+                items,
+                Getter::Integer(get),
+                Some(Setter::Integer(set)),
+            )
+        }
+    }
 }
 
 /// A continuous state of a Model Exchange FMU: the state variable, its derivative variable, and the
@@ -206,24 +727,70 @@ pub mod units {
     pub const GF: Unit = Unit::new("gf", 1, 1, -2, 0, GRAM_FORCE);
 }
 
-/// A Real SimpleType of TypeDefinitions.
+/// One item of an enumeration type; items are numbered 1, 2, ... in declaration order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct EnumerationItem {
+    /// Item name (what a user picks in a tool).
+    pub name: &'static str,
+    /// Description.
+    pub description: &'static str,
+}
+
+impl EnumerationItem {
+    /// An item.
+    pub const fn new(name: &'static str, description: &'static str) -> Self {
+        EnumerationItem { name, description }
+    }
+}
+
+/// What a [`SimpleType`] defines.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TypeKind {
+    /// A Real of a physical quantity in a unit (one of the FMU's [`Unit`]s).
+    Real {
+        /// Physical quantity.
+        quantity: &'static str,
+        /// Unit.
+        unit: &'static str,
+    },
+    /// An enumeration: its items, valued 1..=n.
+    Enumeration {
+        /// The items.
+        items: &'static [EnumerationItem],
+    },
+}
+
+/// A SimpleType of TypeDefinitions, shared by the variables that name it as `declaredType`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SimpleType {
     /// Type name, referenced by `declaredType`.
     pub name: &'static str,
-    /// Physical quantity.
-    pub quantity: &'static str,
-    /// Unit (one of the FMU's [`Unit`]s).
-    pub unit: &'static str,
+    /// Real quantity and unit, or enumeration items.
+    pub kind: TypeKind,
 }
 
 impl SimpleType {
-    /// A type of `quantity` in `unit`.
+    /// A Real type of `quantity` in `unit`.
     pub const fn new(name: &'static str, quantity: &'static str, unit: &'static str) -> Self {
         SimpleType {
             name,
-            quantity,
-            unit,
+            kind: TypeKind::Real { quantity, unit },
+        }
+    }
+
+    /// An enumeration type with `items` (valued 1, 2, ... in this order).
+    pub const fn enumeration(name: &'static str, items: &'static [EnumerationItem]) -> Self {
+        SimpleType {
+            name,
+            kind: TypeKind::Enumeration { items },
+        }
+    }
+
+    /// The unit of a Real type.
+    pub fn unit(&self) -> Option<&'static str> {
+        match self.kind {
+            TypeKind::Real { unit, .. } => Some(unit),
+            TypeKind::Enumeration { .. } => None,
         }
     }
 }
@@ -272,6 +839,25 @@ impl<M> ModelInfo<M> {
     /// The variable named `name`.
     pub fn variable_named(&self, name: &str) -> Option<&'static Variable<M>> {
         self.variables.iter().find(|v| v.name == name)
+    }
+
+    /// The value reference of the variable named `name`: how a model finds its own variables
+    /// (inputs, states) without repeating value references. Panics if there is none, which the
+    /// table check [`crate::table_problems`] of each FMU's tests rules out.
+    pub fn value_reference(&self, name: &str) -> u32 {
+        match self.variable_named(name) {
+            Some(variable) => variable.value_reference,
+            None => panic!(
+                "no variable named {name} in the table of {}",
+                self.model_name
+            ),
+        }
+    }
+
+    /// The unit of `variable` (from its declared type), if it has one.
+    pub fn unit_of(&self, variable: &Variable<M>) -> Option<&'static str> {
+        let declared = variable.declared_type?;
+        self.types.iter().find(|t| t.name == declared)?.unit()
     }
 }
 
@@ -360,34 +946,37 @@ impl Capabilities {
     pub const COMPLETED_INTEGRATOR_STEP_NOT_NEEDED: bool = false;
 }
 
-/// The variable table as a Markdown table (for README files), generated so that the README and
-/// the FMU cannot disagree: a test compares the README's copy with this.
+/// The variable table as a Markdown table (for the docs), generated so that the docs and the
+/// FMU cannot disagree: a test compares the committed copy with this.
 pub fn markdown_table<M>(info: &ModelInfo<M>) -> String {
     let mut table = String::from(
-        "| name | vr | causality | variability | unit | start | range | description |\n\
-         |---|---|---|---|---|---|---|---|\n",
+        "| name | vr | type | causality | variability | unit | start | range | description |\n\
+         |---|---|---|---|---|---|---|---|---|\n",
     );
     for v in info.variables {
-        let unit = info
-            .types
-            .iter()
-            .find(|t| t.name == v.declared_type)
-            .map_or("", |t| t.unit);
-        let start = v.start.map(|s| format!("{s:?}")).unwrap_or_default();
+        let unit = info.unit_of(v).unwrap_or("");
+        let start = match v.start {
+            Some(Value::Real(s)) => format!("{s:?}"),
+            Some(other) => other.to_string(),
+            None => String::new(),
+        };
         let range = if v.set.is_some() {
-            v.bound.describe()
+            v.rule()
         } else {
             String::new()
         };
         table.push_str(&format!(
-            "| `{}` | {} | {} | {} | {} | {} | {} | {} |\n",
+            "| `{}` | {} | {} | {} | {} | {} | {} | {} | {} |\n",
             v.name,
             v.value_reference,
+            v.declared_type
+                .filter(|_| v.scalar_type == ScalarType::Enumeration)
+                .unwrap_or(v.scalar_type.as_str()),
             v.causality.as_str(),
             v.variability.as_str(),
             unit,
             start,
-            range,
+            range.replace('|', "\\|"),
             v.description.replace('|', "\\|")
         ));
     }

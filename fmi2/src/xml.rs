@@ -9,7 +9,9 @@ use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, Event};
 
 use crate::Model;
-use crate::schema::{Capabilities, Causality, Initial, LogCategory, ModelInfo};
+use crate::schema::{
+    Capabilities, Causality, Initial, LogCategory, ModelInfo, ScalarType, TypeKind, Value,
+};
 
 /// Name of the tool written into `generationTool`.
 pub const GENERATION_TOOL: &str = concat!("oculomotor-fmu fmi2 ", env!("CARGO_PKG_VERSION"));
@@ -191,12 +193,28 @@ fn write_types<M: Model>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Re
                 w.create_element("SimpleType")
                     .with_attribute(("name", simple_type.name))
                     .write_inner_content(|w| {
-                        w.create_element("Real")
-                            .with_attributes([
-                                ("quantity", simple_type.quantity),
-                                ("unit", simple_type.unit),
-                            ])
-                            .write_empty()?;
+                        match simple_type.kind {
+                            TypeKind::Real { quantity, unit } => {
+                                w.create_element("Real")
+                                    .with_attributes([("quantity", quantity), ("unit", unit)])
+                                    .write_empty()?;
+                            }
+                            TypeKind::Enumeration { items } => {
+                                w.create_element("Enumeration").write_inner_content(|w| {
+                                    for (index, item) in items.iter().enumerate() {
+                                        let value = (index + 1).to_string();
+                                        w.create_element("Item")
+                                            .with_attributes([
+                                                ("name", item.name),
+                                                ("value", value.as_str()),
+                                                ("description", item.description),
+                                            ])
+                                            .write_empty()?;
+                                    }
+                                    Ok(())
+                                })?;
+                            }
+                        }
                         Ok(())
                     })?;
             }
@@ -239,53 +257,68 @@ fn write_variables<M: Model>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io
                 if let Some(initial) = variable.initial {
                     element = element.with_attribute(("initial", initial.as_str()));
                 }
-                element.write_inner_content(|w| {
-                    let unit = info
-                        .types
-                        .iter()
-                        .find(|t| t.name == variable.declared_type)
-                        .map(|t| t.unit)
-                        .unwrap_or("");
-                    let mut real_element = w
-                        .create_element("Real")
-                        .with_attribute(("declaredType", variable.declared_type))
-                        .with_attribute(("unit", unit));
-                    let state_of = M::CONTINUOUS_STATES
-                        .iter()
-                        .find(|s| s.derivative == variable.value_reference);
-                    if let Some(state) = state_of {
-                        let index = info
-                            .variables
-                            .iter()
-                            .position(|v| v.value_reference == state.state)
-                            .expect("every continuous state is in the variable table")
-                            + 1;
-                        real_element =
-                            real_element.with_attribute(("derivative", index.to_string().as_str()));
-                    }
-                    if let Some(state) = M::CONTINUOUS_STATES
-                        .iter()
-                        .find(|s| s.state == variable.value_reference)
-                    {
-                        real_element =
-                            real_element.with_attribute(("nominal", real(state.nominal).as_str()));
-                    }
-                    if let Some(start) = variable.start {
-                        real_element = real_element.with_attribute(("start", real(start).as_str()));
-                    }
-                    let (min, max) = variable.bound.xml_limits();
-                    if let Some(min) = min {
-                        real_element = real_element.with_attribute(("min", real(min).as_str()));
-                    }
-                    if let Some(max) = max {
-                        real_element = real_element.with_attribute(("max", real(max).as_str()));
-                    }
-                    real_element.write_empty()?;
-                    Ok(())
-                })?;
+                element.write_inner_content(|w| write_type_element(w, info, variable))?;
             }
             Ok(())
         })?;
+    Ok(())
+}
+
+/// The `<Real .../>`, `<Integer .../>`, `<Boolean .../>` or `<Enumeration .../>` element of a
+/// ScalarVariable.
+fn write_type_element<M: Model>(
+    w: &mut Writer<Vec<u8>>,
+    info: &ModelInfo<M>,
+    variable: &crate::Variable<M>,
+) -> io::Result<()> {
+    let mut element = w.create_element(variable.scalar_type.as_str());
+    if let Some(declared) = variable.declared_type {
+        element = element.with_attribute(("declaredType", declared));
+    }
+    if variable.scalar_type == ScalarType::Real {
+        element = element.with_attribute(("unit", info.unit_of(variable).unwrap_or("")));
+        let state_of = M::CONTINUOUS_STATES
+            .iter()
+            .find(|s| s.derivative == variable.value_reference);
+        if let Some(state) = state_of {
+            let index = info
+                .variables
+                .iter()
+                .position(|v| v.value_reference == state.state)
+                .expect("every continuous state is in the variable table")
+                + 1;
+            element = element.with_attribute(("derivative", index.to_string().as_str()));
+        }
+        if let Some(state) = M::CONTINUOUS_STATES
+            .iter()
+            .find(|s| s.state == variable.value_reference)
+        {
+            element = element.with_attribute(("nominal", real(state.nominal).as_str()));
+        }
+    }
+    if let Some(start) = variable.start {
+        let text = match start {
+            Value::Real(v) => real(v),
+            Value::Integer(v) => v.to_string(),
+            Value::Boolean(v) => flag(v).to_owned(),
+        };
+        element = element.with_attribute(("start", text.as_str()));
+    }
+    if matches!(variable.scalar_type, ScalarType::Real | ScalarType::Integer) && variable.settable()
+    {
+        let (min, max) = variable.bound.xml_limits();
+        let number = |v: f64| match variable.scalar_type {
+            ScalarType::Real => real(v),
+            _ => format!("{v}"),
+        };
+        if let Some(min) = min {
+            element = element.with_attribute(("min", number(min).as_str()));
+        }
+        if let Some(max) = max {
+            element = element.with_attribute(("max", number(max).as_str()));
+        }
+    }
+    element.write_empty()?;
     Ok(())
 }
 

@@ -1,6 +1,7 @@
 //! fmu-build: builds every FMU of the workspace into `target/fmu/`.
 //!
-//! For each FMU it builds the cdylib in release, generates modelDescription.xml from the FMU's
+//! The FMUs are the workspace members with a `<package>-model-description` binary. For each it
+//! builds the cdylib in release, generates modelDescription.xml from the FMU's
 //! variable table (the FMU crate's `<id>-model-description` binary, which uses the quick-xml
 //! writer of the `fmi2` crate), checks it against the committed copy in `modelDescription/`
 //! (or updates that copy with `--update-model-description`), and zips the .fmu (deflate only).
@@ -25,33 +26,56 @@ use zip::write::SimpleFileOptions;
 
 type Result<T> = std::result::Result<T, Box<dyn Error>>;
 
-/// One FMU of the workspace.
+/// One FMU of the workspace: a member crate with a `<package>-model-description` binary (which
+/// every FMU crate has: its `main` is [`fmi2::model_description_tool`]). The list is found, not
+/// written here: adding an FMU crate to the workspace adds it to the build.
 struct Fmu {
     /// Cargo package name.
-    package: &'static str,
-    /// modelIdentifier (file name of the shared library inside the FMU).
-    model_identifier: &'static str,
+    package: String,
+    /// modelIdentifier (file name of the shared library inside the FMU), read from the
+    /// generated modelDescription.xml.
+    model_identifier: String,
     /// The binary that prints modelDescription.xml.
-    description_binary: &'static str,
-    /// Further binaries of the crate that fmu-build runs.
-    tool_binaries: &'static [&'static str],
+    description_binary: String,
 }
 
-const EYE: Fmu = Fmu {
-    package: "eye",
-    model_identifier: "eye",
-    description_binary: "eye-model-description",
-    tool_binaries: &[],
-};
+/// The quoted strings of a TOML array or value written on one line, e.g. `members = ["a", "b"]`.
+fn quoted(line: &str) -> Vec<String> {
+    line.split('"')
+        .skip(1)
+        .step_by(2)
+        .map(str::to_owned)
+        .collect()
+}
 
-const GENERATOR: Fmu = Fmu {
-    package: "saccade-generator",
-    model_identifier: "saccade_generator",
-    description_binary: "saccade-generator-model-description",
-    tool_binaries: &[INPUT_CSV_BINARY],
-};
+/// The FMU crates among the workspace members of `root/Cargo.toml`, in members order.
+fn workspace_fmus(root: &Path) -> Result<Vec<(String, String)>> {
+    let manifest = fs::read_to_string(root.join("Cargo.toml"))?;
+    let members = manifest
+        .lines()
+        .find(|l| l.trim_start().starts_with("members"))
+        .map(quoted)
+        .ok_or("no `members = [...]` line in the workspace Cargo.toml")?;
+    let mut fmus = Vec::new();
+    for member in members {
+        let text = fs::read_to_string(root.join(&member).join("Cargo.toml"))?;
+        let package = text
+            .lines()
+            .skip_while(|l| l.trim() != "[package]")
+            .find(|l| l.trim_start().starts_with("name"))
+            .and_then(|l| quoted(l).into_iter().next())
+            .ok_or_else(|| format!("{member}/Cargo.toml has no package name"))?;
+        let binary = format!("{package}-model-description");
+        if text.contains(&format!("name = \"{binary}\"")) {
+            fmus.push((package, binary));
+        }
+    }
+    Ok(fmus)
+}
 
-const FMUS: &[Fmu] = &[EYE, GENERATOR];
+/// The FMUs that saccade.ssp couples (the workspace's other FMUs, e.g. the toy `decay` of the
+/// layer's tests, are packaged but not part of the system).
+const SSP_FMUS: [&str; 2] = ["eye", "saccade_generator"];
 
 /// The generator crate's binary that prints a pulse-step as an fmpy input file.
 const INPUT_CSV_BINARY: &str = "saccade-generator-input-csv";
@@ -90,26 +114,43 @@ fn run(command: &mut Command) -> Result<Vec<u8>> {
     Ok(output.stdout)
 }
 
-fn build(root: &Path, fmu: &Fmu) -> Result<()> {
+/// Builds, in release, the libraries and model-description binaries of `fmus` and the extra
+/// binaries `tools` (package, binary), in one cargo invocation.
+fn build(root: &Path, fmus: &[(String, String)], tools: &[(&str, &str)]) -> Result<()> {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let mut command = Command::new(cargo);
-    command
-        .current_dir(root)
-        .args(["build", "--release", "-p", fmu.package, "--lib", "--bin"])
-        .arg(fmu.description_binary);
-    for binary in fmu.tool_binaries {
-        command.args(["--bin", binary]);
+    command.current_dir(root).args(["build", "--release"]);
+    for (package, binary) in fmus {
+        command.args(["-p", package, "--bin", binary]);
     }
+    for (package, binary) in tools {
+        command.args(["-p", package, "--bin", binary]);
+    }
+    command.arg("--lib");
     let status = command.status()?;
     if !status.success() {
-        return Err(format!("building {} failed", fmu.package).into());
+        return Err("building the FMUs failed".into());
     }
     Ok(())
 }
 
+/// The `modelIdentifier` attribute of a generated modelDescription.xml.
+fn model_identifier(description: &[u8]) -> Result<String> {
+    let text = String::from_utf8_lossy(description);
+    let key = "modelIdentifier=\"";
+    let start = text
+        .find(key)
+        .ok_or("no modelIdentifier in modelDescription.xml")?
+        + key.len();
+    let end = text[start..]
+        .find('"')
+        .ok_or("unterminated modelIdentifier")?;
+    Ok(text[start..start + end].to_owned())
+}
+
 fn model_description(root: &Path, target: &Path, fmu: &Fmu, update: bool) -> Result<Vec<u8>> {
     let generated = run(&mut Command::new(
-        target.join("release").join(fmu.description_binary),
+        target.join("release").join(&fmu.description_binary),
     ))?;
     let committed_path = root
         .join("modelDescription")
@@ -143,7 +184,7 @@ fn documentation(fmu: &Fmu) -> String {
     )
 }
 
-fn package(target: &Path, fmu: &Fmu, description: &[u8]) -> Result<PathBuf> {
+fn zip_fmu(target: &Path, fmu: &Fmu, description: &[u8]) -> Result<PathBuf> {
     let library = target
         .join("release")
         .join(format!("lib{}.so", fmu.package.replace('-', "_")));
@@ -170,14 +211,28 @@ fn main() -> Result<()> {
     let update = std::env::args().any(|a| a == "--update-model-description");
     let root = workspace_root();
     let target = target_dir(&root);
+    let found = workspace_fmus(&root)?;
+    build(&root, &found, &[("saccade-generator", INPUT_CSV_BINARY)])?;
     let mut packaged = Vec::new();
-    for fmu in FMUS {
-        build(&root, fmu)?;
-        let description = model_description(&root, &target, fmu, update)?;
-        let path = package(&target, fmu, &description)?;
+    for (package, description_binary) in found {
+        let description = run(&mut Command::new(
+            target.join("release").join(&description_binary),
+        ))?;
+        let fmu = Fmu {
+            model_identifier: model_identifier(&description)?,
+            package,
+            description_binary,
+        };
+        let description = model_description(&root, &target, &fmu, update)?;
+        let path = zip_fmu(&target, &fmu, &description)?;
         println!("wrote {}", path.display());
         packaged.push((fmu.model_identifier, fs::read(&path)?));
     }
+    let packaged: Vec<(&str, Vec<u8>)> = packaged
+        .iter()
+        .filter(|(id, _)| SSP_FMUS.contains(&id.as_str()))
+        .map(|(id, bytes)| (id.as_str(), bytes.clone()))
+        .collect();
 
     let ssp_path = target.join("fmu").join(format!("{}.ssp", ssp::SYSTEM_NAME));
     ssp::write_archive(

@@ -77,7 +77,7 @@ const SYSTEM_PARAMETERS: &[(&str, &str, &str, f64, &str)] = &[
         GENERATOR,
         "1",
         0.0,
-        "1 = floor the antagonist step at 0 (deficit added to the agonist step)",
+        "true = floor the antagonist step at 0 (deficit added to the agonist step)",
     ),
     (
         "tau1_act",
@@ -119,6 +119,9 @@ const SYSTEM_OUTPUTS: &[(&str, &str, &str)] = &[
     ("a2", EYE, "gf"),
 ];
 
+/// System parameters of FMI type Boolean (their value in the table is 0 for false, 1 for true).
+const BOOLEAN_PARAMETERS: &[&str] = &["antagonist_floor"];
+
 /// A unit: name, SI base-unit exponents, factor to SI.
 /// The units of the SSD's connectors: the FMUs' own (fmi2's shared units), so that names and
 /// factors agree with their modelDescription.xml.
@@ -147,9 +150,13 @@ fn connectors(w: &mut Writer<Vec<u8>>, list: &[Connector]) -> io::Result<()> {
                 element
                     .with_attribute(("kind", kind.as_str()))
                     .write_inner_content(|w| {
-                        w.create_element("ssc:Real")
-                            .with_attribute(("unit", unit))
-                            .write_empty()?;
+                        if BOOLEAN_PARAMETERS.contains(&name) {
+                            w.create_element("ssc:Boolean").write_empty()?;
+                        } else {
+                            w.create_element("ssc:Real")
+                                .with_attribute(("unit", unit))
+                                .write_empty()?;
+                        }
                         Ok(())
                     })?;
             }
@@ -291,12 +298,23 @@ fn parameter_binding(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
                                                 w.create_element("ssv:Parameter")
                                                     .with_attribute(("name", name))
                                                     .write_inner_content(|w| {
-                                                        w.create_element("ssv:Real")
-                                                            .with_attributes([
-                                                                ("value", real(value).as_str()),
-                                                                ("unit", unit),
-                                                            ])
-                                                            .write_empty()?;
+                                                        if BOOLEAN_PARAMETERS.contains(&name) {
+                                                            let flag = if value != 0.0 {
+                                                                "true"
+                                                            } else {
+                                                                "false"
+                                                            };
+                                                            w.create_element("ssv:Boolean")
+                                                                .with_attribute(("value", flag))
+                                                                .write_empty()?;
+                                                        } else {
+                                                            w.create_element("ssv:Real")
+                                                                .with_attributes([
+                                                                    ("value", real(value).as_str()),
+                                                                    ("unit", unit),
+                                                                ])
+                                                                .write_empty()?;
+                                                        }
                                                         Ok(())
                                                     })?;
                                             }

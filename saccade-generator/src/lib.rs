@@ -20,14 +20,6 @@ use pulse_step::{PlantTimeConstants, PulseStep, SaccadeCommand};
 /// Why the generator refused its parameters.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum GeneratorError {
-    /// A flag parameter (Real, since the FMUs have Real variables only) is neither 0 nor 1.
-    #[error("{name} = {value}: must be 0 (off) or 1 (on)")]
-    NotAFlag {
-        /// Parameter name.
-        name: &'static str,
-        /// The value given.
-        value: f64,
-    },
     /// A pulse cap at or below the agonist step would make the "pulse" no pulse at all.
     #[error(
         "pulse_max = {pulse_max} gf must be 0 (no cap) or above the agonist step \
@@ -48,8 +40,6 @@ pub enum GeneratorError {
 pub struct Generator {
     /// The saccade asked for (amplitude, onset, options).
     pub command: SaccadeCommand,
-    /// `antagonist_floor` as set through FMI (0 or 1; checked at initialization).
-    pub antagonist_floor_flag: f64,
     /// Current time, s (the last communication point reached).
     pub time: f64,
 }
@@ -71,13 +61,6 @@ impl Generator {
     }
 
     fn check(&self) -> Result<(), GeneratorError> {
-        let flag = self.antagonist_floor_flag;
-        if flag != 0.0 && flag != 1.0 {
-            return Err(GeneratorError::NotAFlag {
-                name: "antagonist_floor",
-                value: flag,
-            });
-        }
         let pulse = self.pulse_step();
         let cap = self.command.pulse_max;
         if cap > 0.0 && cap <= pulse.agonist_step {
@@ -101,18 +84,14 @@ impl fmi2::Model for Generator {
     fn new() -> Self {
         Generator {
             command: SaccadeCommand::DEFAULT,
-            antagonist_floor_flag: 0.0,
             time: 0.0,
         }
     }
 
-    fn update_initial_values(&mut self) {
-        self.command.antagonist_floor = self.antagonist_floor_flag == 1.0;
-    }
+    fn update_initial_values(&mut self) {}
 
     fn exit_initialization(&mut self, log: &dyn Log) -> Result<Outcome, GeneratorError> {
         self.check()?;
-        self.update_initial_values();
         let p = self.pulse_step();
         log.event(&format!(
             "{} deg saccade at {} s: agonist pulse {} gf for {} s, step {} gf; antagonist \

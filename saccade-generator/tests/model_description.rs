@@ -21,16 +21,16 @@ fn committed_model_description_matches_the_variable_table() {
 }
 
 #[test]
-fn readme_variable_table_matches_the_variable_table() {
+fn docs_variable_table_matches_the_variable_table() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .parent()
         .expect("the crate lives one level below the workspace root")
-        .join("README.md");
-    let readme = std::fs::read_to_string(&path).expect("README.md");
+        .join("docs/variables.md");
+    let docs = std::fs::read_to_string(&path).expect("docs/variables.md");
     let table = fmi2::schema::markdown_table(<saccade_generator::Generator as fmi2::Model>::info());
     assert!(
-        readme.contains(&table),
-        "README.md's generator table is stale; replace it with the output of \
+        docs.contains(&table),
+        "docs/variables.md's generator table is stale; replace it with the output of \
          `cargo run -q -p saccade-generator --bin saccade-generator-model-description -- \
          --markdown`:\n{table}"
     );

@@ -1,11 +1,6 @@
-//! Prints the plant's modelDescription.xml, generated from its variable table (used by
-//! fmu-build), or with `--markdown` the variable table as it appears in the README.
+//! Prints modelDescription.xml generated from the variable table (used by fmu-build), or with
+//! `--markdown` the variable table as docs/ shows it.
 
 fn main() {
-    let info = <eye::Plant as fmi2::Model>::info();
-    if std::env::args().any(|a| a == "--markdown") {
-        print!("{}", fmi2::schema::markdown_table(info));
-    } else {
-        print!("{}", fmi2::xml::model_description(info));
-    }
+    fmi2::model_description_tool::<eye::Plant>();
 }

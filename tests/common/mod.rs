@@ -604,6 +604,14 @@ impl Drop for Instance {
     }
 }
 
+/// The start value of a Real variable of the eye's table.
+pub fn real_start(variable: &fmi2::Variable<eye::Plant>) -> Option<f64> {
+    match variable.start {
+        Some(fmi2::Value::Real(start)) => Some(start),
+        _ => None,
+    }
+}
+
 /// Every value reference of the variable table (modelDescription.xml), in document order.
 pub fn all_value_references() -> Vec<u32> {
     eye::variables::VARIABLES

@@ -49,10 +49,12 @@ def test_interface(generator_fmu):
     for n in ("N1", "N2"):
         assert var[n].causality == "output" and var[n].type == "Real"
     starts = {"amplitude": 10.0, "onset": 0.05, "pulse_width": 0.0, "pulse_max": 0.0,
-              "antagonist_floor": 0.0, "N0": 20.6}
+              "N0": 20.6}
     for n, start in starts.items():
         assert var[n].causality == "parameter", n
         assert float(var[n].start) == start, n
+    floor = var["antagonist_floor"]
+    assert (floor.causality, floor.type, floor.start) == ("parameter", "Boolean", "false")
     for n in CALCULATED:
         assert var[n].causality == "calculatedParameter", n
 
@@ -104,15 +106,15 @@ def test_antagonist_floor(generator_fmu, amplitude):
     agonist step, so that the step difference stays 3.09|A|."""
     a = abs(amplitude)
     seed = calculated(generator_fmu, amplitude=amplitude)
-    fixed = calculated(generator_fmu, amplitude=amplitude, antagonist_floor=1.0)
+    fixed = calculated(generator_fmu, amplitude=amplitude, antagonist_floor=True)
     assert seed["antagonist_step"] == pytest.approx(20.6 - 0.74 * a, abs=1e-12)
     assert fixed["antagonist_step"] == pytest.approx(max(0.0, 20.6 - 0.74 * a), abs=1e-12)
     assert fixed["agonist_step"] - fixed["antagonist_step"] == pytest.approx(3.09 * a, abs=1e-9)
-    r = run(generator_fmu, amplitude=amplitude, antagonist_floor=1.0)
+    r = run(generator_fmu, amplitude=amplitude, antagonist_floor=True)
     assert min(np.min(r["N1"]), np.min(r["N2"])) >= 0.0
 
 
-@pytest.mark.parametrize("bad", [{"antagonist_floor": 0.5}, {"pulse_max": 40.0},
+@pytest.mark.parametrize("bad", [{"pulse_max": 40.0},
                                  {"amplitude": 60.0}, {"onset": -0.01}])
 def test_bad_parameters_are_refused(generator_fmu, bad):
     run(generator_fmu, stop_time=0.01, pulse_max=250.0)     # control: a valid value is fine

@@ -1,0 +1,248 @@
+//! `decay`: the smallest FMU of the workspace, for the tests of the [`fmi2`] layer only.
+//!
+//! One state x with dx/dt = −k·x + u, integrated over a communication step in `substeps` equal
+//! explicit steps of the chosen `method`; an input `frozen` holds x. It has a variable of every
+//! FMI 2.0 type (Real, Integer, Boolean, Enumeration) and counts its steps, so that the contract
+//! suite exercises every getter and setter and the FMU state of an internal counter.
+
+use fmi2::Variability::{Fixed, Tunable};
+use fmi2::declare::{input, local, output, parameter};
+use fmi2::schema::units;
+use fmi2::{Bound, ContinuousState, DefaultExperiment, EnumerationItem, Log, ModelInfo, Outcome};
+use fmi2::{SimpleType, Variable};
+
+/// The integration methods (enumeration type `Method`).
+pub const METHOD: SimpleType = SimpleType::enumeration(
+    "Method",
+    &[
+        EnumerationItem::new("euler", "explicit Euler"),
+        EnumerationItem::new("midpoint", "explicit midpoint (second order)"),
+    ],
+);
+
+/// The whole toy instance.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Decay {
+    /// The state.
+    pub x: f64,
+    /// Rate constant k, 1/s.
+    pub rate: f64,
+    /// Input u.
+    pub input: f64,
+    /// Whether x is held.
+    pub frozen: bool,
+    /// Integration steps per communication step.
+    pub substeps: i32,
+    /// 1 = Euler, 2 = midpoint.
+    pub method: i32,
+    /// Communication steps completed since initialization.
+    pub steps: i32,
+}
+
+/// Why a step failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("x became non-finite ({0}); the step is discarded")]
+pub struct Diverged(f64);
+
+static VARIABLES: [Variable<Decay>; 8] = [
+    output("x", 1, "The state").real("Value", |m: &Decay| m.x),
+    local("der(x)", 2, "-k*x + u").real("Rate", |m: &Decay| m.derivative()),
+    parameter("k", 3, Fixed, "Rate constant").real(
+        "Rate",
+        2.0,
+        Bound::Positive,
+        |m: &Decay| m.rate,
+        |m, v| m.rate = v,
+    ),
+    input("u", 4, "Input").real(
+        "Value",
+        0.0,
+        Bound::Finite,
+        |m: &Decay| m.input,
+        |m, v| m.input = v,
+    ),
+    input("frozen", 5, "Hold x").boolean(false, |m: &Decay| m.frozen, |m, v| m.frozen = v),
+    parameter("substeps", 6, Tunable, "Steps per communication step").integer(
+        1,
+        1,
+        1000,
+        |m: &Decay| m.substeps,
+        |m, v| m.substeps = v,
+    ),
+    parameter("method", 7, Fixed, "Integration method").enumeration(
+        &METHOD,
+        1,
+        |m: &Decay| m.method,
+        |m, v| m.method = v,
+    ),
+    output("steps", 8, "Communication steps completed").integer(|m: &Decay| m.steps),
+];
+
+static INFO: ModelInfo<Decay> = ModelInfo {
+    model_name: "decay",
+    model_identifier: "decay",
+    guid: "{0d1e2c3a-7b6f-4e59-8a41-d3ca90000001}",
+    description: "Toy FMU for the tests of the fmi2 layer: dx/dt = -k*x + u",
+    version: env!("CARGO_PKG_VERSION"),
+    license: "MIT OR Apache-2.0",
+    units: &[
+        units::ONE,
+        units::SECOND,
+        fmi2::Unit::new("1/s", 0, 0, -1, 0, 1.0),
+    ],
+    types: &[
+        SimpleType::new("Value", "Dimensionless", "1"),
+        SimpleType::new("Rate", "Rate", "1/s"),
+        METHOD,
+    ],
+    default_experiment: DefaultExperiment {
+        start_time: 0.0,
+        stop_time: 1.0,
+        step_size: 0.01,
+    },
+    variables: &VARIABLES,
+};
+
+static STATES: [ContinuousState; 1] = [ContinuousState {
+    state: 1,
+    derivative: 2,
+    nominal: 1.0,
+}];
+
+impl Decay {
+    fn derivative(&self) -> f64 {
+        if self.frozen {
+            0.0
+        } else {
+            self.input - self.rate * self.x
+        }
+    }
+}
+
+impl fmi2::Model for Decay {
+    type Error = Diverged;
+    fn info() -> &'static ModelInfo<Self> {
+        &INFO
+    }
+    fn new() -> Self {
+        Decay {
+            x: 1.0,
+            rate: 2.0,
+            input: 0.0,
+            frozen: false,
+            substeps: 1,
+            method: 1,
+            steps: 0,
+        }
+    }
+    fn update_initial_values(&mut self) {
+        self.x = 1.0;
+        self.steps = 0;
+    }
+    fn exit_initialization(&mut self, _log: &dyn Log) -> Result<Outcome, Diverged> {
+        Ok(Outcome::Ok)
+    }
+    fn do_step(&mut self, _time: f64, step: f64, _log: &dyn Log) -> Result<Outcome, Diverged> {
+        let h = step / f64::from(self.substeps);
+        for _ in 0..self.substeps {
+            let k1 = self.derivative();
+            self.x += match self.method {
+                1 => h * k1,
+                _ => {
+                    let half = Decay {
+                        x: self.x + 0.5 * h * k1,
+                        ..self.clone()
+                    };
+                    h * half.derivative()
+                }
+            };
+            if !self.x.is_finite() {
+                return Err(Diverged(self.x));
+            }
+        }
+        self.steps = self.steps.saturating_add(1);
+        Ok(Outcome::Ok)
+    }
+    const CONTINUOUS_STATES: &'static [ContinuousState] = &STATES;
+    fn continuous_states(&self, x: &mut [f64]) {
+        x[0] = self.x;
+    }
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        self.x = x[0];
+    }
+    fn derivatives(&self, dx: &mut [f64]) {
+        dx[0] = self.derivative();
+    }
+    fn save(&self, out: &mut Vec<f64>) {
+        let Decay {
+            x,
+            rate,
+            input,
+            frozen,
+            substeps,
+            method,
+            steps,
+        } = self;
+        out.extend([
+            *x,
+            *rate,
+            *input,
+            f64::from(u8::from(*frozen)),
+            f64::from(*substeps),
+            f64::from(*method),
+            f64::from(*steps),
+        ]);
+    }
+    fn load(&mut self, values: &[f64]) -> Result<(), String> {
+        for (variable, value) in VARIABLES.iter().filter(|v| v.settable()).zip(&values[1..6]) {
+            fmi2::load_variable(self, variable, *value)?;
+        }
+        (self.x, self.steps) = (values[0], values[6] as i32);
+        if !self.x.is_finite() || values[6] < 0.0 || values[6].fract() != 0.0 {
+            return Err(format!("x = {}, steps = {}", values[0], values[6]));
+        }
+        Ok(())
+    }
+}
+
+fmi2::export_fmi2!(Decay);
+
+#[cfg(test)]
+mod tests {
+    use fmi2::instance::{Interface, Logger};
+
+    #[test]
+    fn the_variable_table_is_consistent() {
+        assert_eq!(fmi2::table_problems::<super::Decay>(), Vec::<String>::new());
+    }
+
+    #[test]
+    fn every_type_is_read_and_written_by_its_own_functions() {
+        let mut i = fmi2::Instance::<super::Decay>::new(
+            "toy".into(),
+            Interface::CoSimulation,
+            Logger::new(None, false),
+        );
+        i.set_integer(&[6, 7], &[4, 2]).unwrap();
+        i.set_boolean(&[5], &[true]).unwrap();
+        assert!(i.set_integer(&[7], &[3]).is_err(), "only 2 methods");
+        assert!(i.set_integer(&[6], &[0]).is_err(), "substeps >= 1");
+        assert!(i.set_real(&[6], &[4.0]).is_err(), "substeps is an Integer");
+        assert!(i.set_boolean(&[1], &[true]).is_err(), "x is a Real output");
+        i.enter_initialization_mode().unwrap();
+        i.exit_initialization_mode().unwrap();
+        let (mut ints, mut flags) = ([0; 3], [false; 1]);
+        i.get_integer(&[6, 7, 8], &mut ints).unwrap();
+        i.get_boolean(&[5], &mut flags).unwrap();
+        assert_eq!((ints, flags), ([4, 2, 0], [true]));
+        i.set_boolean(&[5], &[false]).unwrap();
+        i.do_step(0.0, 0.5).unwrap();
+        let mut x = [0.0];
+        i.get_real(&[1], &mut x).unwrap();
+        // four midpoint steps of 0.125 with k = 2: (1 - 0.25 + 0.03125)^4
+        assert!((x[0] - 0.78125_f64.powi(4)).abs() < 1e-15, "{}", x[0]);
+        i.get_integer(&[8], &mut ints[..1]).unwrap();
+        assert_eq!(ints[0], 1);
+        assert!(i.set_integer(&[7], &[1]).is_err(), "method is fixed");
+    }
+}
