@@ -31,12 +31,32 @@ impl SolverSettings {
     };
 }
 
+/// The most RK4 substeps that one fmi2DoStep takes, so that every call returns promptly (about
+/// 0.2 s of CPU in a release build): a step that needs more is refused with fmi2Discard and the
+/// state kept, and the master can split it. At the default 10 µs substep this allows steps up to
+/// 10 s.
+pub const MAX_SUBSTEPS_PER_STEP: u64 = 1_000_000;
+
 /// Why the plant refused to initialize or to step.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PlantError {
     /// A communication step failed; the caller keeps the state before it.
     #[error(transparent)]
     Step(#[from] StepFailure),
+    /// The step needs more substeps than one call may take ([`MAX_SUBSTEPS_PER_STEP`]).
+    #[error(
+        "a step of {step} s needs {substeps} RK4 substeps of at most rk4_substep = {substep} s, \
+         but one fmi2DoStep takes at most {MAX_SUBSTEPS_PER_STEP}: take smaller communication \
+         steps"
+    )]
+    TooManySubsteps {
+        /// The communication step, s.
+        step: f64,
+        /// Substeps it would need (saturated).
+        substeps: u64,
+        /// The largest substep in force, s.
+        substep: f64,
+    },
     /// The parameters give no finite primary-position equilibrium.
     #[error("the primary-position equilibrium is not finite for these parameters: {0:?}")]
     NonFiniteEquilibrium(PlantState),
@@ -89,8 +109,17 @@ impl Plant {
         Outcome::Warning
     }
 
-    /// Integrates one communication step in place (the FMI layer calls this on a copy).
-    pub fn advance(&mut self, time: f64, step: f64) -> Result<(), StepFailure> {
+    /// Integrates one communication step in place (the FMI layer calls this on a copy), refusing
+    /// a step of more than [`MAX_SUBSTEPS_PER_STEP`] substeps.
+    pub fn advance(&mut self, time: f64, step: f64) -> Result<(), PlantError> {
+        let substeps = solver::substep_count(step, self.solver.rk4_substep);
+        if substeps > MAX_SUBSTEPS_PER_STEP {
+            return Err(PlantError::TooManySubsteps {
+                step,
+                substeps,
+                substep: self.solver.rk4_substep,
+            });
+        }
         self.state = solver::integrate(
             &self.parameters,
             &self.state,

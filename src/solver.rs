@@ -83,6 +83,9 @@ pub fn integrate(
     let mut z = StateVector::from(state.to_array());
     for _ in 0..n {
         z = rk4(parameters, drives, &z, h);
+        if !z.iter().all(|v| v.is_finite()) {
+            break; // reported below; no work on a non-finite state
+        }
     }
     let end = PlantState::from_array(z.into());
     if !end.is_finite() {

@@ -1464,3 +1464,69 @@ fn eight_instances_on_four_threads_do_not_interfere() {
         }
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// Every call returns promptly: the work of one fmi2DoStep is bounded (defect 1 of issue 7).
+// ---------------------------------------------------------------------------------------------
+
+/// Runs `step` on a fresh initialized instance on another thread; fails the test if the call does
+/// not return within `limit`. Returns the status, whether the state was kept, and the log.
+fn step_with_deadline(
+    h: f64,
+    set: &[(u32, f64)],
+    limit: std::time::Duration,
+) -> (fmi2Status, bool, String) {
+    let set = set.to_vec();
+    let (sender, receiver) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let mut inst = Instance::new("deadline", false);
+        assert_eq!(inst.setup(0.0, None), OK);
+        assert_eq!(inst.set(&set), OK);
+        assert_eq!(inst.enter_init(), OK);
+        assert!(
+            matches!(inst.exit_init(), OK | WARNING),
+            "{}",
+            inst.log.dump()
+        );
+        let before = inst.snapshot();
+        let status = inst.do_step(0.0, h);
+        let kept = inst.snapshot() == before
+            && inst.real_status(fmi2StatusKind_fmi2LastSuccessfulTime).1 == 0.0;
+        let _ = sender.send((status, kept, inst.log.dump()));
+    });
+    receiver
+        .recv_timeout(limit)
+        .unwrap_or_else(|_| panic!("fmi2DoStep(0, {h:e}) did not return within {limit:?}"))
+}
+
+#[test]
+fn a_step_that_needs_too_many_substeps_is_refused_promptly_with_the_state_kept() {
+    let limit = std::time::Duration::from_secs(20);
+    for h in [1e4, 1e300, 1e7] {
+        let (status, kept, log) = step_with_deadline(h, &[], limit);
+        assert_eq!(status, DISCARD, "DoStep(0, {h:e}); log:\n{log}");
+        assert!(kept, "DoStep(0, {h:e}) changed the state");
+        assert!(
+            log.contains("substeps") && log.contains("at most 1000000"),
+            "the reason names the bound; log:\n{log}"
+        );
+    }
+    // The largest step at the default substep that is still one call's work: 10 s.
+    let (status, kept, log) = step_with_deadline(10.0, &[], limit);
+    assert_eq!(status, OK, "{log}");
+    assert!(!kept);
+}
+
+#[test]
+fn a_step_stops_at_the_first_non_finite_state() {
+    // rk4_substep far above the stability limit: the state overflows within a few substeps of a
+    // 10 s step; the step must end there (promptly), not run its 1000 substeps on NaN.
+    let (status, kept, log) = step_with_deadline(
+        10.0,
+        &[(vr::RK4_SUBSTEP, 1e-2), (vr::N1, 100.0)],
+        std::time::Duration::from_secs(20),
+    );
+    assert_eq!(status, DISCARD, "{log}");
+    assert!(kept);
+    assert!(log.contains("non-finite"), "{log}");
+}
