@@ -848,3 +848,48 @@ fn model_exchange_negative_tendon_force_warns_once_with_the_time() {
         warnings[0].text
     );
 }
+
+/// FMI 2.0 §3.2.3: in continuous-time mode only fmi2SetReal (of continuous inputs) may set
+/// values; fmi2SetInteger, fmi2SetBoolean and fmi2SetString are illegal there, even with nvr = 0
+/// (defect 3 of issue 7), and legal again in event mode.
+#[test]
+fn only_set_real_is_legal_in_continuous_time_mode() {
+    let mut inst = continuous_time_instance("ct-set");
+    let api = api();
+    let call = |inst: &Instance| {
+        // SAFETY: live instance; nvr = 0 with NULL arrays.
+        unsafe {
+            [
+                (
+                    "fmi2SetInteger",
+                    (api.set_integer)(inst.c, ptr::null(), 0, ptr::null()),
+                ),
+                (
+                    "fmi2SetBoolean",
+                    (api.set_boolean)(inst.c, ptr::null(), 0, ptr::null()),
+                ),
+                (
+                    "fmi2SetString",
+                    (api.set_string)(inst.c, ptr::null(), 0, ptr::null()),
+                ),
+            ]
+        }
+    };
+    for (function, status) in call(&inst) {
+        assert_eq!(
+            status, fmi2Status_fmi2Error,
+            "{function} in continuous-time mode"
+        );
+        inst.log
+            .assert_logged(fmi2Status_fmi2Error, &[function, "continuousTimeMode"]);
+    }
+    assert_eq!(
+        inst.set(&[(vr::N1, 30.0)]),
+        OK,
+        "SetReal of an input stays legal"
+    );
+    assert_eq!(enter_event_mode(&mut inst), OK);
+    for (function, status) in call(&inst) {
+        assert_eq!(status, OK, "{function} in event mode");
+    }
+}

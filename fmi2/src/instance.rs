@@ -127,6 +127,9 @@ mod allowed {
         EventMode,
         ContinuousTimeMode,
     ];
+    /// fmi2SetInteger, fmi2SetBoolean, fmi2SetString: not in continuous-time mode, where only
+    /// fmi2SetReal is allowed (FMI 2.0 §3.2.3).
+    pub const SET_DISCRETE: &[Phase] = &[Instantiated, InitializationMode, StepComplete, EventMode];
     pub const DO_STEP: &[Phase] = &[StepComplete];
     pub const STATUS: &[Phase] = &[StepComplete, Terminated];
     pub const OUTPUT_DERIVATIVES: &[Phase] = &[StepComplete, Terminated, ErrorPhase];
@@ -754,7 +757,7 @@ impl<M: Model> Instance<M> {
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
         self.set_values(
             "fmi2SetInteger",
-            allowed::SET,
+            allowed::SET_DISCRETE,
             &[ScalarType::Integer, ScalarType::Enumeration],
             vrs,
             values.iter().map(|v| Value::Integer(*v)),
@@ -765,7 +768,7 @@ impl<M: Model> Instance<M> {
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> CallResult {
         self.set_values(
             "fmi2SetBoolean",
-            allowed::SET,
+            allowed::SET_DISCRETE,
             &[ScalarType::Boolean],
             vrs,
             values.iter().map(|v| Value::Boolean(*v)),
@@ -776,7 +779,7 @@ impl<M: Model> Instance<M> {
     pub fn set_string(&mut self, vrs: &[u32]) -> CallResult {
         self.set_values(
             "fmi2SetString",
-            allowed::SET,
+            allowed::SET_DISCRETE,
             &[],
             vrs,
             std::iter::repeat(Value::Boolean(false)),
