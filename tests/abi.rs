@@ -1530,3 +1530,38 @@ fn a_step_stops_at_the_first_non_finite_state() {
     assert!(kept);
     assert!(log.contains("non-finite"), "{log}");
 }
+
+/// The communication point must be the FMU's time up to an absolute tolerance (1 ns), at any
+/// magnitude of time: a relative tolerance (1e-9·|t|) let a step 500 s away from the FMU's time
+/// through at t = 1e12 s (defect 4 of issue 7).
+#[test]
+fn the_step_start_check_is_absolute_at_any_time() {
+    let mut inst = Instance::new("late", false);
+    assert_eq!(inst.setup(1e12, None), OK);
+    assert_eq!(inst.enter_init(), OK);
+    assert_eq!(inst.exit_init(), OK);
+    let before = inst.snapshot();
+    for wrong in [1e12 + 500.0, 1e12 - 500.0, 1e12 + 1e-3] {
+        inst.log.clear();
+        assert_eq!(inst.do_step(wrong, 1e-3), ERROR, "DoStep({wrong})");
+        inst.log.assert_logged(
+            ERROR,
+            &["currentCommunicationPoint", "is not the FMU's time"],
+        );
+    }
+    assert_eq!(inst.snapshot(), before);
+    assert_eq!(
+        inst.real_status(fmi2StatusKind_fmi2LastSuccessfulTime).1,
+        1e12
+    );
+    assert_eq!(inst.do_step(1e12, 1e-3), OK);
+    // Round-off of a host that counts time differently (10 × 0.1 vs 1.0) is accepted.
+    let mut inst = Instance::initialized("round-off", 2.0, &[]);
+    let mut t = 0.0;
+    for _ in 0..10 {
+        assert_eq!(inst.do_step(t, 0.1), OK);
+        t += 0.1;
+    }
+    assert_ne!(t, 1.0);
+    assert_eq!(inst.do_step(1.0, 0.1), OK, "{}", inst.log.dump());
+}

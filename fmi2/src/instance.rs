@@ -424,11 +424,13 @@ pub enum StatusKind {
     Terminated,
 }
 
-/// Relative tolerance on time comparisons (communication point against the FMU's time, stop time).
-const TIME_TOLERANCE: f64 = 1e-9;
+/// Absolute tolerance on time comparisons (communication point against the FMU's time, stop
+/// time), s: absorbs the round-off of hosts that count time differently (10 × 0.1 s against
+/// 1.0 s) and, unlike a relative tolerance, cannot hide a real mismatch at large times.
+pub const TIME_TOLERANCE: f64 = 1e-9;
 
 fn times_match(a: f64, b: f64) -> bool {
-    (a - b).abs() <= TIME_TOLERANCE * a.abs().max(b.abs()).max(1.0)
+    a == b || (a - b).abs() <= TIME_TOLERANCE
 }
 
 /// One FMU instance.
@@ -804,7 +806,7 @@ impl<M: Model> Instance<M> {
         if !current_time.is_finite() || !times_match(current_time, self.core.time) {
             return Err(invalid(format!(
                 "currentCommunicationPoint = {current_time} s is not the FMU's time {} s \
-                 (steps must be contiguous)",
+                 (steps must be contiguous; tolerance {TIME_TOLERANCE} s)",
                 self.core.time
             )));
         }
