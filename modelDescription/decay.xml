@@ -46,7 +46,7 @@
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="k" valueReference="3" description="Rate constant" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Rate" unit="1/s" start="2.0" min="0.0"/>
+      <Real declaredType="Rate" unit="1/s" start="2.0" min="5e-324"/>
     </ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable name="u" valueReference="4" description="Input" causality="input" variability="continuous">

@@ -202,7 +202,7 @@
     </ScalarVariable>
     <!-- index 24 -->
     <ScalarVariable name="J" valueReference="100" description="Globe inertia J_g" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Inertia" unit="gf.s2/deg" start="4.3e-5" min="0.0"/>
+      <Real declaredType="Inertia" unit="gf.s2/deg" start="4.3e-5" min="5e-324"/>
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable name="B" valueReference="101" description="Globe viscosity B_g" causality="parameter" variability="fixed" initial="exact">
@@ -214,11 +214,11 @@
     </ScalarVariable>
     <!-- index 27 -->
     <ScalarVariable name="Kt" valueReference="103" description="Tendon (series elastic) stiffness K_t" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Stiffness" unit="gf/deg" start="2.5" min="0.0"/>
+      <Real declaredType="Stiffness" unit="gf/deg" start="2.5" min="5e-324"/>
     </ScalarVariable>
     <!-- index 28 -->
     <ScalarVariable name="M" valueReference="104" description="Muscle mass lumped at the node M_m" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Inertia" unit="gf.s2/deg" start="1e-5" min="0.0"/>
+      <Real declaredType="Inertia" unit="gf.s2/deg" start="1e-5" min="5e-324"/>
     </ScalarVariable>
     <!-- index 29 -->
     <ScalarVariable name="Bm" valueReference="105" description="Passive muscle viscosity B_m" causality="parameter" variability="fixed" initial="exact">
@@ -234,7 +234,7 @@
     </ScalarVariable>
     <!-- index 32 -->
     <ScalarVariable name="pe_c" valueReference="108" description="F_pe: constant under the root (passive tension at reference length squared)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="ForceSquared" unit="gf2" start="1.0" min="0.0"/>
+      <Real declaredType="ForceSquared" unit="gf2" start="1.0" min="5e-324"/>
     </ScalarVariable>
     <!-- index 33 -->
     <ScalarVariable name="fl_k" valueReference="109" description="Active force-length slope: F_l(l) = 1 + fl_k*l" causality="parameter" variability="fixed" initial="exact">
@@ -246,7 +246,7 @@
     </ScalarVariable>
     <!-- index 35 -->
     <ScalarVariable name="hill_b" valueReference="111" description="Hill constant b_H" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="AngularVelocity" unit="deg/s" start="1000.0" min="0.0"/>
+      <Real declaredType="AngularVelocity" unit="deg/s" start="1000.0" min="5e-324"/>
     </ScalarVariable>
     <!-- index 36 -->
     <ScalarVariable name="ecc_k" valueReference="112" description="Eccentric slope: F_v(v) = 1 + ecc_k*|v| for lengthening v &lt; 0" causality="parameter" variability="fixed" initial="exact">
@@ -262,23 +262,23 @@
     </ScalarVariable>
     <!-- index 39 -->
     <ScalarVariable name="tau1_act" valueReference="115" description="Muscle 1 activation time constant (drive above activation); seed: (11.7 - 0.2*A) ms for an A-degree saccade" causality="parameter" variability="tunable" initial="exact">
-      <Real declaredType="Time" unit="s" start="0.0097" min="0.0"/>
+      <Real declaredType="Time" unit="s" start="0.0097" min="5e-324"/>
     </ScalarVariable>
     <!-- index 40 -->
     <ScalarVariable name="tau1_deact" valueReference="116" description="Muscle 1 deactivation time constant (drive at or below activation)" causality="parameter" variability="tunable" initial="exact">
-      <Real declaredType="Time" unit="s" start="0.002" min="0.0"/>
+      <Real declaredType="Time" unit="s" start="0.002" min="5e-324"/>
     </ScalarVariable>
     <!-- index 41 -->
     <ScalarVariable name="tau2_act" valueReference="117" description="Muscle 2 activation time constant" causality="parameter" variability="tunable" initial="exact">
-      <Real declaredType="Time" unit="s" start="0.0019" min="0.0"/>
+      <Real declaredType="Time" unit="s" start="0.0019" min="5e-324"/>
     </ScalarVariable>
     <!-- index 42 -->
     <ScalarVariable name="tau2_deact" valueReference="118" description="Muscle 2 deactivation time constant" causality="parameter" variability="tunable" initial="exact">
-      <Real declaredType="Time" unit="s" start="0.0024" min="0.0"/>
+      <Real declaredType="Time" unit="s" start="0.0024" min="5e-324"/>
     </ScalarVariable>
     <!-- index 43 -->
     <ScalarVariable name="theta_max" valueReference="119" description="A step ending with |theta| above this is discarded (state kept)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Angle" unit="deg" start="90.0" min="0.0"/>
+      <Real declaredType="Angle" unit="deg" start="90.0" min="5e-324"/>
     </ScalarVariable>
     <!-- index 44 -->
     <ScalarVariable name="rk4_substep" valueReference="120" description="Largest RK4 substep; each communication step uses ceil(h/rk4_substep) equal substeps" causality="parameter" variability="fixed" initial="exact">

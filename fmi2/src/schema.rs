@@ -74,13 +74,17 @@ impl Initial {
     }
 }
 
+/// The smallest positive f64: the `min` that [`Bound::Positive`] declares, so that every value
+/// inside the declared range is one the FMU accepts (FMI's `min` is inclusive).
+pub const SMALLEST_POSITIVE: f64 = 5e-324;
+
 /// The admissible values of a settable Real or Integer variable. Every real value must also be
-/// finite.
+/// finite. The XML declares exactly the admitted range (min and max are inclusive).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Bound {
     /// Any finite value.
     Finite,
-    /// Strictly positive (written as `min="0"`; zero itself is refused with a message).
+    /// Strictly positive (written as `min="5e-324"`, the smallest positive double).
     Positive,
     /// Zero or positive.
     NonNegative,
@@ -110,11 +114,11 @@ impl Bound {
         }
     }
 
-    /// `min` and `max` attributes of the XML.
+    /// `min` and `max` attributes of the XML: exactly the admitted values.
     pub fn xml_limits(self) -> (Option<f64>, Option<f64>) {
         match self {
             Bound::Finite => (None, None),
-            Bound::Positive => (Some(0.0), None),
+            Bound::Positive => (Some(SMALLEST_POSITIVE), None),
             Bound::NonNegative => (Some(0.0), None),
             Bound::Range(min, max) => (Some(min), Some(max)),
         }

@@ -1,0 +1,10 @@
+//! The FMI 2.0 contract suite of the workspace (fmi2-contract) on the toy decay FMU.
+
+use fmi2_contract::Value;
+
+fmi2_contract::contract_suite! {
+    library: "decay",
+    description: concat!(env!("CARGO_MANIFEST_DIR"), "/../modelDescription/decay.xml"),
+    parameters: &[("method", Value::Integer(2)), ("substeps", Value::Integer(3))],
+    other_library: ("saccade_generator", concat!(env!("CARGO_MANIFEST_DIR"), "/../modelDescription/saccade_generator.xml")),
+}

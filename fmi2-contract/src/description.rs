@@ -1,0 +1,203 @@
+//! What the suite reads from modelDescription.xml, as a host reads it (quick-xml events; no
+//! knowledge of the FMU's Rust code).
+
+use quick_xml::Reader;
+use quick_xml::events::{BytesStart, Event};
+
+/// The FMI type of a ScalarVariable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VariableType {
+    /// Real.
+    Real,
+    /// Integer.
+    Integer,
+    /// Boolean.
+    Boolean,
+    /// Enumeration (an Integer with items 1..=n).
+    Enumeration,
+    /// String.
+    String,
+}
+
+/// One ScalarVariable.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScalarVariable {
+    /// name.
+    pub name: String,
+    /// valueReference.
+    pub value_reference: u32,
+    /// The type element.
+    pub kind: VariableType,
+    /// causality.
+    pub causality: String,
+    /// variability.
+    pub variability: String,
+    /// start, as written.
+    pub start: Option<String>,
+    /// min.
+    pub min: Option<f64>,
+    /// max.
+    pub max: Option<f64>,
+    /// declaredType.
+    pub declared_type: Option<String>,
+}
+
+impl ScalarVariable {
+    /// Whether the environment sets it (parameter or input).
+    pub fn settable(&self) -> bool {
+        self.causality == "parameter" || self.causality == "input"
+    }
+}
+
+/// The parts of modelDescription.xml the suite uses.
+#[derive(Debug, Clone, Default)]
+pub struct Description {
+    /// guid.
+    pub guid: String,
+    /// modelIdentifier (of CoSimulation, or ModelExchange).
+    pub model_identifier: String,
+    /// Whether a ModelExchange element is present.
+    pub model_exchange: bool,
+    /// Whether a CoSimulation element is present.
+    pub co_simulation: bool,
+    /// canGetAndSetFMUstate of CoSimulation.
+    pub can_get_and_set_state: bool,
+    /// canSerializeFMUstate of CoSimulation.
+    pub can_serialize_state: bool,
+    /// ModelVariables in document order.
+    pub variables: Vec<ScalarVariable>,
+    /// Items of each enumeration SimpleType: (name, number of items).
+    pub enumerations: Vec<(String, usize)>,
+    /// Number of ModelStructure/Derivatives entries (continuous states).
+    pub states: usize,
+    /// DefaultExperiment stepSize, if given.
+    pub step_size: Option<f64>,
+}
+
+fn attribute(e: &BytesStart<'_>, name: &str) -> Option<String> {
+    e.attributes()
+        .flatten()
+        .find(|a| AsRef::<str>::as_ref(&a.key) == name)
+        .map(|a| {
+            a.normalized_value(quick_xml::XmlVersion::Implicit1_0)
+                .expect("valid XML attribute")
+                .into_owned()
+        })
+}
+
+fn flag(e: &BytesStart<'_>, name: &str) -> bool {
+    attribute(e, name).as_deref() == Some("true")
+}
+
+impl Description {
+    /// Parses modelDescription.xml; panics on anything the suite cannot read.
+    pub fn parse(xml: &str) -> Description {
+        let mut reader = Reader::from_str(xml);
+        let mut d = Description::default();
+        let mut in_structure_derivatives = false;
+        let mut current_type: Option<String> = None;
+        let mut pending: Option<ScalarVariable> = None;
+        loop {
+            match reader
+                .read_event()
+                .expect("well-formed modelDescription.xml")
+            {
+                Event::Eof => break,
+                Event::Start(e) | Event::Empty(e) => {
+                    let name = AsRef::<str>::as_ref(&e.name()).to_owned();
+                    match name.as_str() {
+                        "fmiModelDescription" => d.guid = attribute(&e, "guid").expect("guid"),
+                        "ModelExchange" => {
+                            d.model_exchange = true;
+                            d.model_identifier = attribute(&e, "modelIdentifier").unwrap();
+                        }
+                        "CoSimulation" => {
+                            d.co_simulation = true;
+                            d.model_identifier = attribute(&e, "modelIdentifier").unwrap();
+                            d.can_get_and_set_state = flag(&e, "canGetAndSetFMUstate");
+                            d.can_serialize_state = flag(&e, "canSerializeFMUstate");
+                        }
+                        "DefaultExperiment" => {
+                            d.step_size = attribute(&e, "stepSize").map(|s| s.parse().unwrap())
+                        }
+                        "SimpleType" => current_type = attribute(&e, "name"),
+                        "Item" => {
+                            let type_name = current_type.clone().expect("Item inside SimpleType");
+                            match d.enumerations.iter_mut().find(|(n, _)| *n == type_name) {
+                                Some(entry) => entry.1 += 1,
+                                None => d.enumerations.push((type_name, 1)),
+                            }
+                        }
+                        "ScalarVariable" => {
+                            pending = Some(ScalarVariable {
+                                name: attribute(&e, "name").unwrap(),
+                                value_reference: attribute(&e, "valueReference")
+                                    .unwrap()
+                                    .parse()
+                                    .unwrap(),
+                                kind: VariableType::Real,
+                                causality: attribute(&e, "causality")
+                                    .unwrap_or_else(|| "local".into()),
+                                variability: attribute(&e, "variability")
+                                    .unwrap_or_else(|| "continuous".into()),
+                                start: None,
+                                min: None,
+                                max: None,
+                                declared_type: None,
+                            })
+                        }
+                        "Real" | "Integer" | "Boolean" | "Enumeration" | "String" => {
+                            if let Some(mut v) = pending.take() {
+                                v.kind = match name.as_str() {
+                                    "Real" => VariableType::Real,
+                                    "Integer" => VariableType::Integer,
+                                    "Boolean" => VariableType::Boolean,
+                                    "Enumeration" => VariableType::Enumeration,
+                                    _ => VariableType::String,
+                                };
+                                v.start = attribute(&e, "start");
+                                v.min = attribute(&e, "min").map(|s| s.parse().unwrap());
+                                v.max = attribute(&e, "max").map(|s| s.parse().unwrap());
+                                v.declared_type = attribute(&e, "declaredType");
+                                d.variables.push(v);
+                            }
+                        }
+                        "Derivatives" => in_structure_derivatives = true,
+                        "Unknown" if in_structure_derivatives => d.states += 1,
+                        _ => {}
+                    }
+                }
+                Event::End(e) if AsRef::<str>::as_ref(&e.name()) == "Derivatives" => {
+                    in_structure_derivatives = false
+                }
+                _ => {}
+            }
+        }
+        d
+    }
+
+    /// The variable named `name`; panics if there is none.
+    pub fn variable(&self, name: &str) -> &ScalarVariable {
+        self.variables
+            .iter()
+            .find(|v| v.name == name)
+            .unwrap_or_else(|| panic!("no variable {name} in modelDescription.xml"))
+    }
+
+    /// The number of items of the enumeration type of `variable`.
+    pub fn items(&self, variable: &ScalarVariable) -> usize {
+        let declared = variable
+            .declared_type
+            .as_deref()
+            .expect("enumerations have a type");
+        self.enumerations
+            .iter()
+            .find(|(n, _)| n == declared)
+            .map_or(0, |(_, n)| *n)
+    }
+
+    /// Value references of the variables of `kind`, in document order.
+    pub fn of_type(&self, kind: VariableType) -> Vec<&ScalarVariable> {
+        self.variables.iter().filter(|v| v.kind == kind).collect()
+    }
+}

@@ -1,0 +1,372 @@
+//! The FMI 2.0 contract suite of this workspace: one harness, parameterized by (shared library,
+//! modelDescription.xml), that every FMU runs through its C ABI as a host would: `dlopen`, the
+//! fmi2* symbols, the GUID and the variables read from the XML. Nothing here links an FMU crate,
+//! so the same checks hold for the eye, the saccade generator, the toy `decay` and any FMU added
+//! later; each FMU crate has a `tests/contract.rs` of a few lines invoking
+//! [`contract_suite!`].
+//!
+//! - [`Library`]: the loaded library and every fmi2* function.
+//! - [`Description`]: what the suite needs from modelDescription.xml.
+//! - [`Instance`]: one instance with a logger that records every message.
+//! - [`suite`]: the checks (call sequences, bad input, FMU state, threads, foreign handles,
+//!   declared bounds, bounded calls, a seeded random call-sequence property test).
+
+// The harness hands FMU-state pointers to the FMU as a host does, including ones the FMU must
+// refuse: checking them is the FMU's job, so these wrappers are safe to call.
+#![allow(clippy::not_unsafe_ptr_arg_deref)]
+
+pub mod description;
+pub mod library;
+pub mod log;
+pub mod suite;
+
+use std::ffi::CString;
+use std::ptr;
+
+pub use description::{Description, ScalarVariable, VariableType};
+pub use fmi_sys::fmi2::*;
+pub use library::{Library, library_path};
+pub use log::{LogBook, Message};
+
+/// An FMU under test: its library and its modelDescription.xml.
+pub struct Fmu {
+    /// The loaded library.
+    pub lib: &'static Library,
+    /// The parsed description.
+    pub description: Description,
+}
+
+impl Fmu {
+    /// Loads `lib<stem>.so` (built next to the test executable) and parses the XML at
+    /// `description_path`.
+    pub fn load(stem: &str, description_path: &std::path::Path) -> Fmu {
+        let xml = std::fs::read_to_string(description_path)
+            .unwrap_or_else(|e| panic!("{}: {e}", description_path.display()));
+        Fmu {
+            lib: Library::open(&library_path(stem)),
+            description: Description::parse(&xml),
+        }
+    }
+
+    /// A new instance of `fmu_type`; panics on NULL.
+    pub fn instance(&self, name: &str, fmu_type: fmi2Type) -> Instance<'_> {
+        let instance = self.instantiate(name, fmu_type, &self.description.guid, true);
+        assert!(
+            !instance.c.is_null(),
+            "fmi2Instantiate returned NULL; log:\n{}",
+            instance.log.dump()
+        );
+        instance
+    }
+
+    /// A co-simulation instance, experiment set up from 0 (no stop time), `parameters` set,
+    /// initialized.
+    pub fn initialized(&self, name: &str, parameters: &[(&str, Value)]) -> Instance<'_> {
+        let mut i = self.instance(name, fmi2Type_fmi2CoSimulation);
+        assert_eq!(i.setup(0.0, None), fmi2Status_fmi2OK);
+        for (name, value) in parameters {
+            assert_eq!(
+                i.set_value(name, *value),
+                fmi2Status_fmi2OK,
+                "{}",
+                i.log.dump()
+            );
+        }
+        assert_eq!(i.enter_init(), fmi2Status_fmi2OK);
+        let status = i.exit_init();
+        assert!(status <= fmi2Status_fmi2Warning, "{}", i.log.dump());
+        i
+    }
+
+    /// fmi2Instantiate with the given arguments (the logger records into the instance's book).
+    pub fn instantiate(
+        &self,
+        name: &str,
+        fmu_type: fmi2Type,
+        guid: &str,
+        with_logger: bool,
+    ) -> Instance<'_> {
+        let log = Box::<LogBook>::default();
+        let name = CString::new(name).unwrap();
+        let guid = CString::new(guid).unwrap();
+        let mut functions = log::callbacks(&log);
+        if !with_logger {
+            functions.logger = None;
+        }
+        // SAFETY: every pointer is valid for the call; the FMU copies what it keeps.
+        let c = unsafe {
+            (self.lib.instantiate)(
+                name.as_ptr(),
+                fmu_type,
+                guid.as_ptr(),
+                c"file:///tmp/".as_ptr(),
+                &functions,
+                0,
+                0,
+            )
+        };
+        Instance { fmu: self, c, log }
+    }
+}
+
+/// A value of any FMI type, for setting variables by name.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Value {
+    /// fmi2Real.
+    Real(f64),
+    /// fmi2Integer or an enumeration.
+    Integer(i32),
+    /// fmi2Boolean.
+    Boolean(bool),
+}
+
+/// One instance with its log; freed on drop.
+pub struct Instance<'f> {
+    /// The FMU.
+    pub fmu: &'f Fmu,
+    /// The component.
+    pub c: fmi2Component,
+    /// Messages the FMU logged (boxed: its address is the componentEnvironment).
+    pub log: Box<LogBook>,
+}
+
+// SAFETY: FMI 2.0 allows an instance to be used from any thread if its functions are not called
+// concurrently; `&mut self` on state-changing methods and the absence of `Sync` enforce that.
+unsafe impl Send for Instance<'_> {}
+
+/// Sentinel written into arrays before a get, to detect entries the FMU did not write.
+pub const UNWRITTEN: f64 = -12345.678;
+
+impl Instance<'_> {
+    fn lib(&self) -> &'static Library {
+        self.fmu.lib
+    }
+
+    /// fmi2SetupExperiment from `start`, with an optional stop time.
+    pub fn setup(&mut self, start: f64, stop: Option<f64>) -> fmi2Status {
+        // SAFETY: live instance.
+        unsafe {
+            (self.lib().setup_experiment)(
+                self.c,
+                0,
+                0.0,
+                start,
+                fmi2Boolean::from(stop.is_some()),
+                stop.unwrap_or(0.0),
+            )
+        }
+    }
+
+    /// fmi2EnterInitializationMode.
+    pub fn enter_init(&mut self) -> fmi2Status {
+        // SAFETY: live instance.
+        unsafe { (self.lib().enter_initialization_mode)(self.c) }
+    }
+
+    /// fmi2ExitInitializationMode.
+    pub fn exit_init(&mut self) -> fmi2Status {
+        // SAFETY: live instance.
+        unsafe { (self.lib().exit_initialization_mode)(self.c) }
+    }
+
+    /// fmi2DoStep.
+    pub fn do_step(&mut self, t: f64, h: f64) -> fmi2Status {
+        // SAFETY: live instance.
+        unsafe { (self.lib().do_step)(self.c, t, h, 0) }
+    }
+
+    /// fmi2Terminate.
+    pub fn terminate(&mut self) -> fmi2Status {
+        // SAFETY: live instance.
+        unsafe { (self.lib().terminate)(self.c) }
+    }
+
+    /// fmi2Reset.
+    pub fn reset(&mut self) -> fmi2Status {
+        // SAFETY: live instance.
+        unsafe { (self.lib().reset)(self.c) }
+    }
+
+    /// fmi2GetReal of `vrs`.
+    pub fn get_reals(&self, vrs: &[u32]) -> (fmi2Status, Vec<f64>) {
+        let mut values = vec![UNWRITTEN; vrs.len()];
+        // SAFETY: live instance; both arrays hold vrs.len() elements.
+        let status =
+            unsafe { (self.lib().get_real)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
+        (status, values)
+    }
+
+    /// fmi2GetInteger of `vrs`.
+    pub fn get_integers(&self, vrs: &[u32]) -> (fmi2Status, Vec<i32>) {
+        let mut values = vec![-7; vrs.len()];
+        // SAFETY: live instance; both arrays hold vrs.len() elements.
+        let status = unsafe {
+            (self.lib().get_integer)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr())
+        };
+        (status, values)
+    }
+
+    /// fmi2GetBoolean of `vrs`.
+    pub fn get_booleans(&self, vrs: &[u32]) -> (fmi2Status, Vec<fmi2Boolean>) {
+        let mut values = vec![-7; vrs.len()];
+        // SAFETY: live instance; both arrays hold vrs.len() elements.
+        let status = unsafe {
+            (self.lib().get_boolean)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr())
+        };
+        (status, values)
+    }
+
+    /// Every variable of the description, as f64 bit patterns of its value (Integer and
+    /// Boolean values converted), in document order; asserts fmi2OK.
+    pub fn all_values(&self) -> Vec<u64> {
+        self.fmu
+            .description
+            .variables
+            .iter()
+            .map(|v| {
+                let vr = [v.value_reference];
+                let (status, bits) = match v.kind {
+                    VariableType::Real => {
+                        let (s, x) = self.get_reals(&vr);
+                        (s, x[0].to_bits())
+                    }
+                    VariableType::Integer | VariableType::Enumeration => {
+                        let (s, x) = self.get_integers(&vr);
+                        (s, x[0] as u64)
+                    }
+                    VariableType::Boolean => {
+                        let (s, x) = self.get_booleans(&vr);
+                        (s, x[0] as u64)
+                    }
+                    VariableType::String => (fmi2Status_fmi2OK, 0),
+                };
+                assert_eq!(
+                    status,
+                    fmi2Status_fmi2OK,
+                    "get {}; log:\n{}",
+                    v.name,
+                    self.log.dump()
+                );
+                bits
+            })
+            .collect()
+    }
+
+    /// fmi2SetReal of one variable.
+    pub fn set_real(&mut self, vr: u32, value: f64) -> fmi2Status {
+        // SAFETY: live instance; one element each.
+        unsafe { (self.lib().set_real)(self.c, &vr, 1, &value) }
+    }
+
+    /// fmi2SetInteger of one variable.
+    pub fn set_integer(&mut self, vr: u32, value: i32) -> fmi2Status {
+        // SAFETY: live instance; one element each.
+        unsafe { (self.lib().set_integer)(self.c, &vr, 1, &value) }
+    }
+
+    /// fmi2SetBoolean of one variable (the raw fmi2Boolean, to test values other than 0/1).
+    pub fn set_boolean(&mut self, vr: u32, value: fmi2Boolean) -> fmi2Status {
+        // SAFETY: live instance; one element each.
+        unsafe { (self.lib().set_boolean)(self.c, &vr, 1, &value) }
+    }
+
+    /// Sets the variable `name` with the function of its type.
+    pub fn set_value(&mut self, name: &str, value: Value) -> fmi2Status {
+        let vr = self.fmu.description.variable(name).value_reference;
+        match value {
+            Value::Real(v) => self.set_real(vr, v),
+            Value::Integer(v) => self.set_integer(vr, v),
+            Value::Boolean(v) => self.set_boolean(vr, fmi2Boolean::from(v)),
+        }
+    }
+
+    /// fmi2GetFMUstate into a new state.
+    pub fn get_state(&self) -> (fmi2Status, fmi2FMUstate) {
+        let mut state: fmi2FMUstate = ptr::null_mut();
+        // SAFETY: live instance; `state` is writable and NULL (a new state).
+        let status = unsafe { (self.lib().get_fmu_state)(self.c, &mut state) };
+        (status, state)
+    }
+
+    /// fmi2SetFMUstate.
+    pub fn set_state(&mut self, state: fmi2FMUstate) -> fmi2Status {
+        // SAFETY: live instance; `state` is one of this FMU's states (or a test of refusal).
+        unsafe { (self.lib().set_fmu_state)(self.c, state) }
+    }
+
+    /// fmi2FreeFMUstate.
+    pub fn free_state(&self, state: &mut fmi2FMUstate) -> fmi2Status {
+        // SAFETY: live instance; `state` points to a state of this FMU or NULL.
+        unsafe { (self.lib().free_fmu_state)(self.c, state) }
+    }
+
+    /// fmi2SerializedFMUstateSize + fmi2SerializeFMUstate; asserts fmi2OK.
+    pub fn serialize(&self, state: fmi2FMUstate) -> Vec<u8> {
+        let mut size = 0usize;
+        // SAFETY: live instance; `size` is writable.
+        let status = unsafe { (self.lib().serialized_fmu_state_size)(self.c, state, &mut size) };
+        assert_eq!(status, fmi2Status_fmi2OK, "{}", self.log.dump());
+        let mut bytes = vec![0u8; size];
+        // SAFETY: `bytes` is writable for `size` bytes.
+        let status = unsafe {
+            (self.lib().serialize_fmu_state)(self.c, state, bytes.as_mut_ptr().cast(), size)
+        };
+        assert_eq!(status, fmi2Status_fmi2OK, "{}", self.log.dump());
+        bytes
+    }
+
+    /// fmi2DeSerializeFMUstate into a new state.
+    pub fn deserialize(&self, bytes: &[u8]) -> (fmi2Status, fmi2FMUstate) {
+        let mut state: fmi2FMUstate = ptr::null_mut();
+        // SAFETY: `bytes` is readable for its length; `state` is writable and NULL.
+        let status = unsafe {
+            (self.lib().de_serialize_fmu_state)(
+                self.c,
+                bytes.as_ptr().cast(),
+                bytes.len(),
+                &mut state,
+            )
+        };
+        (status, state)
+    }
+}
+
+impl Drop for Instance<'_> {
+    fn drop(&mut self) {
+        if !self.c.is_null() {
+            // SAFETY: live instance, freed exactly once.
+            unsafe { (self.lib().free_instance)(self.c) };
+            self.c = ptr::null_mut();
+        }
+    }
+}
+
+/// Generates the contract tests of one FMU (see [`suite`]):
+///
+/// ```ignore
+/// fmi2_contract::contract_suite! {
+///     library: "eye",
+///     description: concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/eye.xml"),
+///     parameters: &[],
+///     other_library: ("decay", concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/decay.xml")),
+/// }
+/// ```
+///
+/// `parameters` are set before initialization in the runs of the suite; `other_library` is
+/// another FMU of the workspace whose handles this one must refuse.
+#[macro_export]
+macro_rules! contract_suite {
+    (library: $lib:expr, description: $xml:expr, parameters: $parameters:expr,
+     other_library: ($other:expr, $other_xml:expr) $(,)?) => {
+        fn fmu() -> &'static $crate::Fmu {
+            static FMU: std::sync::OnceLock<$crate::Fmu> = std::sync::OnceLock::new();
+            FMU.get_or_init(|| $crate::Fmu::load($lib, std::path::Path::new($xml)))
+        }
+        const PARAMETERS: &[(&str, $crate::Value)] = $parameters;
+
+        #[test]
+        fn contract_declared_bounds_are_accepted() {
+            $crate::suite::declared_bounds_are_accepted(fmu());
+        }
+    };
+}

@@ -1,0 +1,186 @@
+//! The logger callback: records every message an instance sends into its [`LogBook`].
+
+use std::ffi::{CStr, c_char};
+use std::ptr;
+use std::sync::Mutex;
+
+use fmi_sys::fmi2::*;
+
+use crate::library::Fun;
+
+/// One message received by the logger callback.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Message {
+    pub instance: String,
+    pub status: fmi2Status,
+    pub category: String,
+    /// The format string the FMU passed (always "%s" for this FMU).
+    pub format: String,
+    /// The message text (the "%s" argument).
+    pub text: String,
+}
+
+/// Messages of one instance, reached through `componentEnvironment`.
+#[derive(Debug, Default)]
+pub struct LogBook {
+    messages: Mutex<Vec<Message>>,
+}
+
+impl LogBook {
+    pub fn all(&self) -> Vec<Message> {
+        self.messages.lock().unwrap().clone()
+    }
+
+    /// Removes and returns every message so far.
+    pub fn take(&self) -> Vec<Message> {
+        std::mem::take(&mut *self.messages.lock().unwrap())
+    }
+
+    pub fn clear(&self) {
+        self.messages.lock().unwrap().clear();
+    }
+
+    pub fn dump(&self) -> String {
+        self.all()
+            .iter()
+            .map(|m| {
+                format!(
+                    "  [{}] status={} {}: {}\n",
+                    m.instance, m.status, m.category, m.text
+                )
+            })
+            .collect()
+    }
+
+    /// Messages whose status is `status` and whose text contains every needle.
+    pub fn find(&self, status: fmi2Status, needles: &[&str]) -> Vec<Message> {
+        self.all()
+            .into_iter()
+            .filter(|m| m.status == status && needles.iter().all(|n| m.text.contains(n)))
+            .collect()
+    }
+
+    /// Asserts that a message of `status` containing every needle was logged, and that its
+    /// category matches the status (logStatusError for fmi2Error, and so on).
+    pub fn assert_logged(&self, status: fmi2Status, needles: &[&str]) {
+        let found = self.find(status, needles);
+        assert!(
+            !found.is_empty(),
+            "no message with status {status} containing {needles:?}; log:\n{}",
+            self.dump()
+        );
+        let expected_category = [
+            (fmi2Status_fmi2Warning, "logStatusWarning"),
+            (fmi2Status_fmi2Discard, "logStatusDiscard"),
+            (fmi2Status_fmi2Error, "logStatusError"),
+        ]
+        .into_iter()
+        .find(|(s, _)| *s == status)
+        .map(|(_, category)| category);
+        if let Some(category) = expected_category {
+            for m in &found {
+                assert_eq!(m.category, category, "wrong category for {m:?}");
+            }
+        }
+    }
+
+    /// Asserts that nothing with a status other than fmi2OK was logged.
+    pub fn assert_no_problems(&self) {
+        let problems: Vec<_> = self
+            .all()
+            .into_iter()
+            .filter(|m| m.status != fmi2Status_fmi2OK)
+            .collect();
+        assert!(problems.is_empty(), "unexpected messages: {problems:#?}");
+    }
+}
+
+/// Converts a possibly NULL C string to an owned string.
+///
+/// # Safety
+/// `p` is NULL or NUL-terminated and valid for the call.
+unsafe fn string(p: *const c_char) -> String {
+    if p.is_null() {
+        "<NULL>".to_owned()
+    } else {
+        // SAFETY: forwarded contract.
+        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+    }
+}
+
+/// The logger callback, written without the variadic part.
+///
+/// SAFETY (of using it as fmi2CallbackLogger): stable Rust cannot define a C-variadic function,
+/// so this non-variadic function with one extra `*const c_char` parameter is transmuted to the
+/// variadic pointer type. On the SysV x86_64 ABI (and AAPCS64 on Linux), the leading named
+/// arguments and the first variadic pointer argument are passed in the same integer registers as
+/// for a non-variadic call with the same parameter list (the variadic caller additionally sets
+/// %al, which a non-variadic callee ignores), so the call is sound on those targets (enforced by
+/// the `compile_error!` above). The FMU always calls the logger with format "%s" and exactly one
+/// string argument (fmi2/src/ffi.rs, `host_sink`); `arg` is read only when the format is "%s".
+unsafe extern "C" fn collect_message(
+    environment: fmi2ComponentEnvironment,
+    instance_name: fmi2String,
+    status: fmi2Status,
+    category: fmi2String,
+    format: fmi2String,
+    arg: *const c_char,
+) {
+    // SAFETY: the FMU passes NUL-terminated strings valid during the call.
+    let format = unsafe { string(format) };
+    let text = if format == "%s" {
+        // SAFETY: with "%s" the one variadic argument is a NUL-terminated string.
+        unsafe { string(arg) }
+    } else {
+        format.clone()
+    };
+    let message = Message {
+        // SAFETY: as above.
+        instance: unsafe { string(instance_name) },
+        status,
+        // SAFETY: as above.
+        category: unsafe { string(category) },
+        format,
+        text,
+    };
+    if environment.is_null() {
+        eprintln!("log message without componentEnvironment: {message:?}");
+        return;
+    }
+    // SAFETY: every environment we hand to fmi2Instantiate is a `&LogBook` that outlives the
+    // instance (see `Instance`); it is shared, so a `&` is all that is created.
+    let book = unsafe { &*environment.cast::<LogBook>() };
+    // A poisoned lock (a failed assertion elsewhere) must not unwind out of an extern "C" fn.
+    match book.messages.lock() {
+        Ok(mut messages) => messages.push(message),
+        Err(poisoned) => poisoned.into_inner().push(message),
+    }
+}
+
+type PlainLogger = unsafe extern "C" fn(
+    fmi2ComponentEnvironment,
+    fmi2String,
+    fmi2Status,
+    fmi2String,
+    fmi2String,
+    *const c_char,
+);
+
+/// The collecting logger as the FMI callback type.
+pub fn logger_callback() -> fmi2CallbackLogger {
+    let plain: PlainLogger = collect_message;
+    // SAFETY: see `collect_message`: same leading parameters, called with exactly one variadic
+    // pointer argument, on a target where that matches the non-variadic convention.
+    Some(unsafe { std::mem::transmute::<PlainLogger, Fun<fmi2CallbackLogger>>(plain) })
+}
+
+/// Callback struct whose environment is `book`.
+pub fn callbacks(book: &LogBook) -> fmi2CallbackFunctions {
+    fmi2CallbackFunctions {
+        logger: logger_callback(),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: ptr::from_ref(book).cast_mut().cast(),
+    }
+}
