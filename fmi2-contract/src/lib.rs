@@ -368,5 +368,10 @@ macro_rules! contract_suite {
         fn contract_declared_bounds_are_accepted() {
             $crate::suite::declared_bounds_are_accepted(fmu());
         }
+        #[test]
+        fn contract_foreign_and_stray_handles_are_refused_without_reading_past_them() {
+            let other = $crate::Fmu::load($other, std::path::Path::new($other_xml));
+            $crate::suite::foreign_and_stray_handles_are_refused(fmu(), &other);
+        }
     };
 }

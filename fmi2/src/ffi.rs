@@ -16,12 +16,33 @@ use crate::state::Snapshot;
 use crate::sys::*;
 use crate::{Log, Model};
 
-/// Tag stored in every instance, checked on every call to catch pointers that are not ours.
-const MAGIC: u64 = u64::from_be_bytes(*b"oculomot");
+/// The tag at offset 0 of every instance of model `M`: the address of `M`'s [`crate::ModelInfo`],
+/// different for every model in the process (each FMU library has its own), so that a handle of
+/// another FMU, even one built on this crate, is refused. Freed handles have the tag 0.
+fn instance_tag<M: Model>() -> u64 {
+    ptr::from_ref(M::info()) as usize as u64
+}
 
-/// What fmi2Instantiate hands out as fmi2Component.
+/// The tag at offset 0 of every FMU state of `M`: the instance tag with bit 0 set (a ModelInfo
+/// is at least 8-byte aligned), so that a state is never taken for an instance or back.
+fn state_tag<M: Model>() -> u64 {
+    instance_tag::<M>() | 1
+}
+
+/// Reads the 8-byte tag at the start of a handle the host passed, and nothing more.
+///
+/// # Safety
+/// `p` is non-NULL and points to at least 8 readable bytes: true of every handle this crate
+/// hands out (whose first field is the tag) and of any object of at least 8 bytes.
+unsafe fn read_tag(p: *const std::ffi::c_void) -> u64 {
+    // SAFETY: per this function's contract; unaligned, since a stray pointer may be anything.
+    unsafe { p.cast::<u64>().read_unaligned() }
+}
+
+/// What fmi2Instantiate hands out as fmi2Component: the tag first, at a fixed offset.
+#[repr(C)]
 struct Handle<M: Model> {
-    magic: u64,
+    tag: u64,
     instance: Instance<M>,
 }
 
@@ -125,12 +146,15 @@ unsafe fn handle<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Handle<M>> {
     if c.is_null() {
         return None;
     }
-    // SAFETY: per this function's contract, c came from Box::into_raw(Box<Handle<M>>) in
-    // `instantiate` and the host calls one function of an instance at a time (FMI 2.0 §2.1.5),
-    // so no other reference to it exists during this call. The magic tag rejects most stray
-    // pointers (a best effort: a pointer that is not ours at all cannot be detected reliably).
-    let handle = unsafe { &mut *c.cast::<Handle<M>>() };
-    (handle.magic == MAGIC).then_some(handle)
+    // SAFETY: a non-NULL handle is at least 8 bytes (FMI 2.0: c comes from fmi2Instantiate of
+    // some FMU); only those 8 bytes are read before the tag says the handle is ours.
+    if unsafe { read_tag(c) } != instance_tag::<M>() {
+        return None;
+    }
+    // SAFETY: the tag says c came from Box::into_raw(Box<Handle<M>>) in `instantiate` of this
+    // model and is not freed; the host calls one function of an instance at a time (FMI 2.0
+    // §2.1.5), so no other reference to it exists during this call.
+    Some(unsafe { &mut *c.cast::<Handle<M>>() })
 }
 
 /// Runs `body` on the instance behind `c`, catching panics and logging errors.
@@ -283,7 +307,7 @@ pub unsafe fn instantiate<M: Model>(
             Some(_) => {}
         }
         Some(Box::new(Handle {
-            magic: MAGIC,
+            tag: instance_tag::<M>(),
             instance: Instance::<M>::new(name, interface, logger),
         }))
     }));
@@ -300,8 +324,8 @@ pub unsafe fn instantiate<M: Model>(
 pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
     // SAFETY: forwarded contract.
     if let Some(handle) = unsafe { handle::<M>(c) } {
-        handle.magic = 0;
-        // SAFETY: c came from Box::into_raw in `instantiate` and is freed exactly once (the magic
+        handle.tag = 0;
+        // SAFETY: c came from Box::into_raw in `instantiate` and is freed exactly once (the
         // tag was just cleared, so a second call is refused).
         let owned = unsafe { Box::from_raw(c.cast::<Handle<M>>()) };
         // Nothing here is expected to panic; if it did, the instance is leaked, not unwound
@@ -875,12 +899,10 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
     }
 }
 
-/// Tag stored in every FMU state handed to the host, checked when it comes back.
-const STATE_MAGIC: u64 = u64::from_be_bytes(*b"fmustate");
-
-/// What fmi2GetFMUstate hands out as fmi2FMUstate.
+/// What fmi2GetFMUstate hands out as fmi2FMUstate: the tag first, at a fixed offset.
+#[repr(C)]
 struct StateHandle<M: Model> {
-    magic: u64,
+    tag: u64,
     snapshot: Snapshot<M>,
 }
 
@@ -900,13 +922,14 @@ unsafe fn state_handle<'a, M: Model>(
     if state.is_null() {
         return Err(refuse("the FMU state pointer is NULL"));
     }
-    // SAFETY: per the contract, state came from Box::into_raw(Box<StateHandle<M>>) below and the
-    // host does not use it concurrently; the tag rejects most stray pointers (best effort).
-    let handle = unsafe { &mut *state.cast::<StateHandle<M>>() };
-    if handle.magic != STATE_MAGIC {
+    // SAFETY: a non-NULL FMU state is at least 8 bytes; only those are read before the tag says
+    // it is ours.
+    if unsafe { read_tag(state) } != state_tag::<M>() {
         return Err(refuse("not an FMU state of this FMU (or already freed)"));
     }
-    Ok(handle)
+    // SAFETY: the tag says state came from Box::into_raw(Box<StateHandle<M>>) below for this
+    // model and is not freed; the host does not use it concurrently.
+    Ok(unsafe { &mut *state.cast::<StateHandle<M>>() })
 }
 
 /// Stores `snapshot` into `*state`: overwrites the FMU state already there if `*state` is one of
@@ -934,7 +957,7 @@ unsafe fn store_state<M: Model>(
         return Ok(());
     }
     let handle = Box::new(StateHandle {
-        magic: STATE_MAGIC,
+        tag: state_tag::<M>(),
         snapshot,
     });
     // SAFETY: non-NULL and writable per the contract.
@@ -988,7 +1011,7 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstat
                 return Ok(Status::Ok);
             }
             let handle = state_handle::<M>(*state, F)?;
-            handle.magic = 0;
+            handle.tag = 0;
             // SAFETY: the pointer came from Box::into_raw in `store_state` and is freed once
             // (its tag was just cleared).
             drop(Box::from_raw((*state).cast::<StateHandle<M>>()));
