@@ -11,7 +11,8 @@ pub mod variables;
 
 use fmi2::{Log, ModelInfo, Outcome};
 
-use model::{Drives, Parameters, PlantState, STATE_COUNT};
+use fmi2::state::{StateReader, StateWriter};
+use model::{Drives, Parameters, PlantState, STATE_COUNT, TimeConstants};
 use solver::StepFailure;
 
 /// Settings of the integrator and of the step-failure check.
@@ -255,39 +256,126 @@ impl fmi2::Model for Plant {
         Ok(())
     }
 
-    /// Every settable variable (table order), then the 10 states and the warn-once flag.
-    fn save(&self, out: &mut Vec<f64>) {
-        for variable in variables::VARIABLES.iter().filter(|v| v.settable()) {
-            out.push(fmi2::value_bits(variable.read(self, 0.0)));
+    /// Version 1: the 17 physical parameters and 4 time constants (in [`Parameters`] order),
+    /// rk4_substep, theta_max, the two drives, the 10 states, the warn-once flag.
+    const STATE_VERSION: u32 = 1;
+
+    fn save(&self, out: &mut StateWriter) {
+        let Plant {
+            parameters,
+            solver,
+            drives,
+            state,
+            negative_tendon_reported,
+        } = self;
+        let Parameters {
+            globe_inertia,
+            globe_damping,
+            globe_stiffness,
+            tendon_stiffness,
+            node_mass,
+            muscle_viscosity,
+            passive_linear,
+            passive_quadratic,
+            passive_constant,
+            force_length_slope,
+            hill_a,
+            hill_b,
+            eccentric_slope,
+            primary_drive,
+            primary_shortening,
+            muscle1_time_constants,
+            muscle2_time_constants,
+        } = parameters;
+        out.f64s(&[
+            *globe_inertia,
+            *globe_damping,
+            *globe_stiffness,
+            *tendon_stiffness,
+            *node_mass,
+            *muscle_viscosity,
+            *passive_linear,
+            *passive_quadratic,
+            *passive_constant,
+            *force_length_slope,
+            *hill_a,
+            *hill_b,
+            *eccentric_slope,
+            *primary_drive,
+            *primary_shortening,
+        ]);
+        for TimeConstants {
+            activation,
+            deactivation,
+        } in [muscle1_time_constants, muscle2_time_constants]
+        {
+            out.f64s(&[*activation, *deactivation]);
         }
-        out.extend_from_slice(&self.state.to_array());
-        out.push(if self.negative_tendon_reported {
-            1.0
-        } else {
-            0.0
-        });
+        let SolverSettings {
+            rk4_substep,
+            theta_max,
+        } = solver;
+        out.f64s(&[*rk4_substep, *theta_max]);
+        let Drives { muscle1, muscle2 } = drives;
+        out.f64s(&[*muscle1, *muscle2]);
+        out.f64s(&state.to_array());
+        out.bool(*negative_tendon_reported);
     }
 
-    fn load(&mut self, values: &[f64]) -> Result<(), String> {
-        let mut values = values.iter().copied();
-        let mut next = || values.next().ok_or("too few values".to_owned());
-        for variable in variables::VARIABLES.iter().filter(|v| v.settable()) {
-            fmi2::load_variable(self, variable, next()?)?;
-        }
-        let mut z = [0.0; STATE_COUNT];
-        for value in z.iter_mut() {
-            *value = next()?;
-        }
-        self.state = PlantState::from_array(z);
-        if !self.state.is_finite() {
-            return Err(format!("non-finite state {:?}", self.state));
-        }
-        self.negative_tendon_reported = match next()? {
-            0.0 => false,
-            1.0 => true,
-            other => return Err(format!("warn-once flag {other}")),
+    fn load(input: &mut StateReader<'_>) -> Result<Self, String> {
+        let [
+            globe_inertia,
+            globe_damping,
+            globe_stiffness,
+            tendon_stiffness,
+            node_mass,
+            muscle_viscosity,
+            passive_linear,
+            passive_quadratic,
+            passive_constant,
+            force_length_slope,
+            hill_a,
+            hill_b,
+            eccentric_slope,
+            primary_drive,
+            primary_shortening,
+        ] = input.f64s()?;
+        let [activation1, deactivation1, activation2, deactivation2] = input.f64s()?;
+        let parameters = Parameters {
+            globe_inertia,
+            globe_damping,
+            globe_stiffness,
+            tendon_stiffness,
+            node_mass,
+            muscle_viscosity,
+            passive_linear,
+            passive_quadratic,
+            passive_constant,
+            force_length_slope,
+            hill_a,
+            hill_b,
+            eccentric_slope,
+            primary_drive,
+            primary_shortening,
+            muscle1_time_constants: TimeConstants::new(activation1, deactivation1),
+            muscle2_time_constants: TimeConstants::new(activation2, deactivation2),
         };
-        Ok(())
+        let [rk4_substep, theta_max] = input.f64s()?;
+        let [muscle1, muscle2] = input.f64s()?;
+        let state = PlantState::from_array(input.f64s()?);
+        if !state.is_finite() {
+            return Err(format!("non-finite state {state:?}"));
+        }
+        Ok(Plant {
+            parameters,
+            solver: SolverSettings {
+                rk4_substep,
+                theta_max,
+            },
+            drives: Drives { muscle1, muscle2 },
+            state,
+            negative_tendon_reported: input.bool()?,
+        })
     }
 }
 

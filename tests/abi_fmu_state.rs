@@ -380,7 +380,7 @@ fn serialization_round_trip_and_format() {
     // Deterministic.
     assert_eq!(serialize(&inst, state), bytes);
 
-    // The documented layout (fmi2/src/state.rs): magic, version 1, GUID, ..., FNV-1a 64.
+    // The documented layout (fmi2/src/state.rs): magic, version 2, GUID, ..., FNV-1a 64.
     assert_eq!(&bytes[..8], format::MAGIC);
     assert_eq!(
         u32::from_le_bytes(
@@ -388,7 +388,7 @@ fn serialization_round_trip_and_format() {
                 .try_into()
                 .unwrap()
         ),
-        1
+        2
     );
     let guid = guid().as_bytes();
     let codes = format::codes_at(&bytes);
@@ -582,20 +582,21 @@ fn foreign_buffers_with_a_valid_checksum_are_refused() {
     format::reseal(&mut magic);
     target.refuse(&magic, "bad magic", "wrong magic");
     // Wrong versions (resealed).
-    for version in [0u32, 2, u32::MAX] {
+    for version in [0u32, 1, 3, u32::MAX] {
         let mut v = bytes.clone();
         v[format::VERSION_AT..format::GUID_LEN_AT].copy_from_slice(&version.to_le_bytes());
         format::reseal(&mut v);
         target.refuse(
             &v,
-            &format!("format version {version}, this FMU reads version 1"),
+            &format!("format version {version}, this FMU reads version 2"),
             "version",
         );
     }
     // Invalid codes (resealed): interface, phase, status, stop flag.
     for (offset, value, needle) in [
         (0, 2u8, "interface code 2"),
-        (1, 7, "phase code 7"),
+        (1, 0, "phase code 0"),
+        (1, 8, "phase code 8"),
         (2, 5, "status code 5"),
         (3, 2, "stop flag 2"),
     ] {
@@ -604,16 +605,37 @@ fn foreign_buffers_with_a_valid_checksum_are_refused() {
         format::reseal(&mut c);
         target.refuse(&c, needle, needle);
     }
-    // A different number of model values (resealed).
-    let count_at = codes + 4 + 16;
-    let count = u32::from_le_bytes(bytes[count_at..count_at + 4].try_into().unwrap());
-    for (new_count, keep) in [(count - 1, count - 1), (count + 1, count), (0, 0)] {
-        let mut c = bytes[..count_at].to_vec();
-        c.extend_from_slice(&new_count.to_le_bytes());
-        c.extend_from_slice(&bytes[count_at + 4..count_at + 4 + 8 * keep as usize]);
+    // Another version of the model's record (resealed).
+    let model_version_at = codes + 4 + 16;
+    for version in [0u32, 2, u32::MAX] {
+        let mut c = bytes.clone();
+        c[model_version_at..model_version_at + 4].copy_from_slice(&version.to_le_bytes());
+        format::reseal(&mut c);
+        target.refuse(
+            &c,
+            &format!("model state version {version}, this FMU reads version 1"),
+            "model version",
+        );
+    }
+    // A model record of another length (resealed): too short for the model, or with bytes left.
+    let length_at = model_version_at + 4;
+    let length = u32::from_le_bytes(bytes[length_at..length_at + 4].try_into().unwrap());
+    let record = &bytes[length_at + 4..length_at + 4 + length as usize];
+    for new_record in [
+        &record[..record.len() - 8],
+        &[][..],
+        &[record, &[0; 8]].concat()[..],
+    ] {
+        let mut c = bytes[..length_at].to_vec();
+        c.extend_from_slice(&(new_record.len() as u32).to_le_bytes());
+        c.extend_from_slice(new_record);
         c.extend_from_slice(&[0; 8]);
         format::reseal(&mut c);
-        target.refuse(&c, "FMU state refused", &format!("{new_count} values"));
+        target.refuse(
+            &c,
+            "FMU state refused",
+            &format!("a model record of {} bytes", new_record.len()),
+        );
     }
     target.finish(&full);
 }
@@ -864,17 +886,22 @@ fn crafted_buffers_with_impossible_contents_are_refused() {
     run(&mut source, 0..25);
     let bytes = serialized_now(&source);
     let codes = format::codes_at(&bytes);
-    let values_at = codes + 4 + 16 + 4;
     let mut target = Target::new("target-crafted");
-    let settable: Vec<&str> = eye::variables::VARIABLES
-        .iter()
-        .filter(|v| v.set.is_some())
-        .map(|v| v.name)
-        .collect();
-    for (name, value) in [("N1", f64::NAN), ("J", -1.0), ("rk4_substep", 1.0)] {
-        let index = settable.iter().position(|n| *n == name).unwrap();
+    // Where the model's record holds a value: the last place of its bit pattern in the buffer
+    // (M and rk4_substep are both 1e-5; the solver settings follow the parameters).
+    let position = |value: f64| {
+        let pattern = value.to_le_bytes();
+        (0..bytes.len() - 8)
+            .rfind(|i| bytes[*i..*i + 8] == pattern)
+            .unwrap_or_else(|| panic!("{value} is not in the state"))
+    };
+    for (name, now, value) in [
+        ("N1", pulse_step(10.0, 24).0, f64::NAN),
+        ("J", 4.3e-5, -1.0),
+        ("rk4_substep", 1e-5, 1.0),
+    ] {
         let mut c = bytes.clone();
-        let at = values_at + 8 * index;
+        let at = position(now);
         c[at..at + 8].copy_from_slice(&value.to_le_bytes());
         format::reseal(&mut c);
         target.refuse(&c, "FMU state refused", &format!("{name} = {value}"));
@@ -883,7 +910,7 @@ fn crafted_buffers_with_impossible_contents_are_refused() {
     c[codes + 4..codes + 12].copy_from_slice(&f64::NAN.to_le_bytes());
     format::reseal(&mut c);
     target.refuse(&c, "FMU state refused", "time = NaN");
-    for phase in [3u8, 4] {
+    for phase in [4u8, 5] {
         let mut c = bytes.clone();
         c[codes + 1] = phase;
         format::reseal(&mut c);

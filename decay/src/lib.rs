@@ -8,6 +8,7 @@
 use fmi2::Variability::{Fixed, Tunable};
 use fmi2::declare::{input, local, output, parameter};
 use fmi2::schema::units;
+use fmi2::state::{StateReader, StateWriter};
 use fmi2::{Bound, ContinuousState, DefaultExperiment, EnumerationItem, Log, ModelInfo, Outcome};
 use fmi2::{SimpleType, Variable};
 
@@ -173,7 +174,8 @@ impl fmi2::Model for Decay {
     fn derivatives(&self, dx: &mut [f64]) {
         dx[0] = self.derivative();
     }
-    fn save(&self, out: &mut Vec<f64>) {
+    const STATE_VERSION: u32 = 1;
+    fn save(&self, out: &mut StateWriter) {
         let Decay {
             x,
             rate,
@@ -183,25 +185,26 @@ impl fmi2::Model for Decay {
             method,
             steps,
         } = self;
-        out.extend([
-            *x,
-            *rate,
-            *input,
-            f64::from(u8::from(*frozen)),
-            f64::from(*substeps),
-            f64::from(*method),
-            f64::from(*steps),
-        ]);
+        out.f64s(&[*x, *rate, *input]);
+        out.bool(*frozen);
+        for integer in [substeps, method, steps] {
+            out.i32(*integer);
+        }
     }
-    fn load(&mut self, values: &[f64]) -> Result<(), String> {
-        for (variable, value) in VARIABLES.iter().filter(|v| v.settable()).zip(&values[1..6]) {
-            fmi2::load_variable(self, variable, *value)?;
+    fn load(r: &mut StateReader<'_>) -> Result<Self, String> {
+        let decay = Decay {
+            x: r.finite("x")?,
+            rate: r.f64()?,
+            input: r.f64()?,
+            frozen: r.bool()?,
+            substeps: r.i32()?,
+            method: r.i32()?,
+            steps: r.i32()?,
+        };
+        if decay.steps < 0 {
+            return Err(format!("steps = {}", decay.steps));
         }
-        (self.x, self.steps) = (values[0], values[6] as i32);
-        if !self.x.is_finite() || values[6] < 0.0 || values[6].fract() != 0.0 {
-            return Err(format!("x = {}, steps = {}", values[0], values[6]));
-        }
-        Ok(())
+        Ok(decay)
     }
 }
 

@@ -373,5 +373,9 @@ macro_rules! contract_suite {
             let other = $crate::Fmu::load($other, std::path::Path::new($other_xml));
             $crate::suite::foreign_and_stray_handles_are_refused(fmu(), &other);
         }
+        #[test]
+        fn contract_fmu_state_round_trip_through_a_fresh_instance() {
+            $crate::suite::fmu_state_round_trip(fmu(), PARAMETERS);
+        }
     };
 }

@@ -1492,6 +1492,13 @@ mod tests {
         fn do_step(&mut self, _: f64, _: f64, _: &dyn Log) -> Result<crate::Outcome, Never> {
             panic!("deliberate panic inside the model");
         }
+        const STATE_VERSION: u32 = 1;
+        fn save(&self, _: &mut crate::state::StateWriter) {
+            let Panicky = self;
+        }
+        fn load(_: &mut crate::state::StateReader<'_>) -> Result<Self, String> {
+            Ok(Panicky)
+        }
     }
 
     #[test]

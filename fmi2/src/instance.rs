@@ -15,6 +15,23 @@ pub enum Interface {
     CoSimulation,
 }
 
+impl Interface {
+    /// The code in a serialized FMU state (fmi2Type's values).
+    pub fn code(self) -> u8 {
+        match self {
+            Interface::ModelExchange => 0,
+            Interface::CoSimulation => 1,
+        }
+    }
+
+    /// The interface of a code.
+    pub fn from_code(code: u8) -> Option<Interface> {
+        [Interface::ModelExchange, Interface::CoSimulation]
+            .into_iter()
+            .find(|i| i.code() == code)
+    }
+}
+
 /// Status of a call, as fmi2Status.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Status {
@@ -66,7 +83,7 @@ pub enum Phase {
 }
 
 impl Phase {
-    /// Every phase (the order is the serialized code).
+    /// Every phase.
     pub const ALL: [Phase; 7] = [
         Phase::Instantiated,
         Phase::InitializationMode,
@@ -79,6 +96,25 @@ impl Phase {
 }
 
 impl Phase {
+    /// The code of the phase in a serialized FMU state: explicit, so that reordering or adding
+    /// phases cannot change the meaning of stored states (0 is no phase).
+    pub fn code(self) -> u8 {
+        match self {
+            Phase::Instantiated => 1,
+            Phase::InitializationMode => 2,
+            Phase::StepComplete => 3,
+            Phase::EventMode => 4,
+            Phase::ContinuousTimeMode => 5,
+            Phase::Terminated => 6,
+            Phase::Error => 7,
+        }
+    }
+
+    /// The phase of a code.
+    pub fn from_code(code: u8) -> Option<Phase> {
+        Phase::ALL.into_iter().find(|p| p.code() == code)
+    }
+
     fn name(self) -> &'static str {
         match self {
             Phase::Instantiated => "instantiated",
@@ -541,7 +577,6 @@ impl<M: Model> Instance<M> {
         }
         self.core.time = start_time;
         self.core.stop_time = stop_time;
-        self.core.model.set_start_time(start_time);
         Ok(Status::Ok)
     }
 
@@ -1276,12 +1311,14 @@ mod tests {
         fn derivatives(&self, dx: &mut [f64]) {
             dx[0] = self.u - self.k * self.x;
         }
-        fn save(&self, out: &mut Vec<f64>) {
-            out.extend([self.k, self.u, self.x]);
+        const STATE_VERSION: u32 = 1;
+        fn save(&self, out: &mut crate::state::StateWriter) {
+            let Decay { x, k, u } = self;
+            out.f64s(&[*x, *k, *u]);
         }
-        fn load(&mut self, values: &[f64]) -> Result<(), String> {
-            (self.k, self.u, self.x) = (values[0], values[1], values[2]);
-            Ok(())
+        fn load(input: &mut crate::state::StateReader<'_>) -> Result<Self, String> {
+            let [x, k, u] = input.f64s()?;
+            Ok(Decay { x, k, u })
         }
     }
 

@@ -49,10 +49,6 @@ pub trait Model: Clone + Send + 'static {
     /// A model with every variable at its start value (after fmi2Instantiate and fmi2Reset).
     fn new() -> Self;
 
-    /// The start time of fmi2SetupExperiment (0 unless the environment says otherwise), s: for
-    /// models whose outputs depend on time before the first step.
-    fn set_start_time(&mut self, _start_time: f64) {}
-
     /// Recomputes the values that initialization calculates (the initial state, outputs) from the
     /// parameters in force. Called on entering initialization mode and after every value set
     /// before initialization ends, so that fmi2GetReal in initialization mode is consistent.
@@ -105,28 +101,21 @@ pub trait Model: Clone + Send + 'static {
         Err("this model provides no directional derivatives".to_owned())
     }
 
-    /// Appends everything that defines the model's current state (parameters, inputs, states and
-    /// any internal flags) to `out`, bit-exactly as f64 (FMU state and its serialization).
-    /// The default saves every settable variable of the table, which suffices for a model
-    /// without internal state.
-    fn save(&self, out: &mut Vec<f64>) {
-        for variable in Self::info().variables {
-            if variable.settable() {
-                out.push(value_bits(variable.read(self, 0.0)));
-            }
-        }
-    }
+    /// Version of this model's record in serialized FMU states ([`Model::save`]); bump it when
+    /// the record changes, so that an old state is refused instead of misread.
+    const STATE_VERSION: u32;
 
-    /// Restores what [`Model::save`] wrote (`values` has exactly the length `save` produces),
-    /// refusing values that the variable could not have been set to. On error `self` may be
-    /// partly written; the caller discards it.
-    fn load(&mut self, values: &[f64]) -> Result<(), String> {
-        let settable = Self::info().variables.iter().filter(|v| v.set.is_some());
-        for (variable, value) in settable.zip(values) {
-            load_variable(self, variable, *value)?;
-        }
-        Ok(())
-    }
+    /// Writes the whole model (everything that defines its state: parameters, inputs, states,
+    /// internal flags) into an FMU state, bit-exactly. Write it by destructuring `self` without
+    /// `..` (`let Plant { parameters, solver, .. } = self` is not allowed), so that a field added
+    /// to the struct and not saved is a compile error. Time and phase are the layer's: a model
+    /// has no copy of them.
+    fn save(&self, out: &mut state::StateWriter);
+
+    /// Reads what [`Model::save`] wrote, building the whole struct with a struct literal (a
+    /// forgotten field is a compile error), and refuses a state the model could not have
+    /// reached. The layer then checks every settable variable against its rule.
+    fn load(input: &mut state::StateReader<'_>) -> Result<Self, String>;
 }
 
 /// The `main` of every FMU crate's model-description binary: prints the FMU's
@@ -153,44 +142,6 @@ pub fn check_committed_description<M: Model>(path: &std::path::Path) -> Result<(
             "{} is stale: run `cargo run -p fmu-build -- --update-model-description` and commit it",
             path.display()
         ))
-    }
-}
-
-/// A value as the f64 that [`Model::save`] stores (Integers exactly, Booleans as 0 or 1).
-pub fn value_bits(value: Value) -> f64 {
-    match value {
-        Value::Real(v) => v,
-        Value::Integer(v) => f64::from(v),
-        Value::Boolean(v) => f64::from(u8::from(v)),
-    }
-}
-
-/// Sets `variable` from the f64 that [`value_bits`] made, after checking it against the
-/// variable's type and rule (for [`Model::load`]).
-pub fn load_variable<M: Model>(
-    model: &mut M,
-    variable: &Variable<M>,
-    value: f64,
-) -> Result<(), String> {
-    let typed = match variable.scalar_type {
-        ScalarType::Real => Some(Value::Real(value)),
-        ScalarType::Integer | ScalarType::Enumeration => (value.fract() == 0.0
-            && (f64::from(i32::MIN)..=f64::from(i32::MAX)).contains(&value))
-        .then_some(Value::Integer(value as i32)),
-        ScalarType::Boolean => match value {
-            0.0 => Some(Value::Boolean(false)),
-            1.0 => Some(Value::Boolean(true)),
-            _ => None,
-        },
-    };
-    match typed {
-        Some(typed) if variable.admits(typed) && variable.write(model, typed) => Ok(()),
-        _ if !variable.settable() => Err(format!("{} cannot be set", variable.name)),
-        _ => Err(format!(
-            "{} = {value}, but it must be {}",
-            variable.name,
-            variable.rule()
-        )),
     }
 }
 

@@ -3,22 +3,27 @@
 //! The whole state of an instance is one plain struct, so an FMU state is a copy of it, and
 //! restoring one is a copy back: bit for bit, across instances of the same FMU.
 //!
-//! Serialized format, version 1, all numbers little-endian:
+//! The layer owns what it serializes itself (interface, phase, time, stop time, last step
+//! status) and the model serializes the whole of its struct ([`crate::Model::save`] and
+//! [`crate::Model::load`], required and written by destructuring, so that nothing is forgotten).
+//!
+//! Serialized format, version 2, all numbers little-endian:
 //!
 //! | bytes | content |
 //! |---|---|
 //! | 8 | magic `OCUFMUST` |
 //! | 4 | format version (u32) |
 //! | 4 + n | GUID length (u32) and its UTF-8 bytes |
-//! | 4 | interface, phase, last step status, stop time defined (u8 each) |
+//! | 4 | interface, phase, last step status, stop time defined (u8 each; explicit codes: [`Interface::code`], [`Phase::code`], fmi2Status) |
 //! | 16 | time, stop time (f64) |
-//! | 4 + 8·k | number of model values (u32) and the values (f64), see [`crate::Model::save`] |
+//! | 4 | the model's state version ([`crate::Model::STATE_VERSION`]) |
+//! | 4 + k | length (u32) and bytes of the model's own record ([`StateWriter`]) |
 //! | 8 | FNV-1a 64 checksum of everything before it |
 //!
-//! Reading checks each part (length, magic, version, GUID, enum codes, value count, checksum) and
-//! then the contents (finite times, a phase of the right interface, every value within the bounds
-//! its variable admits), so a truncated, corrupted, forged or foreign buffer is refused and
-//! changes nothing.
+//! Reading checks each part (length, magic, version, GUID, codes, model version, record length,
+//! checksum) and then the contents (finite times, a phase of the right interface, the model's own
+//! checks in `load`, every settable variable within its rule), so a truncated, corrupted, forged
+//! or foreign buffer is refused and changes nothing.
 
 use crate::Model;
 use crate::instance::{Interface, Phase, Status};
@@ -26,7 +31,7 @@ use crate::instance::{Interface, Phase, Status};
 /// Leading bytes of every serialized FMU state.
 pub const MAGIC: [u8; 8] = *b"OCUFMUST";
 /// Version of the serialized format.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 
 /// Everything of an instance that an FMU state holds.
 #[derive(Clone, Debug)]
@@ -79,45 +84,151 @@ fn fnv1a(bytes: &[u8]) -> u64 {
     })
 }
 
-fn interface_code(interface: Interface) -> u8 {
-    match interface {
-        Interface::ModelExchange => 0,
-        Interface::CoSimulation => 1,
+fn status_code(status: Status) -> u8 {
+    match status {
+        Status::Ok => 0,
+        Status::Warning => 1,
+        Status::Discard => 2,
+        Status::Error => 3,
+        Status::Fatal => 4,
     }
 }
 
-fn phase_code(phase: Phase) -> u8 {
-    Phase::ALL.iter().position(|p| *p == phase).expect("listed") as u8
+fn status_from_code(code: u8) -> Option<Status> {
+    Status::ALL.into_iter().find(|s| status_code(*s) == code)
 }
 
-fn status_code(status: Status) -> u8 {
-    Status::ALL
-        .iter()
-        .position(|s| *s == status)
-        .expect("listed") as u8
+/// The model's own record in a serialized FMU state: what [`crate::Model::save`] writes, in
+/// order, bit-exactly (f64 as its bits, Booleans as one byte 0 or 1).
+#[derive(Debug, Default)]
+pub struct StateWriter {
+    bytes: Vec<u8>,
+}
+
+impl StateWriter {
+    /// A real, bit for bit.
+    pub fn f64(&mut self, value: f64) {
+        self.bytes.extend_from_slice(&value.to_le_bytes());
+    }
+
+    /// Several reals.
+    pub fn f64s(&mut self, values: &[f64]) {
+        for value in values {
+            self.f64(*value);
+        }
+    }
+
+    /// An integer.
+    pub fn i32(&mut self, value: i32) {
+        self.bytes.extend_from_slice(&value.to_le_bytes());
+    }
+
+    /// A Boolean.
+    pub fn bool(&mut self, value: bool) {
+        self.bytes.push(u8::from(value));
+    }
+
+    /// The bytes written.
+    pub fn into_bytes(self) -> Vec<u8> {
+        self.bytes
+    }
+}
+
+/// Reads a model's record back ([`crate::Model::load`]); every read fails on a short record.
+#[derive(Debug)]
+pub struct StateReader<'a> {
+    bytes: &'a [u8],
+    at: usize,
+}
+
+impl<'a> StateReader<'a> {
+    /// A reader of `bytes`.
+    pub fn new(bytes: &'a [u8]) -> Self {
+        StateReader { bytes, at: 0 }
+    }
+
+    fn take<const N: usize>(&mut self) -> Result<[u8; N], String> {
+        let end = self.at + N;
+        let chunk = self
+            .bytes
+            .get(self.at..end)
+            .ok_or_else(|| format!("the model record ends at byte {}", self.bytes.len()))?;
+        self.at = end;
+        Ok(chunk.try_into().expect("N bytes"))
+    }
+
+    /// A real.
+    pub fn f64(&mut self) -> Result<f64, String> {
+        Ok(f64::from_le_bytes(self.take()?))
+    }
+
+    /// `N` reals.
+    pub fn f64s<const N: usize>(&mut self) -> Result<[f64; N], String> {
+        let mut values = [0.0; N];
+        for value in &mut values {
+            *value = self.f64()?;
+        }
+        Ok(values)
+    }
+
+    /// A finite real (what a state variable must be); `what` names it in the refusal.
+    pub fn finite(&mut self, what: &str) -> Result<f64, String> {
+        let value = self.f64()?;
+        if value.is_finite() {
+            Ok(value)
+        } else {
+            Err(format!("{what} = {value} is not finite"))
+        }
+    }
+
+    /// An integer.
+    pub fn i32(&mut self) -> Result<i32, String> {
+        Ok(i32::from_le_bytes(self.take()?))
+    }
+
+    /// A Boolean (byte 0 or 1 only).
+    pub fn bool(&mut self) -> Result<bool, String> {
+        match self.take::<1>()?[0] {
+            0 => Ok(false),
+            1 => Ok(true),
+            other => Err(format!("Boolean byte {other}")),
+        }
+    }
+
+    /// Checks that the whole record was read.
+    pub fn finish(&self) -> Result<(), String> {
+        if self.at == self.bytes.len() {
+            Ok(())
+        } else {
+            Err(format!(
+                "{} bytes of the model record left unread",
+                self.bytes.len() - self.at
+            ))
+        }
+    }
 }
 
 impl<M: Model> Snapshot<M> {
     /// The serialized bytes.
     pub fn serialize(&self) -> Vec<u8> {
         let guid = M::info().guid.as_bytes();
-        let mut values = Vec::new();
-        self.model.save(&mut values);
-        let mut out = Vec::with_capacity(64 + guid.len() + 8 * values.len());
+        let mut writer = StateWriter::default();
+        self.model.save(&mut writer);
+        let record = writer.into_bytes();
+        let mut out = Vec::with_capacity(64 + guid.len() + record.len());
         out.extend_from_slice(&MAGIC);
         out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
         out.extend_from_slice(&(guid.len() as u32).to_le_bytes());
         out.extend_from_slice(guid);
-        out.push(interface_code(self.interface));
-        out.push(phase_code(self.phase));
+        out.push(self.interface.code());
+        out.push(self.phase.code());
         out.push(status_code(self.last_step_status));
         out.push(u8::from(self.stop_time.is_some()));
         out.extend_from_slice(&self.time.to_le_bytes());
         out.extend_from_slice(&self.stop_time.unwrap_or(0.0).to_le_bytes());
-        out.extend_from_slice(&(values.len() as u32).to_le_bytes());
-        for value in &values {
-            out.extend_from_slice(&value.to_le_bytes());
-        }
+        out.extend_from_slice(&M::STATE_VERSION.to_le_bytes());
+        out.extend_from_slice(&(record.len() as u32).to_le_bytes());
+        out.extend_from_slice(&record);
         let checksum = fnv1a(&out);
         out.extend_from_slice(&checksum.to_le_bytes());
         out
@@ -146,19 +257,15 @@ impl<M: Model> Snapshot<M> {
         let (interface, phase, status, stop_defined) = (codes[0], codes[1], codes[2], codes[3]);
         let time = reader.f64("time")?;
         let stop_time = reader.f64("stop time")?;
-        let count = reader.u32("value count")? as usize;
-        let mut expected_values = Vec::new();
-        M::new().save(&mut expected_values);
-        if count != expected_values.len() {
+        let model_version = reader.u32("model state version")?;
+        if model_version != M::STATE_VERSION {
             return Err(StateError::Corrupted(format!(
-                "{count} model values, this FMU has {}",
-                expected_values.len()
+                "model state version {model_version}, this FMU reads version {}",
+                M::STATE_VERSION
             )));
         }
-        let mut values = Vec::with_capacity(count);
-        for _ in 0..count {
-            values.push(reader.f64("model values")?);
-        }
+        let record_len = reader.u32("model record length")? as usize;
+        let record = reader.take(record_len, "model record")?;
         let body_len = reader.at;
         let checksum = u64::from_le_bytes(reader.take(8, "checksum")?.try_into().expect("8"));
         if reader.at != bytes.len() {
@@ -170,16 +277,11 @@ impl<M: Model> Snapshot<M> {
         if checksum != fnv1a(&bytes[..body_len]) {
             return Err(StateError::Corrupted("checksum mismatch".to_owned()));
         }
-        let interface = match interface {
-            0 => Interface::ModelExchange,
-            1 => Interface::CoSimulation,
-            other => return Err(StateError::Corrupted(format!("interface code {other}"))),
-        };
-        let phase = *Phase::ALL
-            .get(usize::from(phase))
+        let interface = Interface::from_code(interface)
+            .ok_or_else(|| StateError::Corrupted(format!("interface code {interface}")))?;
+        let phase = Phase::from_code(phase)
             .ok_or_else(|| StateError::Corrupted(format!("phase code {phase}")))?;
-        let last_step_status = *Status::ALL
-            .get(usize::from(status))
+        let last_step_status = status_from_code(status)
             .ok_or_else(|| StateError::Corrupted(format!("status code {status}")))?;
         let stop_time = match stop_defined {
             0 => None,
@@ -206,8 +308,19 @@ impl<M: Model> Snapshot<M> {
                 "phase {phase} does not exist for {interface:?}"
             )));
         }
-        let mut model = M::new();
-        model.load(&values).map_err(StateError::Corrupted)?;
+        let mut record = StateReader::new(record);
+        let model = M::load(&mut record).map_err(StateError::Corrupted)?;
+        record.finish().map_err(StateError::Corrupted)?;
+        for variable in M::info().variables.iter().filter(|v| v.settable()) {
+            let value = variable.read(&model, time);
+            if !variable.admits(value) {
+                return Err(StateError::Corrupted(format!(
+                    "{} = {value}, but it must be {}",
+                    variable.name,
+                    variable.rule()
+                )));
+            }
+        }
         Ok(Snapshot {
             interface,
             phase,

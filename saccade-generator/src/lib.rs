@@ -13,6 +13,7 @@
 pub mod pulse_step;
 pub mod variables;
 
+use fmi2::state::{StateReader, StateWriter};
 use fmi2::{Log, ModelInfo, Outcome};
 
 use pulse_step::{PlantTimeConstants, PulseStep, SaccadeCommand};
@@ -35,13 +36,12 @@ pub enum GeneratorError {
     },
 }
 
-/// The whole generator instance: its parameters, as set, and the current time.
+/// The whole generator instance: its parameters, as set. Its outputs are functions of them and
+/// of the time, which the FMI layer owns and passes to the getters (no copy here).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Generator {
     /// The saccade asked for (amplitude, onset, options).
     pub command: SaccadeCommand,
-    /// Current time, s (the last communication point reached).
-    pub time: f64,
 }
 
 impl Generator {
@@ -55,9 +55,9 @@ impl Generator {
         pulse_step::plant_time_constants(self.command.amplitude)
     }
 
-    /// The drives `(N1, N2)` at the current time, gf.
-    pub fn drives(&self) -> (f64, f64) {
-        self.pulse_step().drives_at(self.time)
+    /// The drives `(N1, N2)` at `time` (s), gf.
+    pub fn drives(&self, time: f64) -> (f64, f64) {
+        self.pulse_step().drives_at(time)
     }
 
     fn check(&self) -> Result<(), GeneratorError> {
@@ -84,7 +84,6 @@ impl fmi2::Model for Generator {
     fn new() -> Self {
         Generator {
             command: SaccadeCommand::DEFAULT,
-            time: 0.0,
         }
     }
 
@@ -107,14 +106,50 @@ impl fmi2::Model for Generator {
         Ok(Outcome::Ok)
     }
 
-    /// Outputs before the first step are the drives at the start time.
-    fn set_start_time(&mut self, start_time: f64) {
-        self.time = start_time;
+    /// Nothing to integrate: the outputs are the drives at the layer's time.
+    fn do_step(
+        &mut self,
+        _time: f64,
+        _step: f64,
+        _log: &dyn Log,
+    ) -> Result<Outcome, GeneratorError> {
+        Ok(Outcome::Ok)
     }
 
-    fn do_step(&mut self, time: f64, step: f64, _log: &dyn Log) -> Result<Outcome, GeneratorError> {
-        self.time = time + step;
-        Ok(Outcome::Ok)
+    /// Version 1: the six parameters of [`SaccadeCommand`] in its order.
+    const STATE_VERSION: u32 = 1;
+
+    fn save(&self, out: &mut StateWriter) {
+        let Generator { command } = self;
+        let SaccadeCommand {
+            amplitude,
+            onset,
+            pulse_width,
+            pulse_max,
+            antagonist_floor,
+            primary_drive,
+        } = command;
+        out.f64s(&[*amplitude, *onset, *pulse_width, *pulse_max]);
+        out.bool(*antagonist_floor);
+        out.f64(*primary_drive);
+    }
+
+    fn load(input: &mut StateReader<'_>) -> Result<Self, String> {
+        let [amplitude, onset, pulse_width, pulse_max] = input.f64s()?;
+        let antagonist_floor = input.bool()?;
+        let primary_drive = input.f64()?;
+        let generator = Generator {
+            command: SaccadeCommand {
+                amplitude,
+                onset,
+                pulse_width,
+                pulse_max,
+                antagonist_floor,
+                primary_drive,
+            },
+        };
+        generator.check().map_err(|e| e.to_string())?;
+        Ok(generator)
     }
 }
 

@@ -38,13 +38,13 @@ pub static VARIABLES: [Variable<Generator>; VARIABLE_COUNT] = [
         1,
         "Neural drive of muscle 1 (agonist of a positive saccade); connect to the plant's N1",
     )
-    .real("Force", |g: &Generator| g.drives().0),
+    .real_at_time("Force", |g: &Generator, t| g.drives(t).0),
     output(
         "N2",
         2,
         "Neural drive of muscle 2 (agonist of a negative saccade); connect to the plant's N2",
     )
-    .real("Force", |g: &Generator| g.drives().1),
+    .real_at_time("Force", |g: &Generator, t| g.drives(t).1),
     parameter(
         "amplitude",
         100,
@@ -200,18 +200,18 @@ mod tests {
     #[test]
     fn outputs_follow_time_and_amplitude_sign() {
         let mut generator = Generator::new();
-        let read = |g: &Generator, name: &str| match INFO.variable_named(name).unwrap().read(g, 0.0)
-        {
-            fmi2::Value::Real(v) => v,
-            other => panic!("{name} = {other:?} is not a Real"),
-        };
-        let drives = |g: &Generator| (read(g, "N1"), read(g, "N2"));
-        assert_eq!(drives(&generator), (20.6, 20.6));
-        generator.time = 0.06;
-        assert_eq!(drives(&generator), (165.0, 0.5));
+        let read =
+            |g: &Generator, name: &str, t: f64| match INFO.variable_named(name).unwrap().read(g, t)
+            {
+                fmi2::Value::Real(v) => v,
+                other => panic!("{name} = {other:?} is not a Real"),
+            };
+        let drives = |g: &Generator, t| (read(g, "N1", t), read(g, "N2", t));
+        assert_eq!(drives(&generator, 0.0), (20.6, 20.6));
+        assert_eq!(drives(&generator, 0.06), (165.0, 0.5));
         generator.command.amplitude = -10.0;
-        assert_eq!(drives(&generator), (0.5, 165.0));
-        assert!((read(&generator, "tau2_act") - 9.7e-3).abs() < 1e-15);
+        assert_eq!(drives(&generator, 0.06), (0.5, 165.0));
+        assert!((read(&generator, "tau2_act", 0.0) - 9.7e-3).abs() < 1e-15);
     }
 
     #[test]
