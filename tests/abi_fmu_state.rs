@@ -233,15 +233,24 @@ fn get_and_set_fmu_state_round_trip_bit_for_bit() {
 }
 
 #[test]
-fn a_state_can_be_freed_by_another_instance_than_the_one_that_made_it() {
+fn a_state_belongs_to_the_instance_that_made_it() {
     let inst = Instance::initialized("maker", 1.0, &[]);
-    let other = Instance::initialized("freer", 1.0, &[]);
+    let mut other = Instance::initialized("freer", 1.0, &[]);
     let mut state = get_state(&inst);
-    drop(inst);
-    // The state outlives its instance and is still usable.
+    // Another instance of the FMU may read it (serialize, restore) ...
     let bytes = serialize(&other, state);
     assert!(bytes.starts_with(format::MAGIC));
-    free_state(&other, &mut state);
+    assert_eq!(set_state(&mut other, state), OK);
+    // ... but not free it: fmi2FreeInstance of its maker frees it (FMI 2.0 §2.1.5).
+    let mut copy = state;
+    // SAFETY: live instance; `copy` points to a live state of another instance.
+    let status = unsafe { (api().free_fmu_state)(other.c, &mut copy) };
+    assert_eq!(status, ERROR);
+    assert_eq!(copy, state, "a refused free leaves the pointer");
+    other
+        .log
+        .assert_logged(ERROR, &["fmi2FreeFMUstate", "made by another instance"]);
+    free_state(&inst, &mut state);
 }
 
 #[test]

@@ -377,5 +377,16 @@ macro_rules! contract_suite {
         fn contract_fmu_state_round_trip_through_a_fresh_instance() {
             $crate::suite::fmu_state_round_trip(fmu(), PARAMETERS);
         }
+        #[test]
+        fn contract_fmu_states_are_freed_with_their_instance() {
+            $crate::suite::in_own_process(
+                "contract_fmu_states_are_freed_with_their_instance_probe",
+            );
+        }
+        #[test]
+        #[ignore = "run in its own process by contract_fmu_states_are_freed_with_their_instance"]
+        fn contract_fmu_states_are_freed_with_their_instance_probe() {
+            $crate::suite::fmu_states_are_freed_with_their_instance(fmu());
+        }
     };
 }

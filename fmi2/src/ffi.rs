@@ -39,11 +39,26 @@ unsafe fn read_tag(p: *const std::ffi::c_void) -> u64 {
     unsafe { p.cast::<u64>().read_unaligned() }
 }
 
-/// What fmi2Instantiate hands out as fmi2Component: the tag first, at a fixed offset.
+/// What fmi2Instantiate hands out as fmi2Component: the tag first, at a fixed offset, then the
+/// instance and the FMU states it made (which it owns: fmi2FreeInstance frees those the host
+/// did not free, FMI 2.0 §2.1.5).
 #[repr(C)]
 struct Handle<M: Model> {
     tag: u64,
     instance: Instance<M>,
+    /// Every live FMU state made by this instance (from `Box::into_raw`).
+    states: Vec<*mut StateHandle<M>>,
+}
+
+impl<M: Model> Drop for Handle<M> {
+    fn drop(&mut self) {
+        for state in self.states.drain(..) {
+            // SAFETY: every registered pointer came from Box::into_raw in `store_state` and is
+            // still live: fmi2FreeFMUstate unregisters what it frees.
+            let mut owned = unsafe { Box::from_raw(state) };
+            owned.tag = 0;
+        }
+    }
 }
 
 fn status_code(status: Status) -> fmi2Status {
@@ -168,11 +183,28 @@ unsafe fn call<M: Model>(
     body: impl FnOnce(&mut Instance<M>) -> CallResult,
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
+    unsafe { call_with_states::<M>(c, function, arguments, |instance, _| body(instance)) }
+}
+
+/// [`call`] for the FMU-state functions, whose body also gets the instance's registry of the
+/// FMU states it made.
+///
+/// # Safety
+/// `c` is NULL or a live instance from [`instantiate`] (FMI 2.0 calling contract).
+unsafe fn call_with_states<M: Model>(
+    c: fmi2Component,
+    function: &'static str,
+    arguments: impl FnOnce() -> String,
+    body: impl FnOnce(&mut Instance<M>, &mut Vec<*mut StateHandle<M>>) -> CallResult,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
     let Some(handle) = (unsafe { handle::<M>(c) }) else {
         // Without a valid instance there is no logger to report through.
         return fmi2Status_fmi2Error;
     };
-    let instance = &mut handle.instance;
+    let Handle {
+        instance, states, ..
+    } = handle;
     if instance.logger().enabled(LogCategory::Calls) {
         instance.logger().log(
             Status::Ok,
@@ -180,7 +212,7 @@ unsafe fn call<M: Model>(
             &format!("{function}({})", arguments()),
         );
     }
-    match catch_unwind(AssertUnwindSafe(|| body(instance))) {
+    match catch_unwind(AssertUnwindSafe(|| body(instance, states))) {
         Ok(Ok(status)) => status_code(status),
         Ok(Err(error)) => {
             instance
@@ -309,6 +341,7 @@ pub unsafe fn instantiate<M: Model>(
         Some(Box::new(Handle {
             tag: instance_tag::<M>(),
             instance: Instance::<M>::new(name, interface, logger),
+            states: Vec::new(),
         }))
     }));
     match result {
@@ -933,13 +966,14 @@ unsafe fn state_handle<'a, M: Model>(
 }
 
 /// Stores `snapshot` into `*state`: overwrites the FMU state already there if `*state` is one of
-/// ours (FMI 2.0 §2.1.8), else allocates a new one.
+/// ours (FMI 2.0 §2.1.8), else allocates a new one, registered in `states` (its owner's).
 ///
 /// # Safety
 /// `state` is writable; `*state` is NULL or a live FMU state of this FMU.
 unsafe fn store_state<M: Model>(
     state: *mut fmi2FMUstate,
     snapshot: Snapshot<M>,
+    states: &mut Vec<*mut StateHandle<M>>,
     function: &'static str,
 ) -> CallResult<()> {
     if state.is_null() {
@@ -956,12 +990,13 @@ unsafe fn store_state<M: Model>(
         handle.snapshot = snapshot;
         return Ok(());
     }
-    let handle = Box::new(StateHandle {
+    let handle = Box::into_raw(Box::new(StateHandle {
         tag: state_tag::<M>(),
         snapshot,
-    });
+    }));
+    states.push(handle);
     // SAFETY: non-NULL and writable per the contract.
-    unsafe { state.write(Box::into_raw(handle).cast()) };
+    unsafe { state.write(handle.cast()) };
     Ok(())
 }
 
@@ -974,8 +1009,8 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
     const F: &str = "fmi2GetFMUstate";
     // SAFETY: forwarded contract.
     unsafe {
-        call::<M>(c, F, String::new, |instance| {
-            store_state(state, instance.get_fmu_state()?, F)?;
+        call_with_states::<M>(c, F, String::new, |instance, states| {
+            store_state(state, instance.get_fmu_state()?, states, F)?;
             Ok(Status::Ok)
         })
     }
@@ -996,7 +1031,9 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
     }
 }
 
-/// fmi2FreeFMUstate: frees `*state` and sets it to NULL; a NULL `*state` is fine.
+/// fmi2FreeFMUstate: frees `*state`, one of the states this instance made, and sets it to NULL;
+/// a NULL `*state` is fine. A state of another instance is refused (free it with the instance
+/// that made it; fmi2FreeInstance of that instance frees it too).
 ///
 /// # Safety
 /// `c` is NULL or a live instance; `state` is NULL or writable with `*state` NULL or a live FMU
@@ -1005,16 +1042,27 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstat
     const F: &str = "fmi2FreeFMUstate";
     // SAFETY: forwarded contract.
     unsafe {
-        call::<M>(c, F, String::new, |instance| {
+        call_with_states::<M>(c, F, String::new, |instance, states| {
             instance.require_fmu_state_call(F)?;
             if state.is_null() || (*state).is_null() {
                 return Ok(Status::Ok);
             }
-            let handle = state_handle::<M>(*state, F)?;
-            handle.tag = 0;
-            // SAFETY: the pointer came from Box::into_raw in `store_state` and is freed once
-            // (its tag was just cleared).
-            drop(Box::from_raw((*state).cast::<StateHandle<M>>()));
+            let target = (*state).cast::<StateHandle<M>>();
+            let Some(index) = states.iter().position(|s| *s == target) else {
+                state_handle::<M>(*state, F)?;
+                return Err(Fmi2Error::BadFmuState {
+                    function: F,
+                    reason: "it was made by another instance: free it with that one (its \
+                             fmi2FreeInstance frees it too)"
+                        .to_owned(),
+                });
+            };
+            states.swap_remove(index);
+            // SAFETY: the pointer came from Box::into_raw in `store_state`, was registered in
+            // this instance's list, and is unregistered now, so it is freed exactly once.
+            let mut owned = Box::from_raw(target);
+            owned.tag = 0;
+            drop(owned);
             state.write(ptr::null_mut());
             Ok(Status::Ok)
         })
@@ -1095,14 +1143,14 @@ pub unsafe fn de_serialize_fmu_state<M: Model>(
     const F: &str = "fmi2DeSerializeFMUstate";
     // SAFETY: forwarded contract.
     unsafe {
-        call::<M>(
+        call_with_states::<M>(
             c,
             F,
             || format!("size={size}"),
-            |instance| {
+            |instance, states| {
                 let input = slice(bytes.cast::<u8>(), size, F, "serializedState")?;
                 let snapshot = instance.deserialize_fmu_state(input)?;
-                store_state(state, snapshot, F)?;
+                store_state(state, snapshot, states, F)?;
                 Ok(Status::Ok)
             },
         )
