@@ -11,6 +11,7 @@ pub mod variables;
 
 use fmi2::{Log, ModelInfo, Outcome};
 
+use fmi2::instance::Interface;
 use fmi2::state::{StateReader, StateWriter};
 use model::{Drives, Parameters, PlantState, STATE_COUNT, TimeConstants};
 use solver::StepFailure;
@@ -259,6 +260,19 @@ impl fmi2::Model for Plant {
     /// Version 1: the 17 physical parameters and 4 time constants (in [`Parameters`] order),
     /// rk4_substep, theta_max, the two drives, the 10 states, the warn-once flag.
     const STATE_VERSION: u32 = 1;
+
+    /// A co-simulation step that ends with |θ| > theta_max is discarded, so no co-simulation
+    /// state is beyond it (Model Exchange states are the environment's).
+    fn check_reachable(&self, interface: Interface) -> Result<(), String> {
+        let (theta, limit) = (self.state.theta, self.solver.theta_max);
+        if interface == Interface::CoSimulation && theta.abs() > limit {
+            return Err(format!(
+                "theta = {theta} deg is beyond theta_max = {limit} deg: no co-simulation step \
+                 ends there"
+            ));
+        }
+        Ok(())
+    }
 
     fn save(&self, out: &mut StateWriter) {
         let Plant {

@@ -915,6 +915,16 @@ fn crafted_buffers_with_impossible_contents_are_refused() {
         format::reseal(&mut c);
         target.refuse(&c, "FMU state refused", &format!("{name} = {value}"));
     }
+    // A state beyond theta_max, which no step of this co-simulation instance can end in (each
+    // is discarded), however valid its checksum (defect 5 of issue 7).
+    let theta = source.get1(vr::THETA);
+    for forged in [1000.0, -90.5, f64::INFINITY] {
+        let mut c = bytes.clone();
+        let at = position(theta);
+        c[at..at + 8].copy_from_slice(&f64::to_le_bytes(forged));
+        format::reseal(&mut c);
+        target.refuse(&c, "theta", &format!("theta = {forged}"));
+    }
     let mut c = bytes.clone();
     c[codes + 4..codes + 12].copy_from_slice(&f64::NAN.to_le_bytes());
     format::reseal(&mut c);

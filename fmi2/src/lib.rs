@@ -116,6 +116,13 @@ pub trait Model: Clone + Send + 'static {
     /// forgotten field is a compile error), and refuses a state the model could not have
     /// reached. The layer then checks every settable variable against its rule.
     fn load(input: &mut state::StateReader<'_>) -> Result<Self, String>;
+
+    /// Refuses a restored model that an instance of `interface` could not have reached, beyond
+    /// what [`Model::load`] checks alone (e.g. a co-simulation state past a limit at which every
+    /// step is discarded). Called on every deserialized FMU state.
+    fn check_reachable(&self, _interface: instance::Interface) -> Result<(), String> {
+        Ok(())
+    }
 }
 
 /// The `main` of every FMU crate's model-description binary: prints the FMU's

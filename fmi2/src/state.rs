@@ -311,6 +311,9 @@ impl<M: Model> Snapshot<M> {
         let mut record = StateReader::new(record);
         let model = M::load(&mut record).map_err(StateError::Corrupted)?;
         record.finish().map_err(StateError::Corrupted)?;
+        model
+            .check_reachable(interface)
+            .map_err(StateError::Corrupted)?;
         for variable in M::info().variables.iter().filter(|v| v.settable()) {
             let value = variable.read(&model, time);
             if !variable.admits(value) {
