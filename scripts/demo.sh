@@ -3,9 +3,15 @@
 # saccade (saccade_generator.fmu driving eye.fmu) with fmpy's SSP runner, write
 # target/saccade/saccade_<A>deg.{csv,png} and print peak velocity, duration, final angle.
 #   scripts/demo.sh            10 deg
-#   scripts/demo.sh -25        25 deg towards muscle 2; see `scripts/saccade_demo.py --help`
+#   scripts/demo.sh -25        25 deg towards muscle 2
+#   scripts/demo.sh 30 --antagonist-floor --set pulse_max=250   (see `oculomotor-fmu saccade --help`)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 scripts/prepare.sh
-.venv/bin/python scripts/saccade_demo.py "$@"
+if [[ $# -gt 0 && $1 =~ ^[-+]?[0-9]*\.?[0-9]+([eE][-+]?[0-9]+)?$ ]]; then
+    amplitude=$1
+    shift
+    set -- --amplitude "$amplitude" "$@"
+fi
+.venv/bin/oculomotor-fmu saccade "$@"

@@ -1,5 +1,7 @@
 """pytest fixtures for the packaged eye FMU (run from anywhere:
-``.venv/bin/python -m pytest tests/python``).
+``.venv/bin/python -m pytest tests/python``; pytest puts this directory on the import path, so
+the tests ``import reference``, the independent reference, and the installed package
+``oculomotor_fmu`` that they check).
 
 By default the tests use ``target/fmu/eye.fmu`` and
 ``target/fmu/saccade_10deg_input.csv``; the environment variables
@@ -8,15 +10,13 @@ By default the tests use ``target/fmu/eye.fmu`` and
 from __future__ import annotations
 
 import os
-import sys
 from pathlib import Path
 
 import pytest
 
 HERE = Path(__file__).resolve().parent
 REPO_ROOT = HERE.parent.parent
-if str(HERE) not in sys.path:  # make `import reference` work from any cwd
-    sys.path.insert(0, str(HERE))
+FMU_DIR = REPO_ROOT / "target" / "fmu"
 
 BUILD_HINT = "run `cargo run --release -p fmu-build` from the repository root first"
 
@@ -25,6 +25,16 @@ BUILD_HINT = "run `cargo run --release -p fmu-build` from the repository root fi
 def repo_root() -> Path:
     assert (REPO_ROOT / "Cargo.toml").is_file(), f"repo root not found at {REPO_ROOT}"
     return REPO_ROOT
+
+
+@pytest.fixture(scope="session")
+def fmus():
+    """The fmu-build output directory as the package sees it (both FMUs and the SSP)."""
+    from oculomotor_fmu.fmus import FmuFiles, MissingFmuError
+    try:
+        return FmuFiles.at(FMU_DIR, ssp=True)
+    except MissingFmuError as e:
+        pytest.fail(str(e), pytrace=False)
 
 
 @pytest.fixture(scope="session")

@@ -17,7 +17,8 @@ Main entry points
 ``static_position(...)``      static end position for constant drives
 ``saccade_metrics(...)``      peak velocity, duration (5 % threshold), final angle
 
-The metric helpers are also used by ``scripts/saccade_demo.py`` (single copy).
+The metrics are independent of the package's (oculomotor_fmu.metrics), which the tests check
+against them.
 """
 
 from __future__ import annotations
@@ -412,7 +413,7 @@ def static_position(N1: float, N2: float, p: Mapping[str, float] | None = None,
 
 
 # --------------------------------------------------------------------------
-# Saccade metrics (shared with scripts/saccade_demo.py)
+# Saccade metrics (the reference for oculomotor_fmu.metrics)
 # --------------------------------------------------------------------------
 
 def _crossing(t0, t1, v0, v1, level):

@@ -1,6 +1,7 @@
-"""Each figure's claim, asserted on the numbers behind it: scripts/figures.py is run once (all
+"""Each figure's claim, asserted on the numbers behind it: the figures module is run once (all
 its saccades go through the generator and eye FMUs) into a temporary directory.
 
+(oculomotor_fmu.figures, as `oculomotor-fmu figures` runs it).
 Claims (docs/model.md 6, 6.1): Fig. 5 undershoot for short pulses and overshoot for long ones
 with little change of peak velocity; Fig. 6 negative amplitudes mirror positive ones; Fig. 7
 velocity reversals without muscle viscosity and with a tenth of the globe damping, none in the
@@ -9,20 +10,15 @@ durations within the human range for 5 to 20 deg."""
 
 from __future__ import annotations
 
-import sys
-
 import pytest
 
-from conftest import REPO_ROOT
-
-sys.path.insert(0, str(REPO_ROOT / "scripts"))
-import figures  # noqa: E402
+from oculomotor_fmu import figures
 
 
 @pytest.fixture(scope="module")
-def numbers(tmp_path_factory):
+def numbers(fmus, tmp_path_factory):
     out = tmp_path_factory.mktemp("figures")
-    n = figures.make_figures(out, step=1e-4)
+    n = figures.make_figures(fmus, out, step=1e-4)
     print(f"\nmain-sequence sweep: {n['main_sequence']['saccades']} saccades in "
           f"{n['main_sequence']['wall_time_s']:.2f} s")
     return n

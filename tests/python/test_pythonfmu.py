@@ -14,9 +14,7 @@ import pytest
 
 import reference as ref
 from conftest import HERE, REPO_ROOT
-
-sys.path.insert(0, str(REPO_ROOT / "scripts"))
-import saccade_system as ss  # noqa: E402
+from oculomotor_fmu.master import Slave
 
 STEP = 1e-3
 STOP = 0.25
@@ -36,11 +34,11 @@ def controller_fmu(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def closed_loop(controller_fmu):
+def closed_loop(controller_fmu, fmus):
     """Fixed-step master: at each communication point the eye's angle goes to the controller
     and the controller's drives to the eye, then both step."""
-    controller = ss.Slave(controller_fmu, "controller")
-    eye = ss.Slave(ss.EYE_FMU, "eye")
+    controller = Slave(controller_fmu, "controller")
+    eye = Slave(fmus.eye, "eye")
     try:
         controller.start({"target": 10.0, "burst": 150.0, "switch_fraction": 0.6})
         eye.start(ref.pulse_step_taus(10.0))

@@ -1,7 +1,7 @@
 """The coupled system target/fmu/saccade.ssp: generator FMU -> eye FMU.
 
 Each way of running it (fmpy's SSP runner, fmucontainer's single FMU, the in-process master of
-scripts/saccade_system.py) must reproduce the eye FMU driven directly with the seed's
+oculomotor_fmu.master) must reproduce the eye FMU driven directly with the seed's
 pulse-step as reference.py writes it, with model.md 5's time constants."""
 
 from __future__ import annotations
@@ -14,26 +14,31 @@ import pytest
 
 import reference as ref
 from conftest import REPO_ROOT
-
-sys.path.insert(0, str(REPO_ROOT / "scripts"))
-import saccade_system as ss  # noqa: E402
+from oculomotor_fmu import cli
+from oculomotor_fmu import master as ss
 
 AMPLITUDES = [10.0, -20.0, 30.0]
 STOP = 0.3
+PLANT_TIME_CONSTANTS = ("tau1_act", "tau1_deact", "tau2_act", "tau2_deact")
+OUTPUTS = ("theta", "theta_dot", "F_t1", "F_t2", "a1", "a2")
 
 
 @pytest.fixture(scope="module")
-def ssp_file():
-    if not ss.SSP_FILE.is_file():
-        pytest.fail(f"{ss.SSP_FILE} missing: {ss.BUILD_HINT}", pytrace=False)
-    return ss.SSP_FILE
+def ssp_file(fmus):
+    return fmus.ssp
 
 
 @pytest.fixture(scope="module")
-def direct():
+def direct(fmus):
     """The eye FMU driven directly: reference pulse-step, reference time constants."""
-    return {A: ss.plant_directly(ref.pulse_step(A, 0.05), ref.pulse_step_taus(A), STOP)
+    return {A: ss.plant_directly(fmus.eye, ref.pulse_step(A, 0.05), ref.pulse_step_taus(A),
+                                 STOP)
             for A in AMPLITUDES}
+
+
+def system_parameters(fmus, amplitude):
+    """The container's parameters (the SSP's system parameters) for one saccade."""
+    return {k.split(".", 1)[1]: v for k, v in ss.coupled_parameters(fmus, amplitude).items()}
 
 
 def max_error(result, expected, name="theta"):
@@ -61,7 +66,7 @@ def test_ssd_validates_and_connects_the_drives(ssp_file):
     assert ("generator", "N1", "eye", "N1") in links
     assert ("generator", "N2", "eye", "N2") in links
     assert (None, "amplitude", "generator", "amplitude") in links
-    for tau in ss.PLANT_TIME_CONSTANTS:
+    for tau in PLANT_TIME_CONSTANTS:
         assert (None, tau, "eye", tau) in links
     kinds = {c.name: c.kind for c in system.connectors}
     assert kinds["amplitude"] == "parameter" and kinds["theta"] == "output"
@@ -72,32 +77,32 @@ def test_ssd_validates_and_connects_the_drives(ssp_file):
 # ----------------------------------------------------------------------------------------
 
 @pytest.mark.parametrize("amplitude", AMPLITUDES)
-def test_fmpy_runner_reproduces_the_directly_driven_plant(ssp_file, direct, amplitude):
-    r = ss.simulate_ssp_saccade(amplitude, step_size=1e-3, stop_time=STOP, warmup=1.0)
+def test_fmpy_runner_reproduces_the_directly_driven_plant(fmus, direct, amplitude):
+    r = ss.simulate_ssp_saccade(fmus, amplitude, step_size=1e-3, stop_time=STOP, warmup=1.0)
     assert max_error(r, direct[amplitude]) < 1e-6
     assert max_error(r, direct[amplitude], "F_t1") < 1e-5
     assert np.max(np.abs(r["theta"])) > 0.9 * abs(amplitude)
 
 
-def test_fmpy_runner_feeds_zero_on_its_first_step(ssp_file, direct):
+def test_fmpy_runner_feeds_zero_on_its_first_step(fmus, direct):
     """Without the warm-up, the runner's result is exactly the plant driven with N1 = N2 = 0 on
     the first step [0, h) and the pulse-step after it: the connection is a zero-order hold of
     the generator's output at the step's start, except that the runner starts it at 0."""
     h = 1e-3
-    r = ss.simulate_ssp_saccade(10.0, step_size=h, stop_time=STOP, warmup=0.0)
+    r = ss.simulate_ssp_saccade(fmus, 10.0, step_size=h, stop_time=STOP, warmup=0.0)
     seed = ref.pulse_step(10.0, 0.05)
     zero_first = ref.Segments(np.r_[0.0, h, seed.t[1:]], np.r_[0.0, seed.N1],
                               np.r_[0.0, seed.N2])
-    d0 = ss.plant_directly(zero_first, ref.pulse_step_taus(10.0), STOP)
+    d0 = ss.plant_directly(fmus.eye, zero_first, ref.pulse_step_taus(10.0), STOP)
     assert max_error(r, d0) < 1e-9
     assert max_error(r, direct[10.0]) > 0.1           # and that step matters at h = 1 ms
 
 
-def test_fmpy_runner_error_shrinks_with_the_step(ssp_file, direct):
+def test_fmpy_runner_error_shrinks_with_the_step(fmus, direct):
     """Without the warm-up the error of the zero first step is proportional to h."""
     errors = {}
     for h in (1e-3, 1e-4, 1e-5):
-        r = ss.simulate_ssp_saccade(10.0, step_size=h, stop_time=STOP, warmup=0.0)
+        r = ss.simulate_ssp_saccade(fmus, 10.0, step_size=h, stop_time=STOP, warmup=0.0)
         on_grid = r[np.isclose(r["time"] / 1e-3, np.round(r["time"] / 1e-3), atol=1e-6)]
         errors[h] = max_error(on_grid, direct[10.0])
     print("fmpy runner, no warm-up: max |theta - direct| =", errors)
@@ -145,20 +150,20 @@ def test_container_interface(container_fmu):
     md = read_model_description(str(container_fmu))
     var = {v.name: v for v in md.modelVariables}
     assert var["amplitude"].causality == "parameter"
-    for tau in ss.PLANT_TIME_CONSTANTS:
+    for tau in PLANT_TIME_CONSTANTS:
         assert var[tau].causality == "parameter"
-    for n in ss.OUTPUTS:
+    for n in OUTPUTS:
         assert var[n].causality == "output"
 
 
 @pytest.mark.parametrize("amplitude", AMPLITUDES)
-def test_container_reproduces_the_directly_driven_plant(container_fmu, direct, amplitude):
+def test_container_reproduces_the_directly_driven_plant(fmus, container_fmu, direct, amplitude):
     """fmpy runs the container with the bound parameters; the container's own master (parallel
     mode) reads the outputs after initialization and holds each over the next step, so the
     result matches the directly driven plant to round-off at the container's 1 ms step."""
     from fmpy import simulate_fmu
-    r = simulate_fmu(str(container_fmu), start_values=ss.coupled_parameters(amplitude),
-                     output=list(ss.OUTPUTS), stop_time=STOP, output_interval=1e-3)
+    r = simulate_fmu(str(container_fmu), start_values=system_parameters(fmus, amplitude),
+                     output=list(OUTPUTS), stop_time=STOP, output_interval=1e-3)
     assert max_error(r, direct[amplitude]) < 1e-9
     assert max_error(r, direct[amplitude], "F_t2") < 1e-9
 
@@ -167,8 +172,8 @@ def test_container_reproduces_the_directly_driven_plant(container_fmu, direct, a
 # the in-process master used by the figures
 # ----------------------------------------------------------------------------------------
 
-def test_in_process_master_reproduces_the_directly_driven_plant(direct):
-    master = ss.CoupledSaccade()
+def test_in_process_master_reproduces_the_directly_driven_plant(fmus, direct):
+    master = ss.CoupledSaccade(fmus)
     try:
         for amplitude in AMPLITUDES:        # one pair of instances, reset between saccades
             r = master.run(amplitude, stop_time=STOP, step_size=1e-3)
@@ -181,9 +186,9 @@ def test_in_process_master_reproduces_the_directly_driven_plant(direct):
 # the README's main job
 # ----------------------------------------------------------------------------------------
 
-def test_demo_runs_the_coupled_saccade(tmp_path, capsys, direct):
-    import saccade_demo
-    assert saccade_demo.main(["-20", "--stop-time", "0.3", "--out-dir", str(tmp_path)]) == 0
+def test_demo_runs_the_coupled_saccade(fmus, tmp_path, capsys, direct):
+    assert cli.main(["saccade", "--amplitude", "-20", "--stop-time", "0.3", "--out-dir",
+                     str(tmp_path), "--fmu-dir", str(fmus.directory)]) == 0
     printed = capsys.readouterr().out
     assert "peak velocity" in printed and "final angle" in printed
     assert (tmp_path / "saccade_-20deg.png").stat().st_size > 10_000

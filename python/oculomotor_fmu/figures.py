@@ -1,38 +1,33 @@
-#!/usr/bin/env python3
 """The seed's figures 5, 6, 7 and the main sequence, through the packaged FMUs.
 
-Every saccade is the generator FMU driving the eye FMU (scripts/saccade_system.py's
-CoupledSaccade: one instance of each, reset between saccades, all in this process). Writes
+Every saccade is the generator FMU driving the eye FMU (the in-process master
+``master.CoupledSaccade``: one instance of each, reset between saccades). Writes
 
-  <out>/fig5_pulse_width.png     10 deg saccades, pulse widths 12..28 ms (nominal 20)
-  <out>/fig6_phase_portraits.png (theta, theta_dot) of 10 and 30 deg saccades, and of -10, -30
-  <out>/fig7_oscillation.png     B_m = 0 and B = 0.006 against the nominal plant
-  <out>/main_sequence.png        peak velocity and duration against amplitude, 1..40 deg,
-                                 seed law and 250 gf cap, human data of docs/model.md 6.1
-  <out>/figures.json             the numbers behind the figures (tests/python/test_figures.py)
+  OUT_DIR/fig5_pulse_width.png     10 deg saccades, pulse widths 12..28 ms (nominal 20)
+  OUT_DIR/fig6_phase_portraits.png (theta, theta_dot) of 10 and 30 deg saccades, and of -10, -30
+  OUT_DIR/fig7_oscillation.png     B_m = 0 and B = 0.006 against the nominal plant
+  OUT_DIR/main_sequence.png        peak velocity and duration against amplitude, 1..40 deg,
+                                   seed law and 250 gf cap, human data of docs/model.md 6.1
+  OUT_DIR/figures.json             the numbers behind the figures (tests/python/test_figures.py)
 
 and prints the numbers and how long the main-sequence sweep took.
-
-Usage (after `cargo run --release -p fmu-build` and `scripts/setup-venv.sh`; scripts/figures.sh
-does all three): .venv/bin/python scripts/figures.py [--out-dir DIR] [--step SECONDS]
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
-HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE))
-sys.path.insert(0, str(HERE.parent / "tests" / "python"))
+from .fmus import FmuFiles
+from .master import CoupledSaccade
+from .metrics import saccade_metrics
 
-import saccade_system as ss  # noqa: E402
-from reference import saccade_metrics  # noqa: E402  (single copy of the metrics)
+NAME = "figures"
+HELP = "the seed's Figs. 5, 6, 7 and the main sequence (PNGs and figures.json)"
 
 PULSE_WIDTHS_MS = [12, 14, 16, 18, 20, 22, 24, 26, 28]
 MAIN_SEQUENCE_AMPLITUDES = list(range(1, 41))
@@ -89,7 +84,7 @@ def glissade_numbers(r, stop_index: int = -1) -> dict:
     }
 
 
-def compute(master: ss.CoupledSaccade, step: float) -> tuple[dict, dict]:
+def compute(master: CoupledSaccade, step: float) -> tuple[dict, dict]:
     """Runs every saccade; returns (numbers, traces for plotting)."""
     numbers: dict = {"step_size_s": step}
     traces: dict = {}
@@ -243,10 +238,10 @@ def plot(numbers: dict, traces: dict, out_dir: Path) -> list[Path]:
     return written
 
 
-def make_figures(out_dir: Path, step: float = 1e-4) -> dict:
+def make_figures(fmus: FmuFiles, out_dir: Path, step: float = 1e-4) -> dict:
     """Computes every figure's saccades, writes the PNGs and figures.json into out_dir, and
     returns the numbers."""
-    master = ss.CoupledSaccade()
+    master = CoupledSaccade(fmus)
     try:
         numbers, traces = compute(master, step)
     finally:
@@ -256,13 +251,14 @@ def make_figures(out_dir: Path, step: float = 1e-4) -> dict:
     return numbers
 
 
-def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--out-dir", type=Path, default=ss.ROOT / "target" / "figures")
-    ap.add_argument("--step", type=float, default=1e-4,
-                    help="communication step of the coupled system, s (default 1e-4)")
-    args = ap.parse_args(argv)
-    numbers = make_figures(args.out_dir, args.step)
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--out-dir", type=Path, default=Path("target") / "figures")
+    p.add_argument("--step", type=float, default=1e-4,
+                   help="communication step of the coupled system, s (default 1e-4)")
+
+
+def run(args) -> int:
+    numbers = make_figures(FmuFiles.at(args.fmu_dir), args.out_dir, args.step)
     for path in numbers["files"]:
         print(f"wrote {path}")
     print("\nFig. 5 (10 deg; undershoot = final - end of fast phase, overshoot = max - final):")
@@ -288,6 +284,3 @@ def main(argv=None) -> int:
           f"wall time, one process (step {numbers['step_size_s']:g} s, 0.3 s each)")
     return 0
 
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -1,0 +1,51 @@
+"""The console script ``oculomotor-fmu``: one subcommand per module.
+
+Each subcommand module has ``NAME``, ``HELP``, ``add_arguments(parser)`` and ``run(args)``
+(returns the exit status); ``--fmu-dir`` is added to every subcommand here. To add a
+subcommand, write its module and list it in ``COMMANDS``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from . import figures, saccade, sweep
+from .errors import CommandError
+from .fmus import DEFAULT_FMU_DIR, MissingFmuError
+from .parameters import ParameterError
+
+#: The subcommands, in the order of --help.
+COMMANDS = (saccade, figures, sweep)
+
+
+def parser() -> argparse.ArgumentParser:
+    top = argparse.ArgumentParser(
+        prog="oculomotor-fmu",
+        description="Coupled saccades through the oculomotor FMUs (saccade_generator.fmu "
+                    "driving eye.fmu): one saccade, the figures, parameter sweeps on Dask.")
+    sub = top.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for module in COMMANDS:
+        p = sub.add_parser(module.NAME, help=module.HELP, description=module.__doc__,
+                           formatter_class=argparse.RawDescriptionHelpFormatter)
+        p.add_argument("--fmu-dir", type=Path, default=DEFAULT_FMU_DIR,
+                       help="directory with eye.fmu, saccade_generator.fmu and saccade.ssp "
+                            f"(default {DEFAULT_FMU_DIR}, as `cargo run --release -p "
+                            "fmu-build` writes it)")
+        module.add_arguments(p)
+        p.set_defaults(run=module.run)
+    return top
+
+
+def main(argv=None) -> int:
+    args = parser().parse_args(argv)
+    try:
+        return args.run(args)
+    except (MissingFmuError, ParameterError, CommandError) as e:
+        print(f"oculomotor-fmu {args.command}: error: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

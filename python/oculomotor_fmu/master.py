@@ -1,0 +1,361 @@
+"""The coupled saccade, generator FMU driving the eye FMU. Three ways to run it:
+
+``simulate_ssp_saccade``  saccade.ssp with fmpy's SSP runner (fmpy.ssp.simulation.simulate_ssp),
+                          with the two corrections that runner needs (see its docstring).
+``build_container``       fmu-manipulation-toolbox's fmucontainer: the SSP as one FMU.
+``CoupledSaccade``        a small fixed-step master in this process over one generator and one
+                          eye instance, reused for any number of saccades (figures, sweeps).
+
+The plant's activation time constants depend on the amplitude (docs/model.md section 5). The
+generator calculates them: every calculatedParameter of the generator that is also a
+parameter of the plant (``tau1_act``, ``tau1_deact``, ``tau2_act``, ``tau2_deact``) is copied
+onto the plant before its initialization, by ``CoupledSaccade`` itself and, for the SSP
+runners, by ``coupled_parameters``.
+"""
+
+from __future__ import annotations
+
+import atexit
+import shutil
+from pathlib import Path
+from typing import Iterable, Mapping
+
+import numpy as np
+
+from .fmus import FmuFiles, require
+
+
+class FmuError(RuntimeError):
+    """An FMU refused a call or discarded a step; the message holds what the FMU logged."""
+
+
+STATUS_LABELS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
+
+
+# fmpy's native logger proxy (it formats the C varargs) keeps one logger per process, so there
+# is one logger here too, dispatching each message by the instance's componentEnvironment.
+_LOGS: dict[int, list[tuple[int, str]]] = {}
+_LOGGER = None
+
+
+def _log_message(environment, instance_name, status, category, message):
+    text = message.decode("utf-8", "replace")
+    log = _LOGS.get(environment or 0)
+    if log is None:           # an instance that is not a Slave's (fmpy's own simulate_fmu)
+        print(f"[{STATUS_LABELS[status]}] {text}")
+    else:
+        log.append((int(status), text))
+
+
+def _callbacks(log: list) -> object:
+    """fmi2CallbackFunctions whose logger appends ``(status, message)`` to ``log``."""
+    from ctypes import byref
+
+    from fmpy.fmi2 import defaultCallbacks, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
+
+    global _LOGGER
+    if _LOGGER is None:
+        _LOGGER = fmi2CallbackLoggerTYPE(_log_message)
+    environment = max(_LOGS, default=0) + 1
+    _LOGS[environment] = log
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = _LOGGER
+    callbacks.allocateMemory = defaultCallbacks.allocateMemory
+    callbacks.freeMemory = defaultCallbacks.freeMemory
+    callbacks.componentEnvironment = environment
+    try:
+        from fmpy.logging import addLoggerProxy
+        addLoggerProxy(byref(callbacks))
+    except Exception:     # no proxy library: messages arrive unformatted, still useful
+        pass
+    return callbacks
+
+
+class Slave:
+    """One co-simulation instance of an FMU through fmpy's FMU2Slave, reusable: ``start`` resets
+    it (fmi2Reset) when it has run before, so many simulations share one instance. What the FMU
+    logs (warnings and errors) is collected in ``log`` as (status, message)."""
+
+    def __init__(self, fmu_path: Path, instance_name: str, unzip_dir: Path | None = None):
+        import tempfile
+
+        from fmpy import extract, read_model_description
+        from fmpy.fmi2 import FMU2Slave
+
+        self.path = require(fmu_path)
+        self.model_description = read_model_description(str(self.path))
+        # unpacked into a new directory (in unzip_dir if given), removed by close()
+        self.unzipdir = extract(str(self.path), unzipdir=tempfile.mkdtemp(
+            prefix=f"{self.path.stem}-", dir=unzip_dir))
+        self.variables = {v.name: v for v in self.model_description.modelVariables}
+        self.vr = {name: v.valueReference for name, v in self.variables.items()}
+        self.fmu = FMU2Slave(guid=self.model_description.guid, unzipDirectory=self.unzipdir,
+                             modelIdentifier=self.model_description.coSimulation.modelIdentifier,
+                             instanceName=instance_name)
+        self.log: list[tuple[int, str]] = []
+        self._callbacks = _callbacks(self.log)     # kept alive as long as the instance
+        self.fmu.instantiate(callbacks=self._callbacks)
+        self._used = False
+
+    def logged(self) -> list[str]:
+        """The warnings and errors the FMU logged since the last ``start``."""
+        return [f"{self.path.name} [{STATUS_LABELS[s]}] {m}" for s, m in self.log if s > 0]
+
+    def names(self, causality: str, type_: str | None = None) -> list[str]:
+        """Variable names of one causality (and type), in the modelDescription's order."""
+        return [v.name for v in self.model_description.modelVariables
+                if v.causality == causality and (type_ is None or v.type == type_)]
+
+    def refs(self, names: Iterable[str]) -> list[int]:
+        return [self.vr[n] for n in names]
+
+    def start(self, start_values: Mapping[str, object] | None = None, start_time: float = 0.0):
+        """Reset if needed, set start values, initialize; the instance is then at start_time."""
+        if self._used:
+            self.fmu.reset()
+        self._used = True
+        self.log.clear()
+        self.fmu.setupExperiment(startTime=start_time)
+        if start_values:
+            self.set(start_values)
+        self.fmu.enterInitializationMode()
+        self.fmu.exitInitializationMode()
+
+    def set(self, values: Mapping[str, object]):
+        """Sets values of any type, each with the setter of its declared type (Enumerations by
+        item name or value, Booleans as bool or 0/1); one call per type."""
+        by_type: dict[str, tuple[list[int], list]] = {}
+        for name, value in values.items():
+            v = self.variables[name]
+            if v.type == "Enumeration" and isinstance(value, str):
+                value = {item.name: int(item.value) for item in v.declaredType.items}[value]
+            kind = "Integer" if v.type == "Enumeration" else v.type
+            convert = {"Real": float, "Integer": int, "Boolean": bool, "String": str}[kind]
+            refs, vals = by_type.setdefault(kind, ([], []))
+            refs.append(v.valueReference)
+            vals.append(convert(value))
+        for kind, (refs, vals) in by_type.items():
+            getattr(self.fmu, f"set{kind}")(refs, vals)
+
+    def get(self, names: Iterable[str]) -> list[float]:
+        """Real values."""
+        names = list(names)
+        return list(self.fmu.getReal(self.refs(names)))
+
+    def close(self):
+        self.fmu.freeInstance()
+        _LOGS.pop(self._callbacks.componentEnvironment or 0, None)
+        shutil.rmtree(self.unzipdir, ignore_errors=True)
+
+
+def copied_time_constants(generator: Slave, eye: Slave) -> list[str]:
+    """The generator's calculated parameters that the plant has as parameters: what a master
+    copies from the generator onto the plant (the activation time constants)."""
+    plant = set(eye.names("parameter"))
+    return [n for n in generator.names("calculatedParameter", "Real") if n in plant]
+
+
+def plant_outputs(eye: Slave) -> list[str]:
+    """The eye's Real outputs (theta, theta_dot, F_t1, F_t2, a1, a2)."""
+    return eye.names("output", "Real")
+
+
+_GENERATORS: dict[Path, Slave] = {}
+
+
+def _generator(path: Path) -> Slave:
+    path = Path(path).resolve()
+    if path not in _GENERATORS:
+        _GENERATORS[path] = Slave(path, "generator_values")
+        atexit.register(_GENERATORS[path].close)    # frees the instance, removes its unzip dir
+    return _GENERATORS[path]
+
+
+def generator_values(generator_fmu: Path, amplitude: float, names: Iterable[str] | None = None,
+                     **options) -> dict[str, float]:
+    """Real values the generator FMU calculates for a saccade (by default every calculated
+    parameter), read after its initialization with ``amplitude`` and ``options``."""
+    generator = _generator(generator_fmu)
+    names = list(names) if names is not None else generator.names("calculatedParameter", "Real")
+    generator.start({"amplitude": amplitude, **options})
+    values = dict(zip(names, generator.get(names)))
+    generator.fmu.terminate()
+    return values
+
+
+def coupled_parameters(fmus: FmuFiles, amplitude: float, **options) -> dict[str, object]:
+    """The parameters of one coupled saccade by element-qualified name: the generator's
+    (``generator.amplitude`` and ``options``) and the plant's time constants that the
+    generator calculates for them (``eye.tau1_act``, ...)."""
+    from .parameters import read_parameters
+
+    plant = read_parameters(fmus.eye, "eye")
+    values: dict[str, object] = {"generator.amplitude": float(amplitude)}
+    values.update({f"generator.{k}": v for k, v in options.items()})
+    calculated = generator_values(fmus.generator, amplitude, **options)
+    values.update({f"eye.{k}": v for k, v in calculated.items() if k in plant})
+    return values
+
+
+# ----------------------------------------------------------------------------------------
+# fmpy's SSP runner
+# ----------------------------------------------------------------------------------------
+
+def ssp_parameter_set(fmus: FmuFiles, amplitude: float, plant: Mapping[str, object] | None = None,
+                      **options):
+    """fmpy ParameterSet for simulate_ssp: fmpy's runner ignores the SSD's parameter
+    bindings and applies only the set it is given, by element-qualified name
+    (``generator.amplitude``, ``eye.tau1_act``). ``plant`` adds further eye parameters."""
+    from fmpy.ssp.ssd import Parameter, ParameterSet
+
+    from .parameters import ParameterSpace
+
+    space = ParameterSpace.of(fmus)
+    values = coupled_parameters(fmus, amplitude, **options)
+    values.update({f"eye.{k}": v for k, v in (plant or {}).items()})
+    parameters = []
+    for name, value in values.items():
+        declared = space.resolve(name)
+        fmi_value = declared.to_fmi(value)
+        kind = "Integer" if declared.type == "Enumeration" else declared.type
+        parameters.append(Parameter(name=name, type=kind, value=fmi_value))
+    return ParameterSet(name="saccade", parameters=parameters)
+
+
+def simulate_ssp_saccade(fmus: FmuFiles, amplitude: float = 10.0, step_size: float = 1e-3,
+                         stop_time: float = 0.3, warmup: float = 1.0,
+                         ssp: Path | None = None, plant: Mapping[str, object] | None = None,
+                         **options) -> np.ndarray:
+    """One coupled saccade through fmpy's SSP runner (``ssp``: default the fmu directory's).
+
+    What that runner does at the connection: every step it first steps every FMU, then copies
+    each output to the inputs connected to it, so the plant's step from t uses the
+    generator's output at t (its value after the previous step): a zero-order hold, as when
+    the plant is driven directly. But the runner starts every connector at 0.0 and does not
+    read the outputs after initialization, so the plant's first step sees N1 = N2 = 0; and each
+    result row is labelled with the start time of its step while holding the values at its
+    end. This function starts ``warmup`` seconds before 0 (the rest before the saccade absorbs
+    the zero-drive first step), relabels the rows with the time of their values, and returns
+    only t >= 0. ``options`` are generator parameters, ``plant`` eye parameters.
+    """
+    from fmpy.ssp.simulation import simulate_ssp
+
+    result = simulate_ssp(str(require(ssp or fmus.ssp)), start_time=-warmup,
+                          stop_time=stop_time, step_size=step_size,
+                          parameter_set=ssp_parameter_set(fmus, amplitude, plant,
+                                                                **options))
+    result = result.copy()
+    result["time"] = result["time"] + step_size
+    keep = (result["time"] > -1e-9) & (result["time"] < stop_time + 1e-9)
+    out = result[keep]
+    out["time"] = np.round(out["time"] / step_size) * step_size
+    return out
+
+
+# ----------------------------------------------------------------------------------------
+# fmu-manipulation-toolbox's container
+# ----------------------------------------------------------------------------------------
+
+def build_container(ssp: Path, out_dir: Path, step_size: float = 1e-3) -> Path:
+    """Turns the SSP into one FMU with fmucontainer (in this process) and returns its path.
+    The container's internal step is fixed here (``step_size``)."""
+    from fmu_manipulation_toolbox.assembly import Assembly
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    shutil.copy(require(ssp), out_dir / "saccade.ssp")
+    assembly = Assembly("saccade.ssp", default_step_size=step_size, fmu_directory=out_dir)
+    assembly.make_fmu()
+    return out_dir / "saccade.fmu"
+
+
+def record(step, read, names: list[str], stop_time: float, step_size: float) -> np.ndarray:
+    """Runs ``step(t, h)`` from 0 to stop_time and samples ``read()`` (values of ``names``) at
+    every communication point: a record array with ``time`` and ``names``."""
+    n = int(round(stop_time / step_size))
+    rows = np.empty((n + 1, 1 + len(names)))
+    rows[0] = [0.0, *read()]
+    for k in range(n):
+        step(k * step_size, step_size)
+        rows[k + 1] = [(k + 1) * step_size, *read()]
+    return np.rec.fromarrays(rows.T, names=["time", *names])
+
+
+# ----------------------------------------------------------------------------------------
+# A master in this process (many saccades, one process)
+# ----------------------------------------------------------------------------------------
+
+class CoupledSaccade:
+    """Generator and eye instances coupled by a fixed-step master in this process.
+
+    Each step it reads the generator's N1, N2 at the communication point t, sets them as the
+    eye's inputs, and steps both from t (zero-order hold: the same as driving the eye directly
+    with the pulse-step). It sets the plant's time constants to the generator's calculated
+    values before initializing the eye (explicit ``plant`` values win). The instances are
+    reused (fmi2Reset) for every saccade.
+    """
+
+    def __init__(self, fmus: FmuFiles, unzip_dir: Path | None = None):
+        self.generator = Slave(fmus.generator, "generator", unzip_dir)
+        self.eye = Slave(fmus.eye, "eye", unzip_dir)
+        self.time_constants = copied_time_constants(self.generator, self.eye)
+        self.outputs = plant_outputs(self.eye)
+        self._drives = self.generator.refs(["N1", "N2"])
+        self._inputs = self.eye.refs(["N1", "N2"])
+        self._outputs = self.eye.refs(self.outputs)
+
+    def run(self, amplitude: float, stop_time: float = 0.3, step_size: float = 1e-4,
+            plant: Mapping[str, object] | None = None, **options) -> np.ndarray:
+        """One saccade; ``options`` are generator parameters, ``plant`` eye parameters
+        (e.g. ``{"Bm": 0.0, "B": 0.006}``). Returns a record array: time and the eye's
+        outputs. An FMU that refuses a value or discards a step raises FmuError with what it
+        logged; the instances are reset by the next run."""
+        self.eye.log.clear()
+        try:
+            self.generator.start({"amplitude": amplitude, **options})
+            taus = dict(zip(self.time_constants, self.generator.get(self.time_constants)))
+            self.eye.start({**taus, **(plant or {})})
+            return self._simulate(stop_time, step_size)
+        except Exception as e:
+            logged = self.generator.logged() + self.eye.logged()
+            raise FmuError("; ".join([str(e), *logged])) from e
+
+    def _simulate(self, stop_time: float, step_size: float) -> np.ndarray:
+        gen, eye = self.generator.fmu, self.eye.fmu
+
+        def step(t, h):
+            eye.setReal(self._inputs, gen.getReal(self._drives))
+            gen.doStep(t, h)
+            eye.doStep(t, h)
+
+        eye.setReal(self._inputs, gen.getReal(self._drives))
+        result = record(step, lambda: eye.getReal(self._outputs), self.outputs, stop_time,
+                        step_size)
+        gen.terminate()
+        eye.terminate()
+        return result
+
+    def close(self):
+        self.generator.close()
+        self.eye.close()
+
+
+def plant_directly(eye_fmu: Path, segments, taus: Mapping[str, float], stop_time: float = 0.3,
+                   step_size: float = 1e-3, plant: Mapping[str, float] | None = None):
+    """The eye FMU alone, driven by a piecewise-constant table (``segments`` with arrays
+    ``t``, ``N1``, ``N2``: the drives from each time on) through fmpy's input mechanism, with
+    the given time constants: what the coupled system must reproduce."""
+    from fmpy import read_model_description, simulate_fmu
+
+    rows = []
+    for k, t in enumerate(segments.t):
+        if k > 0:
+            rows.append((t, segments.N1[k - 1], segments.N2[k - 1]))
+        rows.append((t, segments.N1[k], segments.N2[k]))
+    rows.append((stop_time, segments.N1[-1], segments.N2[-1]))
+    signals = np.array(rows, dtype=[("time", float), ("N1", float), ("N2", float)])
+    md = read_model_description(str(require(eye_fmu)))
+    outputs = [v.name for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
+    return simulate_fmu(str(eye_fmu), input=signals, output=outputs,
+                        start_values={**taus, **(plant or {})}, stop_time=stop_time,
+                        output_interval=step_size)

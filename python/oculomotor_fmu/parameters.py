@@ -1,0 +1,176 @@
+"""The FMUs' parameters as their modelDescription.xml declares them: name, type (Real,
+Integer, Boolean, Enumeration with its items, String), bounds, start, unit. Nothing here lists
+parameter names: everything is read from the FMU, so parameters added to an FMU are usable at
+once. Values given as text (the command line's ``--set NAME=V``) are parsed and checked
+against the declaration before any simulation runs."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Mapping
+
+TRUE_WORDS = {"true": True, "1": True, "false": False, "0": False}
+
+
+class ParameterError(ValueError):
+    """An unknown parameter name or a value that its declaration does not allow."""
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One variable with causality ``parameter`` of one FMU."""
+
+    fmu: str                    # "eye" or "generator": the element name
+    name: str
+    type: str                   # Real, Integer, Boolean, Enumeration, String
+    value_reference: int
+    variability: str
+    start: object
+    min: float | None
+    max: float | None
+    unit: str | None
+    description: str
+    items: tuple[tuple[str, int], ...] = ()    # Enumeration: (item name, value)
+
+    @property
+    def qualified(self) -> str:
+        return f"{self.fmu}.{self.name}"
+
+    def describe_range(self) -> str:
+        if self.type == "Enumeration":
+            return "one of " + ", ".join(name for name, _ in self.items)
+        if self.type == "Boolean":
+            return "true or false"
+        low = "-inf" if self.min is None else f"{self.min:g}"
+        high = "inf" if self.max is None else f"{self.max:g}"
+        return f"{self.type} in [{low}, {high}]"
+
+    def parse(self, text: str):
+        """The value written as ``text``, checked (ParameterError when not allowed)."""
+        text = text.strip()
+        try:
+            if self.type == "Real":
+                value = float(text)
+                if not math.isfinite(value):
+                    raise ValueError("not a finite number")
+            elif self.type == "Integer":
+                value = int(text)
+            elif self.type == "Boolean":
+                value = TRUE_WORDS[text.lower()]
+            elif self.type == "Enumeration":
+                names = dict(self.items)
+                if text in names:
+                    return text
+                raise ValueError("not an item")
+            else:
+                value = text
+        except (ValueError, KeyError):
+            raise ParameterError(
+                f"{self.qualified} = {text!r}: not a valid value ({self.describe_range()})"
+            ) from None
+        self.check(value)
+        return value
+
+    def check(self, value) -> None:
+        """ParameterError unless ``value`` is within the declared bounds."""
+        if self.type in ("Real", "Integer"):
+            if (self.min is not None and value < self.min) or \
+                    (self.max is not None and value > self.max):
+                raise ParameterError(
+                    f"{self.qualified} = {value!r} is outside its declared range "
+                    f"({self.describe_range()}{' ' + self.unit if self.unit else ''})")
+
+    def to_fmi(self, value):
+        """The value as the FMI setter wants it (an Enumeration item name -> its integer)."""
+        if self.type == "Enumeration":
+            if isinstance(value, str):
+                return dict(self.items)[value]
+            return int(value)
+        if self.type == "Real":
+            return float(value)
+        if self.type == "Integer":
+            return int(value)
+        if self.type == "Boolean":
+            return bool(value)
+        return value
+
+
+def _number(x) -> float | None:
+    return None if x is None else float(x)
+
+
+def read_parameters(fmu_path: Path, element: str) -> dict[str, Parameter]:
+    """Every ``parameter`` of the FMU at ``fmu_path`` by name, for element name ``element``."""
+    from fmpy import read_model_description
+
+    md = read_model_description(str(fmu_path))
+    out = {}
+    for v in md.modelVariables:
+        if v.causality != "parameter":
+            continue
+        declared = v.declaredType
+        low = v.min if v.min is not None else getattr(declared, "min", None)
+        high = v.max if v.max is not None else getattr(declared, "max", None)
+        items = ()
+        if v.type == "Enumeration" and declared is not None:
+            items = tuple((item.name, int(item.value)) for item in declared.items)
+        out[v.name] = Parameter(
+            fmu=element, name=v.name, type=v.type, value_reference=v.valueReference,
+            variability=v.variability, start=v.start,
+            min=_number(low) if v.type in ("Real", "Integer") else None,
+            max=_number(high) if v.type in ("Real", "Integer") else None,
+            unit=v.unit or getattr(declared, "unit", None), description=v.description or "",
+            items=items)
+    return out
+
+
+class ParameterSpace:
+    """The parameters of both FMUs of the coupled system, resolving ``NAME`` (when only one
+    FMU has it) and ``eye.NAME`` / ``generator.NAME``."""
+
+    def __init__(self, by_element: Mapping[str, Mapping[str, Parameter]]):
+        self.by_element = {k: dict(v) for k, v in by_element.items()}
+
+    @classmethod
+    def of(cls, fmus) -> "ParameterSpace":
+        """From an ``FmuFiles``: elements ``generator`` and ``eye``."""
+        return cls({"generator": read_parameters(fmus.generator, "generator"),
+                    "eye": read_parameters(fmus.eye, "eye")})
+
+    def resolve(self, name: str) -> Parameter:
+        element, dot, bare = name.partition(".")
+        if dot and element in self.by_element:
+            found = self.by_element[element].get(bare)
+            if found is None:
+                raise ParameterError(
+                    f"{element}.fmu has no parameter {bare!r}; its parameters: "
+                    + ", ".join(sorted(self.by_element[element])))
+            return found
+        matches = [ps[name] for ps in self.by_element.values() if name in ps]
+        if not matches:
+            every = sorted({n for ps in self.by_element.values() for n in ps})
+            raise ParameterError(f"no FMU has a parameter {name!r}; the parameters are: "
+                                 + ", ".join(every))
+        if len(matches) > 1:
+            raise ParameterError(
+                f"{name!r} is a parameter of several FMUs: write "
+                + " or ".join(p.qualified for p in matches))
+        return matches[0]
+
+
+def parse_assignment(space: ParameterSpace, text: str) -> tuple[Parameter, list]:
+    """``NAME=V1,V2,...`` -> (the parameter, its checked values); ParameterError otherwise."""
+    name, eq, values = text.partition("=")
+    if not eq or not name.strip() or not values.strip():
+        raise ParameterError(f"{text!r}: write NAME=VALUE (or NAME=V1,V2,... in a sweep)")
+    parameter = space.resolve(name.strip())
+    return parameter, [parameter.parse(v) for v in values.split(",")]
+
+
+def split_by_element(assignments: Mapping[Parameter, object]) -> tuple[dict, dict]:
+    """(generator values, eye values) by bare name."""
+    generator = {p.name: v for p, v in assignments.items() if p.fmu == "generator"}
+    eye = {p.name: v for p, v in assignments.items() if p.fmu == "eye"}
+    return generator, eye

@@ -1,0 +1,129 @@
+"""One coupled saccade: saccade_generator.fmu driving eye.fmu as saccade.ssp, run with fmpy's
+SSP runner, the plant's time constants being those the generator calculates for the amplitude.
+
+Writes OUT_DIR/saccade_<A>deg.csv (time, theta, theta_dot, F_t1, F_t2, a1, a2, N1, N2) and
+OUT_DIR/saccade_<A>deg.png (angle, velocity and tendon forces against time), then prints the
+time constants, peak velocity, duration (5 % of peak velocity) and final angle.
+
+  oculomotor-fmu saccade --amplitude -25 --set pulse_max=250 --set eye.B=0.05
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from .fmus import FmuFiles, default_stop_time, require
+from .master import simulate_ssp_saccade
+from .metrics import saccade_metrics
+from .parameters import ParameterError, ParameterSpace, parse_assignment, split_by_element
+
+NAME = "saccade"
+HELP = "one coupled saccade through saccade.ssp: CSV, PNG and its metrics"
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--amplitude", type=float, default=10.0,
+                   help="saccade amplitude, deg (default 10; negative: towards muscle 2)")
+    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                   help="any parameter of either FMU (eye.NAME / generator.NAME where both "
+                        "have it), checked against its modelDescription.xml; repeatable")
+    p.add_argument("--pulse-max", type=float, default=None,
+                   help="cap on the agonist pulse height, gf (same as --set pulse_max=GF)")
+    p.add_argument("--antagonist-floor", action="store_true",
+                   help="floor the antagonist step at 0 gf (matters above 27.8 deg)")
+    p.add_argument("--step", type=float, default=1e-3, help="communication step, s "
+                   "(default 1e-3; use a step that divides the switch times)")
+    p.add_argument("--stop-time", type=float, default=None,
+                   help="s (default: the FMUs' DefaultExperiment stopTime)")
+    p.add_argument("--ssp", type=Path, default=None,
+                   help="the SSP to run (default FMU_DIR/saccade.ssp)")
+    p.add_argument("--out-dir", type=Path, default=Path("target") / "saccade")
+
+
+def run(args) -> int:
+    fmus = FmuFiles.at(args.fmu_dir, ssp=args.ssp is None)
+    ssp = require(args.ssp) if args.ssp is not None else fmus.ssp
+    space = ParameterSpace.of(fmus)
+    assignments = {}
+    for text in args.set:
+        parameter, values = parse_assignment(space, text)
+        if len(values) != 1:
+            raise ParameterError(f"{text!r}: one value per parameter here (sweep takes lists)")
+        assignments[parameter] = values[0]
+    if args.pulse_max is not None:
+        assignments[space.resolve("generator.pulse_max")] = args.pulse_max
+    if args.antagonist_floor:
+        assignments[space.resolve("generator.antagonist_floor")] = True
+    amplitude_parameter = space.resolve("generator.amplitude")
+    amplitude_parameter.check(args.amplitude)
+    if amplitude_parameter in assignments:
+        raise ParameterError("give the amplitude with --amplitude")
+    options, plant = split_by_element(assignments)
+
+    stop_time = args.stop_time if args.stop_time is not None else default_stop_time(fmus.eye)
+
+    import numpy as np
+
+    r = simulate_ssp_saccade(fmus, args.amplitude, step_size=args.step, stop_time=stop_time,
+                             ssp=ssp, plant=plant, **options)
+    t = r["time"]
+    outputs = ["theta", "theta_dot", "F_t1", "F_t2", "a1", "a2"]
+    from .master import coupled_parameters
+    taus = {k.split(".", 1)[1]: v for k, v in coupled_parameters(fmus, args.amplitude,
+                                                                   **options).items()
+            if k.startswith("eye.")}
+    taus.update({k: v for k, v in plant.items() if k in taus})
+
+    label = f"{args.amplitude:g}deg"
+    args.out_dir.mkdir(parents=True, exist_ok=True)
+    csv_path = args.out_dir / f"saccade_{label}.csv"
+    # eye.N1/N2: the drive the plant receives on the step that starts at each row's time
+    data = np.column_stack([t] + [r[n] for n in outputs] + [r["eye.N1"], r["eye.N2"]])
+    with open(csv_path, "w") as f:          # shortest round-trip float repr
+        f.write(",".join(["time"] + outputs + ["N1", "N2"]) + "\n")
+        for row in data:
+            f.write(",".join(repr(float(x)) for x in row) + "\n")
+
+    m = saccade_metrics(t, r["theta"], r["theta_dot"])
+    png_path = args.out_dir / f"saccade_{label}.png"
+    plot(r, m, args.amplitude, png_path)
+
+    print(f"wrote {csv_path}")
+    print(f"wrote {png_path}")
+    print("plant time constants from the generator: " +
+          ", ".join(f"{k} = {v * 1e3:.2f} ms" for k, v in taus.items()))
+    print(f"peak velocity      {m['peak_velocity']:.2f} deg/s at {m['t_peak'] * 1e3:.1f} ms")
+    print(f"duration (5 % Vpk) {m['duration'] * 1e3:.2f} ms "
+          f"({m['t_start'] * 1e3:.2f} .. {m['t_end'] * 1e3:.2f} ms)")
+    print(f"final angle        {m['final_angle']:.4f} deg at {t[-1]:.3f} s")
+    return 0
+
+
+def plot(r, m: dict, amplitude: float, path: Path) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    ms = r["time"] * 1e3
+    fig, ax = plt.subplots(3, 1, sharex=True, figsize=(7, 8))
+    ax[0].plot(ms, r["theta"], "k")
+    ax[0].axhline(amplitude, color="0.6", ls=":", lw=1)
+    ax[0].set_ylabel("eye angle θ (deg)")
+    ax[0].set_title(f"{amplitude:g}° coupled saccade: saccade_generator.fmu → eye.fmu "
+                    "(saccade.ssp, fmpy)")
+    ax[1].plot(ms, r["theta_dot"], "k")
+    ax[1].axvspan(m["t_start"] * 1e3, m["t_end"] * 1e3, color="0.9")
+    ax[1].set_ylabel("velocity θ̇ (deg/s)")
+    ax[1].annotate(f"peak {m['peak_velocity']:.1f} deg/s\nduration {m['duration'] * 1e3:.1f} ms",
+                   xy=(0.98, 0.95), xycoords="axes fraction", ha="right", va="top")
+    ax[2].plot(ms, r["F_t1"], label="F_t1 (muscle 1)")
+    ax[2].plot(ms, r["F_t2"], label="F_t2 (muscle 2)")
+    ax[2].set_ylabel("tendon force (g)")
+    ax[2].set_xlabel("time (ms)")
+    ax[2].legend(loc="upper right")
+    for a in ax:
+        a.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)

@@ -1,0 +1,292 @@
+"""A parameter sweep of coupled saccades on Dask: every combination of the amplitudes and of
+the values of each --set parameter, one coupled saccade each (saccade_generator.fmu driving
+eye.fmu, the generator's time constants copied onto the plant), one row per run in OUTPUT
+(CSV, or Parquet when OUTPUT ends in .parquet).
+
+  oculomotor-fmu sweep --amplitudes 5,10,20 --set pulse_max=0,250 --set eye.B=0.05,0.06 \\
+      --output sweep.csv                                  # a local cluster on this machine
+  oculomotor-fmu sweep ... --scheduler tcp://10.0.0.5:8786  # an existing Dask cluster
+
+NAME is any parameter of either FMU, as its modelDescription.xml declares it (Real, Integer,
+Boolean true/false, Enumeration by item name), written eye.NAME or generator.NAME where both
+FMUs have it (N0). Names and values are checked against the declarations before anything runs.
+The workers need dask, fmpy and numpy but no checkout and no FMU files: the FMUs' bytes and
+this package's code travel with the tasks. A run that an FMU refuses (a value out of its
+range, a combination refused at initialization) or discards (a step leaving |theta| <
+theta_max) is a row with its `error`; the sweep goes on. Results do not depend on where they
+ran: a local and a cluster run write identical files.
+
+Columns: amplitude (deg), one per --set parameter (as written), peak_velocity (deg/s, signed),
+duration_ms (5 % of peak velocity), final_theta (deg, at the end of the run), t_peak_ms,
+skewness ((t_peak - t_start) / duration), overshoot (deg beyond the final angle),
+n_velocity_peaks, error (empty when the run succeeded).
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import itertools
+import math
+import os
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+from .errors import CommandError
+from .fmus import FmuFiles, default_stop_time
+from .master import CoupledSaccade, FmuError
+from .metrics import saccade_metrics
+from .parameters import Parameter, ParameterError, ParameterSpace, parse_assignment
+
+NAME = "sweep"
+HELP = "a grid of coupled saccades on Dask (local cluster or --scheduler), one row per run"
+
+#: Result columns after the amplitude and the swept parameters.
+RESULT_COLUMNS = ("peak_velocity", "duration_ms", "final_theta", "t_peak_ms", "skewness",
+                  "overshoot", "n_velocity_peaks", "error")
+
+#: Seconds to wait for an explicit --scheduler before giving up.
+DEFAULT_CONNECT_TIMEOUT = 10.0
+
+
+@dataclass(frozen=True)
+class Axis:
+    """One swept parameter: its column name (as written), declaration, values."""
+
+    column: str
+    parameter: Parameter
+    values: tuple
+
+
+@dataclass(frozen=True)
+class Grid:
+    amplitudes: tuple[float, ...]
+    axes: tuple[Axis, ...]
+
+    @property
+    def columns(self) -> list[str]:
+        return ["amplitude", *(a.column for a in self.axes), *RESULT_COLUMNS]
+
+    def runs(self) -> list[dict]:
+        """Every combination, amplitude outermost: {"amplitude": A, "generator": {...},
+        "eye": {...}, "columns": {column: value}}."""
+        runs = []
+        for combination in itertools.product(self.amplitudes, *(a.values for a in self.axes)):
+            amplitude, values = combination[0], combination[1:]
+            run = {"amplitude": amplitude, "generator": {}, "eye": {}, "columns": {}}
+            for axis, value in zip(self.axes, values):
+                run[axis.parameter.fmu][axis.parameter.name] = value
+                run["columns"][axis.column] = value
+            runs.append(run)
+        return runs
+
+
+def parse_grid(space: ParameterSpace, amplitudes: str, assignments: list[str]) -> Grid:
+    """The grid from --amplitudes and the --set texts; ParameterError for any unknown name,
+    bad value or parameter given twice."""
+    amplitude = space.resolve("generator.amplitude")
+    values = tuple(amplitude.parse(v) for v in amplitudes.split(",")) if amplitudes.strip() \
+        else ()
+    if not values:
+        raise ParameterError("--amplitudes needs at least one value")
+    axes, seen = [], {amplitude}
+    for text in assignments:
+        parameter, parsed = parse_assignment(space, text)
+        if parameter in seen:
+            raise ParameterError(
+                f"{parameter.qualified} is given twice"
+                + (" (the amplitudes come from --amplitudes)" if parameter == amplitude else ""))
+        seen.add(parameter)
+        axes.append(Axis(text.partition("=")[0].strip(), parameter, tuple(parsed)))
+    return Grid(values, tuple(axes))
+
+
+# ----------------------------------------------------------------------------------------
+# The task (runs on the workers)
+# ----------------------------------------------------------------------------------------
+
+_MASTERS: dict[str, CoupledSaccade] = {}
+
+
+def _master(key: str, fmu_bytes: tuple[bytes, bytes]) -> CoupledSaccade:
+    """The worker process's coupled master for these FMU bytes, made on first use: the FMUs
+    are written and unpacked into the Dask worker's local directory (removed by Dask with
+    the worker), or a temporary directory outside a worker."""
+    if key not in _MASTERS:
+        import tempfile
+        try:
+            from distributed import get_worker
+            base = get_worker().local_directory
+        except (ImportError, ValueError):
+            base = None
+        directory = Path(tempfile.mkdtemp(prefix="oculomotor-fmu-", dir=base))
+        files = FmuFiles(directory)
+        files.eye.write_bytes(fmu_bytes[0])
+        files.generator.write_bytes(fmu_bytes[1])
+        _MASTERS[key] = CoupledSaccade(files, unzip_dir=directory)
+    return _MASTERS[key]
+
+
+def simulate_run(run: dict, fmu_bytes: tuple[bytes, bytes], key: str, stop_time: float,
+                 step: float) -> dict:
+    """One run of the grid: its result columns (``error`` set and the metrics None when an
+    FMU refused a value or discarded a step)."""
+    master = _master(key, fmu_bytes)
+    try:
+        r = master.run(run["amplitude"], stop_time=stop_time, step_size=step,
+                       plant=run["eye"], **run["generator"])
+    except FmuError as e:
+        return {**{c: None for c in RESULT_COLUMNS}, "error": str(e)}
+    m = saccade_metrics(r["time"], r["theta"], r["theta_dot"])
+    return {"peak_velocity": m["peak_velocity"], "duration_ms": m["duration"] * 1e3,
+            "final_theta": float(r["theta"][-1]), "t_peak_ms": m["t_peak"] * 1e3,
+            "skewness": m["skewness"], "overshoot": m["overshoot"],
+            "n_velocity_peaks": m["n_velocity_peaks"], "error": ""}
+
+
+# ----------------------------------------------------------------------------------------
+# The client
+# ----------------------------------------------------------------------------------------
+
+def connect(scheduler: str | None, workers: int | None,
+            timeout: float = DEFAULT_CONNECT_TIMEOUT):
+    """A Dask client: of the cluster at ``scheduler``, or of a new local cluster of
+    ``workers`` single-threaded processes (default: one per core). An unreachable scheduler is
+    a CommandError after at most ``timeout`` seconds, never a silent local run."""
+    import logging
+
+    from distributed import Client, LocalCluster
+
+    if scheduler:
+        try:
+            return Client(scheduler, timeout=timeout)
+        except Exception as e:     # OSError, TimeoutError, ValueError for a bad address
+            raise CommandError(f"cannot reach the Dask scheduler at {scheduler} within "
+                               f"{timeout:g} s ({type(e).__name__}: {e}); nothing was run") \
+                from None
+    cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
+                           processes=True, dashboard_address=None,
+                           silence_logs=logging.ERROR)
+    return Client(cluster)
+
+
+def ship_code_with_tasks() -> None:
+    """Pickle this package's functions and classes by value, so that workers without the
+    package (no checkout, no install) can run the tasks."""
+    import cloudpickle
+
+    import oculomotor_fmu
+
+    cloudpickle.register_pickle_by_value(oculomotor_fmu)
+
+
+def run_sweep(fmus: FmuFiles, grid: Grid, stop_time: float, step: float,
+              scheduler: str | None = None, workers: int | None = None,
+              progress: bool = True, timeout: float = DEFAULT_CONNECT_TIMEOUT) -> list[dict]:
+    """Runs every run of the grid on Dask; the rows in grid order."""
+    from distributed import as_completed
+
+    runs = grid.runs()
+    fmu_bytes = (fmus.eye.read_bytes(), fmus.generator.read_bytes())
+    key = hashlib.sha256(fmu_bytes[0] + b"\0" + fmu_bytes[1]).hexdigest()
+    ship_code_with_tasks()
+    client = connect(scheduler, workers, timeout)
+    try:
+        [shared] = client.scatter([fmu_bytes], broadcast=True)
+        futures = [client.submit(simulate_run, run, shared, key, stop_time, step,
+                                 key=f"saccade-{key[:12]}-{stop_time!r}-{step!r}-{i}")
+                   for i, run in enumerate(runs)]
+        from tqdm import tqdm
+        with tqdm(total=len(futures), desc="sweep", unit="saccade", file=sys.stderr,
+                  disable=not progress) as bar:
+            for _ in as_completed(futures):
+                bar.update()
+        results = client.gather(futures)
+    finally:
+        cluster = client.cluster
+        client.close()
+        if cluster is not None and scheduler is None:
+            cluster.close()
+    return [{"amplitude": run["amplitude"], **run["columns"], **result}
+            for run, result in zip(runs, results)]
+
+
+def _text(value) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return repr(value) if math.isfinite(value) else str(value)
+    return str(value)
+
+
+def write_rows(path: Path, columns: list[str], rows: list[dict]) -> None:
+    """CSV (shortest round-trip floats, empty cells for missing values) or, for a .parquet
+    path, Parquet (pyarrow; missing values are nulls)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if path.suffix == ".parquet":
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+        table = pa.Table.from_pylist([{c: row[c] for c in columns} for row in rows])
+        pq.write_table(table, path)
+        return
+    import csv
+    with open(path, "w", newline="") as f:
+        writer = csv.writer(f, lineterminator="\n")
+        writer.writerow(columns)
+        for row in rows:
+            writer.writerow([_text(row[c]) for c in columns])
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--amplitudes", required=True, metavar="A1,A2,...",
+                   help="saccade amplitudes, deg (negative: towards muscle 2)")
+    p.add_argument("--set", action="append", default=[], metavar="NAME=V1,V2,...",
+                   help="a swept parameter of either FMU (eye.NAME / generator.NAME where "
+                        "both have it); repeatable, every combination runs")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="an existing Dask scheduler, e.g. tcp://host:8786 (default: a local "
+                        "cluster of processes on this machine)")
+    p.add_argument("--workers", type=int, default=None,
+                   help="worker processes of the local cluster (default: one per core)")
+    p.add_argument("--step", type=float, default=1e-4,
+                   help="communication step, s (default 1e-4; it should divide the switch "
+                        "times of the pulse-step)")
+    p.add_argument("--stop-time", type=float, default=None,
+                   help="s (default: the FMUs' DefaultExperiment stopTime)")
+    p.add_argument("--timeout", type=float, default=DEFAULT_CONNECT_TIMEOUT,
+                   help=f"seconds to reach --scheduler (default {DEFAULT_CONNECT_TIMEOUT:g})")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--output", type=Path, required=True, metavar="FILE",
+                   help="FILE.csv or FILE.parquet")
+
+
+def run(args) -> int:
+    fmus = FmuFiles.at(args.fmu_dir)
+    if args.output.suffix not in (".csv", ".parquet"):
+        raise CommandError(f"--output {args.output}: write FILE.csv or FILE.parquet")
+    if args.output.suffix == ".parquet":
+        try:
+            import pyarrow  # noqa: F401
+        except ImportError:
+            raise CommandError("Parquet output needs pyarrow (pip install pyarrow)") from None
+    if args.scheduler and args.workers is not None:
+        raise CommandError("--workers is for the local cluster; the cluster at --scheduler "
+                           "has its own workers")
+    grid = parse_grid(ParameterSpace.of(fmus), args.amplitudes, args.set)
+    stop_time = args.stop_time if args.stop_time is not None else default_stop_time(fmus.eye)
+    if not (args.step > 0 and stop_time > 0):
+        raise CommandError("--step and --stop-time must be positive")
+    n = round(stop_time / args.step)
+    if n < 1 or abs(n * args.step - stop_time) > 1e-9 * stop_time:
+        raise CommandError(f"--step {args.step:g} does not divide --stop-time {stop_time:g}")
+    rows = run_sweep(fmus, grid, stop_time, args.step, args.scheduler, args.workers,
+                     progress=not args.no_progress, timeout=args.timeout)
+    write_rows(args.output, grid.columns, rows)
+    failed = sum(1 for row in rows if row["error"])
+    print(f"wrote {args.output}: {len(rows)} runs"
+          + (f", {failed} with an error (see the error column)" if failed else ""))
+    return 0
