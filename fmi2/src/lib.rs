@@ -2,22 +2,40 @@
 //!
 //! An FMU implements [`Model`] (pure, safe Rust: its variable table, initialization and one
 //! communication step) and invokes [`export_fmi2!`] once in its cdylib. This crate supplies the
-//! rest: the instance with its state machine ([`instance`]), logging through the host's callback,
-//! value-reference dispatch from the variable table ([`schema`]), the modelDescription.xml writer
-//! ([`xml`]) and the `extern "C"` shell ([`ffi`]), which is the only place with `unsafe`.
+//! rest:
+//!
+//! - the vocabulary, each in a module of its own: [`interface`], [`phase`], [`status`],
+//!   [`errors`], [`logging`], and the one table of the functions with the interfaces and phases
+//!   that allow them ([`functions`]);
+//! - the variable table's types and builders ([`schema`]) and the modelDescription.xml writer
+//!   ([`xml`]);
+//! - the instance, split by function group ([`instance`]), and the FMU state with its
+//!   serialized form ([`state`]);
+//! - the `extern "C"` shell ([`ffi`]), split likewise, the only place with `unsafe`.
 
+pub mod errors;
 pub mod ffi;
+pub mod functions;
 pub mod instance;
+pub mod interface;
+pub mod logging;
+pub mod phase;
 pub mod schema;
 pub mod state;
+pub mod status;
 pub mod xml;
 
+pub use errors::{CallResult, Fmi2Error};
 pub use fmi_sys::fmi2 as sys;
-pub use instance::{Fmi2Error, Instance, Phase, Status};
+pub use instance::Instance;
+pub use interface::Interface;
+pub use logging::Logger;
+pub use phase::Phase;
 pub use schema::{
     Bound, Causality, ContinuousState, DefaultExperiment, EnumerationItem, Initial, LogCategory,
     ModelInfo, ScalarType, SimpleType, Unit, Value, Variability, Variable, declare,
 };
+pub use status::{Status, StatusKind};
 
 /// Where a model sends its messages during a call (the host's logger, filtered by category).
 pub trait Log {
@@ -120,7 +138,7 @@ pub trait Model: Clone + Send + 'static {
     /// Refuses a restored model that an instance of `interface` could not have reached, beyond
     /// what [`Model::load`] checks alone (e.g. a co-simulation state past a limit at which every
     /// step is discarded). Called on every deserialized FMU state.
-    fn check_reachable(&self, _interface: instance::Interface) -> Result<(), String> {
+    fn check_reachable(&self, _interface: Interface) -> Result<(), String> {
         Ok(())
     }
 }

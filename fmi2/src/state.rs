@@ -26,7 +26,9 @@
 //! or foreign buffer is refused and changes nothing.
 
 use crate::Model;
-use crate::instance::{Interface, Phase, Status};
+use crate::interface::Interface;
+use crate::phase::Phase;
+use crate::status::Status;
 
 /// Leading bytes of every serialized FMU state.
 pub const MAGIC: [u8; 8] = *b"OCUFMUST";

@@ -1,0 +1,152 @@
+//! Every error of a call, typed inside and mapped to a status and a log category at the C
+//! boundary.
+
+use crate::interface::Interface;
+use crate::phase::Phase;
+use crate::schema::LogCategory;
+use crate::status::Status;
+
+/// Everything that can go wrong in a call, with what the host needs to know to fix it.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Fmi2Error {
+    /// A function called in a state where FMI 2.0 forbids it.
+    #[error("{function} may not be called in state {phase}")]
+    IllegalCall {
+        /// The fmi2 function.
+        function: &'static str,
+        /// The instance's state.
+        phase: Phase,
+    },
+    /// A value reference that the FMU does not have (for this type).
+    #[error("{function}: unknown value reference {value_reference} (see modelDescription.xml)")]
+    UnknownValueReference {
+        /// The fmi2 function.
+        function: &'static str,
+        /// The offending value reference.
+        value_reference: u32,
+    },
+    /// A value reference of a variable of another type than the function's.
+    #[error(
+        "{function}: value reference {value_reference} is {name}, a {scalar_type} variable \
+         (see modelDescription.xml); nothing was changed"
+    )]
+    WrongType {
+        /// The fmi2 function.
+        function: &'static str,
+        /// Variable name.
+        name: &'static str,
+        /// The offending value reference.
+        value_reference: u32,
+        /// The variable's type.
+        scalar_type: &'static str,
+    },
+    /// A variable that may not be set now (or never).
+    #[error("variable {name} ({causality}, {variability}) may not be set in state {phase}")]
+    NotSettable {
+        /// Variable name.
+        name: &'static str,
+        /// Its causality.
+        causality: &'static str,
+        /// Its variability.
+        variability: &'static str,
+        /// The instance's state.
+        phase: Phase,
+    },
+    /// A value outside a variable's admissible range (NaN and infinities included).
+    #[error("{name} = {value} rejected: it must be {rule}; nothing was changed")]
+    ValueRejected {
+        /// Variable name.
+        name: &'static str,
+        /// The value given.
+        value: String,
+        /// The rule it breaks.
+        rule: String,
+    },
+    /// A required pointer argument was NULL.
+    #[error("{function}: argument {argument} is NULL")]
+    NullPointer {
+        /// The fmi2 function.
+        function: &'static str,
+        /// The argument name.
+        argument: &'static str,
+    },
+    /// Any other bad argument.
+    #[error("{function}: {reason}")]
+    InvalidArgument {
+        /// The fmi2 function.
+        function: &'static str,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A function of the other interface (e.g. fmi2DoStep on a Model Exchange instance).
+    #[error(
+        "{function} does not belong to the {interface:?} interface this instance was created for"
+    )]
+    WrongInterface {
+        /// The fmi2 function.
+        function: &'static str,
+        /// The instance's interface.
+        interface: Interface,
+    },
+    /// An FMU state that cannot be used.
+    #[error("{function}: FMU state refused, nothing changed: {reason}")]
+    BadFmuState {
+        /// The fmi2 function.
+        function: &'static str,
+        /// Why.
+        reason: String,
+    },
+    /// A function whose capability flag is false in modelDescription.xml.
+    #[error("{function} is not supported by this FMU ({reason})")]
+    Unsupported {
+        /// The fmi2 function.
+        function: &'static str,
+        /// Which capability is off.
+        reason: &'static str,
+    },
+    /// The model refused to initialize.
+    #[error("initialization failed: {0}")]
+    Initialization(String),
+    /// The model could not compute a step; the state before it is kept.
+    #[error("step from t = {time} s by {step} s discarded, state at t = {time} s kept: {reason}")]
+    StepDiscarded {
+        /// Communication point.
+        time: f64,
+        /// Step size.
+        step: f64,
+        /// The model's reason.
+        reason: String,
+    },
+    /// A panic inside the FMU, caught at the C boundary.
+    #[error(
+        "internal error in {function} (a bug in the FMU, please report it): {message}; \
+         the instance is now in the error state (fmi2Reset or fmi2FreeInstance)"
+    )]
+    Internal {
+        /// The fmi2 function.
+        function: &'static str,
+        /// The panic message.
+        message: String,
+    },
+}
+
+impl Fmi2Error {
+    /// The status that the C function returns for this error.
+    pub fn status(&self) -> Status {
+        match self {
+            Fmi2Error::StepDiscarded { .. } => Status::Discard,
+            _ => Status::Error,
+        }
+    }
+
+    /// The log category the error is reported under.
+    pub fn category(&self) -> LogCategory {
+        match self {
+            Fmi2Error::StepDiscarded { .. } => LogCategory::StatusDiscard,
+            _ => LogCategory::StatusError,
+        }
+    }
+}
+
+/// Result of a safe fmi2 function.
+pub type CallResult<T = Status> = Result<T, Fmi2Error>;

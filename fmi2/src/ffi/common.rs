@@ -1,0 +1,369 @@
+//! The C shell of the functions of both interfaces: debug logging, experiment set-up, life cycle, get and set of every type, directional derivatives.
+
+use super::*;
+
+/// fmi2SetDebugLogging.
+///
+/// # Safety
+/// As the FMI 2.0 standard describes; `categories` holds `n` C strings when `n > 0`.
+pub unsafe fn set_debug_logging<M: Model>(
+    c: fmi2Component,
+    on: fmi2Boolean,
+    n: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
+    const F: &str = "fmi2SetDebugLogging";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            F,
+            || format!("loggingOn={on}, nCategories={n}"),
+            |instance| {
+                let pointers = slice(categories, n, F, "categories")?;
+                let mut names = Vec::with_capacity(n);
+                for p in pointers {
+                    names.push(owned_string(*p).ok_or(Fmi2Error::NullPointer {
+                        function: F,
+                        argument: "categories[i]",
+                    })?);
+                }
+                let names: Vec<&str> = names.iter().map(String::as_str).collect();
+                instance.set_debug_logging(on != 0, &names)
+            },
+        )
+    }
+}
+
+/// fmi2SetupExperiment.
+///
+/// # Safety
+/// `c` is NULL or a live instance from [`instantiate`] (FMI 2.0 calling contract).
+pub unsafe fn setup_experiment<M: Model>(
+    c: fmi2Component,
+    tolerance_defined: fmi2Boolean,
+    tolerance: fmi2Real,
+    start_time: fmi2Real,
+    stop_time_defined: fmi2Boolean,
+    stop_time: fmi2Real,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            "fmi2SetupExperiment",
+            || {
+                format!(
+                    "toleranceDefined={tolerance_defined}, tolerance={tolerance}, \
+                     startTime={start_time}, stopTimeDefined={stop_time_defined}, stopTime={stop_time}"
+                )
+            },
+            |instance| {
+                instance.setup_experiment(start_time, (stop_time_defined != 0).then_some(stop_time))
+            },
+        )
+    }
+}
+
+simple_call!(
+    /// fmi2EnterInitializationMode.
+    enter_initialization_mode,
+    "fmi2EnterInitializationMode",
+    enter_initialization_mode
+);
+simple_call!(
+    /// fmi2ExitInitializationMode.
+    exit_initialization_mode,
+    "fmi2ExitInitializationMode",
+    exit_initialization_mode
+);
+simple_call!(
+    /// fmi2Terminate.
+    terminate,
+    "fmi2Terminate",
+    terminate
+);
+simple_call!(
+    /// fmi2Reset.
+    reset,
+    "fmi2Reset",
+    reset
+);
+/// fmi2GetReal.
+///
+/// # Safety
+/// As the FMI 2.0 standard describes: `vr` and `value` hold `nvr` elements.
+pub unsafe fn get_real<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    const F: &str = "fmi2GetReal";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            F,
+            || format!("nvr={nvr}"),
+            |instance| {
+                let vrs = slice(vr, nvr, F, "vr")?;
+                let values = slice_mut(value, nvr, F, "value")?;
+                instance.get_real(vrs, values)
+            },
+        )
+    }
+}
+
+/// fmi2SetReal.
+///
+/// # Safety
+/// As the FMI 2.0 standard describes: `vr` and `value` hold `nvr` elements.
+pub unsafe fn set_real<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    const F: &str = "fmi2SetReal";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            F,
+            || {
+                let vrs = slice(vr, nvr, F, "vr").unwrap_or_default();
+                let values = slice(value, nvr, F, "value").unwrap_or_default();
+                format!("vr={vrs:?}, value={values:?}")
+            },
+            |instance| {
+                let vrs = slice(vr, nvr, F, "vr")?;
+                let values = slice(value, nvr, F, "value")?;
+                instance.set_real(vrs, values)
+            },
+        )
+    }
+}
+
+/// fmi2GetInteger.
+///
+/// # Safety
+/// As the FMI 2.0 standard describes: `vr` and `value` hold `nvr` elements.
+pub unsafe fn get_integer<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    const F: &str = "fmi2GetInteger";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            F,
+            || format!("nvr={nvr}"),
+            |instance| {
+                let vrs = slice(vr, nvr, F, "vr")?;
+                let values = slice_mut(value, nvr, F, "value")?;
+                instance.get_integer(vrs, values)
+            },
+        )
+    }
+}
+
+/// fmi2GetBoolean: writes fmi2True (1) or fmi2False (0).
+///
+/// # Safety
+/// As the FMI 2.0 standard describes: `vr` and `value` hold `nvr` elements.
+pub unsafe fn get_boolean<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    const F: &str = "fmi2GetBoolean";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            F,
+            || format!("nvr={nvr}"),
+            |instance| {
+                let vrs = slice(vr, nvr, F, "vr")?;
+                let out = slice_mut(value, nvr, F, "value")?;
+                let mut flags = vec![false; nvr];
+                let status = instance.get_boolean(vrs, &mut flags)?;
+                for (slot, flag) in out.iter_mut().zip(flags) {
+                    *slot = fmi2Boolean::from(flag);
+                }
+                Ok(status)
+            },
+        )
+    }
+}
+
+/// fmi2GetString: this FMU has no String variables.
+///
+/// # Safety
+/// As the FMI 2.0 standard describes: `vr` and `value` hold `nvr` elements.
+pub unsafe fn get_string<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    const F: &str = "fmi2GetString";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            F,
+            || format!("nvr={nvr}"),
+            |instance| {
+                let vrs = slice(vr, nvr, F, "vr")?;
+                slice_mut(value, nvr, F, "value")?;
+                instance.get_string(vrs)
+            },
+        )
+    }
+}
+
+/// fmi2SetInteger (Integer and Enumeration variables).
+///
+/// # Safety
+/// As the FMI 2.0 standard describes: `vr` and `value` hold `nvr` elements.
+pub unsafe fn set_integer<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status {
+    const F: &str = "fmi2SetInteger";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            F,
+            || {
+                let vrs = slice(vr, nvr, F, "vr").unwrap_or_default();
+                let values = slice(value, nvr, F, "value").unwrap_or_default();
+                format!("vr={vrs:?}, value={values:?}")
+            },
+            |instance| {
+                let vrs = slice(vr, nvr, F, "vr")?;
+                let values = slice(value, nvr, F, "value")?;
+                instance.set_integer(vrs, values)
+            },
+        )
+    }
+}
+
+/// fmi2SetBoolean: each value must be fmi2True (1) or fmi2False (0).
+///
+/// # Safety
+/// As the FMI 2.0 standard describes: `vr` and `value` hold `nvr` elements.
+pub unsafe fn set_boolean<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Boolean,
+) -> fmi2Status {
+    const F: &str = "fmi2SetBoolean";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            F,
+            || {
+                let vrs = slice(vr, nvr, F, "vr").unwrap_or_default();
+                let values = slice(value, nvr, F, "value").unwrap_or_default();
+                format!("vr={vrs:?}, value={values:?}")
+            },
+            |instance| {
+                let vrs = slice(vr, nvr, F, "vr")?;
+                let values = slice(value, nvr, F, "value")?;
+                let mut flags = Vec::with_capacity(nvr);
+                for (vr, value) in vrs.iter().zip(values) {
+                    flags.push(match *value {
+                        0 => false,
+                        1 => true,
+                        // an unknown or non-Boolean value reference is reported as such by the
+                        // instance
+                        _ if M::info()
+                            .variable(*vr)
+                            .is_none_or(|v| v.scalar_type != crate::ScalarType::Boolean) =>
+                        {
+                            false
+                        }
+                        other => {
+                            let name = M::info().variable(*vr).map_or("?", |v| v.name);
+                            return Err(Fmi2Error::ValueRejected {
+                                name,
+                                value: other.to_string(),
+                                rule: "fmi2True (1) or fmi2False (0)".to_owned(),
+                            });
+                        }
+                    });
+                }
+                instance.set_boolean(vrs, &flags)
+            },
+        )
+    }
+}
+
+/// fmi2SetString: this FMU has no String variables.
+///
+/// # Safety
+/// As the FMI 2.0 standard describes: `vr` and `value` hold `nvr` elements.
+pub unsafe fn set_string<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> fmi2Status {
+    const F: &str = "fmi2SetString";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            F,
+            || format!("nvr={nvr}"),
+            |instance| {
+                let vrs = slice(vr, nvr, F, "vr")?;
+                slice(value, nvr, F, "value")?;
+                instance.set_string(vrs)
+            },
+        )
+    }
+}
+
+/// fmi2GetDirectionalDerivative.
+///
+/// # Safety
+/// `c` is NULL or a live instance; the arrays hold `n_unknowns` / `n_knowns` elements.
+pub unsafe fn get_directional_derivative<M: Model>(
+    c: fmi2Component,
+    unknowns: *const fmi2ValueReference,
+    n_unknowns: usize,
+    knowns: *const fmi2ValueReference,
+    n_knowns: usize,
+    dv_known: *const fmi2Real,
+    dv_unknown: *mut fmi2Real,
+) -> fmi2Status {
+    const F: &str = "fmi2GetDirectionalDerivative";
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            F,
+            || format!("nUnknown={n_unknowns}, nKnown={n_knowns}"),
+            |instance| {
+                let unknowns = slice(unknowns, n_unknowns, F, "vUnknown_ref")?;
+                let knowns = slice(knowns, n_knowns, F, "vKnown_ref")?;
+                let seed = slice(dv_known, n_knowns, F, "dvKnown")?;
+                let out = slice_mut(dv_unknown, n_unknowns, F, "dvUnknown")?;
+                instance.get_directional_derivative(unknowns, knowns, seed, out)
+            },
+        )
+    }
+}

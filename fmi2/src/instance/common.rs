@@ -1,0 +1,343 @@
+//! The functions of both interfaces: life cycle, debug logging, get and set of every type, directional derivatives.
+
+use super::*;
+use crate::functions;
+use crate::schema::{Causality, ScalarType, Value, Variability, Variable};
+
+impl<M: Model> Instance<M> {
+    /// fmi2SetDebugLogging.
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> CallResult {
+        self.check(&functions::SET_DEBUG_LOGGING)?;
+        self.logger.set_debug_logging(on, categories)
+    }
+
+    /// fmi2SetupExperiment. The tolerance is accepted and ignored (fixed-step RK4).
+    pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> CallResult {
+        const F: &str = "fmi2SetupExperiment";
+        self.check(&functions::SETUP_EXPERIMENT)?;
+        if !start_time.is_finite() {
+            return Err(Fmi2Error::InvalidArgument {
+                function: F,
+                reason: format!("startTime = {start_time} is not finite"),
+            });
+        }
+        if let Some(stop) = stop_time
+            && !(stop.is_finite() && stop >= start_time)
+        {
+            return Err(Fmi2Error::InvalidArgument {
+                function: F,
+                reason: format!("stopTime = {stop} must be finite and >= startTime = {start_time}"),
+            });
+        }
+        self.core.time = start_time;
+        self.core.stop_time = stop_time;
+        Ok(Status::Ok)
+    }
+
+    /// fmi2EnterInitializationMode.
+    pub fn enter_initialization_mode(&mut self) -> CallResult {
+        self.check(&functions::ENTER_INITIALIZATION_MODE)?;
+        self.core.model.update_initial_values();
+        self.core.phase = InitializationMode;
+        self.logger.event("entered initialization mode");
+        Ok(Status::Ok)
+    }
+
+    /// fmi2ExitInitializationMode: the model fixes its initial state; on refusal the instance
+    /// stays in initialization mode so that the host can correct the parameters.
+    pub fn exit_initialization_mode(&mut self) -> CallResult {
+        self.check(&functions::EXIT_INITIALIZATION_MODE)?;
+        let mut model = self.core.model.clone();
+        let outcome = model
+            .exit_initialization(&self.logger)
+            .map_err(|e| Fmi2Error::Initialization(e.to_string()))?;
+        self.core.model = model;
+        self.core.phase = match self.core.interface {
+            Interface::CoSimulation => StepComplete,
+            Interface::ModelExchange => EventMode,
+        };
+        self.logger.event(&format!(
+            "initialized at t = {} s; now in {}",
+            self.core.time, self.core.phase
+        ));
+        Ok(outcome_status(outcome))
+    }
+
+    /// fmi2Terminate.
+    pub fn terminate(&mut self) -> CallResult {
+        self.check(&functions::TERMINATE)?;
+        self.core.phase = Terminated;
+        self.logger
+            .event(&format!("terminated at t = {} s", self.core.time));
+        Ok(Status::Ok)
+    }
+
+    /// fmi2Reset: back to the state after fmi2Instantiate, every variable at its start value.
+    pub fn reset(&mut self) -> CallResult {
+        self.check(&functions::RESET)?;
+        self.core = Snapshot::instantiated(self.core.interface);
+        self.logger.event("reset to the instantiated state");
+        Ok(Status::Ok)
+    }
+
+    /// The variable of `vr` if it is of one of the `types` that `function` accesses.
+    fn variable_for(
+        function: &'static str,
+        vr: u32,
+        types: &[ScalarType],
+    ) -> CallResult<&'static Variable<M>> {
+        let variable = M::info()
+            .variable(vr)
+            .ok_or(Fmi2Error::UnknownValueReference {
+                function,
+                value_reference: vr,
+            })?;
+        if types.contains(&variable.scalar_type) {
+            Ok(variable)
+        } else {
+            Err(Fmi2Error::WrongType {
+                function,
+                name: variable.name,
+                value_reference: vr,
+                scalar_type: variable.scalar_type.as_str(),
+            })
+        }
+    }
+
+    /// fmi2Get*: reads every variable of `vrs` (of the `types` of `function`) into `out`.
+    fn get_values<T>(
+        &self,
+        function: &'static Function,
+        types: &[ScalarType],
+        vrs: &[u32],
+        out: &mut [T],
+        convert: fn(Value) -> Option<T>,
+    ) -> CallResult {
+        self.check(function)?;
+        let time = self.core.time;
+        for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
+            let variable = Self::variable_for(function.name, *vr, types)?;
+            *slot = convert(variable.read(&self.core.model, time)).ok_or_else(|| {
+                Fmi2Error::WrongType {
+                    function: function.name,
+                    name: variable.name,
+                    value_reference: *vr,
+                    scalar_type: variable.scalar_type.as_str(),
+                }
+            })?;
+        }
+        Ok(Status::Ok)
+    }
+
+    /// fmi2GetReal.
+    pub fn get_real(&self, vrs: &[u32], values: &mut [f64]) -> CallResult {
+        self.get_values(
+            &functions::GET_REAL,
+            &[ScalarType::Real],
+            vrs,
+            values,
+            |v| match v {
+                Value::Real(x) => Some(x),
+                _ => None,
+            },
+        )
+    }
+
+    /// fmi2GetInteger (Integer and Enumeration variables).
+    pub fn get_integer(&self, vrs: &[u32], values: &mut [i32]) -> CallResult {
+        self.get_values(
+            &functions::GET_INTEGER,
+            &[ScalarType::Integer, ScalarType::Enumeration],
+            vrs,
+            values,
+            |v| match v {
+                Value::Integer(x) => Some(x),
+                _ => None,
+            },
+        )
+    }
+
+    /// fmi2GetBoolean.
+    pub fn get_boolean(&self, vrs: &[u32], values: &mut [bool]) -> CallResult {
+        self.get_values(
+            &functions::GET_BOOLEAN,
+            &[ScalarType::Boolean],
+            vrs,
+            values,
+            |v| match v {
+                Value::Boolean(x) => Some(x),
+                _ => None,
+            },
+        )
+    }
+
+    /// fmi2GetString: the FMUs of this workspace have no String variables, so any value
+    /// reference is refused (an empty request is fine where the function is legal).
+    pub fn get_string(&self, vrs: &[u32]) -> CallResult {
+        self.get_values::<()>(
+            &functions::GET_STRING,
+            &[],
+            vrs,
+            &mut vec![(); vrs.len()],
+            |_| None,
+        )
+    }
+
+    /// fmi2Set*: all-or-nothing, every value is checked (type, phase, rule) before any is
+    /// applied.
+    fn set_values(
+        &mut self,
+        function: &'static Function,
+        types: &[ScalarType],
+        vrs: &[u32],
+        values: impl Iterator<Item = Value>,
+    ) -> CallResult {
+        self.check(function)?;
+        let phase = self.core.phase;
+        let mut checked = Vec::with_capacity(vrs.len());
+        for (vr, value) in vrs.iter().zip(values) {
+            let variable = Self::variable_for(function.name, *vr, types)?;
+            let input = variable.causality == Causality::Input;
+            let tunable = variable.causality == Causality::Parameter
+                && variable.variability == Variability::Tunable;
+            let settable_now = match phase {
+                Instantiated | InitializationMode => variable.start.is_some(),
+                // Model Exchange, continuous-time mode: continuous inputs only (FMI 2.0 §3.2.3).
+                ContinuousTimeMode => input && variable.variability == Variability::Continuous,
+                _ => input || tunable,
+            };
+            if !(variable.settable() && settable_now) {
+                return Err(Fmi2Error::NotSettable {
+                    name: variable.name,
+                    causality: variable.causality.as_str(),
+                    variability: variable.variability.as_str(),
+                    phase,
+                });
+            }
+            if !variable.admits(value) {
+                return Err(Fmi2Error::ValueRejected {
+                    name: variable.name,
+                    value: value.to_string(),
+                    rule: variable.rule(),
+                });
+            }
+            checked.push((variable, value));
+        }
+        for (variable, value) in checked {
+            variable.write(&mut self.core.model, value);
+            if variable.causality == Causality::Parameter {
+                self.logger
+                    .event(&format!("parameter {} = {value}", variable.name));
+            }
+        }
+        if matches!(phase, Instantiated | InitializationMode) {
+            self.core.model.update_initial_values();
+        }
+        Ok(Status::Ok)
+    }
+
+    /// fmi2SetReal. All-or-nothing: every value is checked before any is applied.
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
+        self.set_values(
+            &functions::SET_REAL,
+            &[ScalarType::Real],
+            vrs,
+            values.iter().map(|v| Value::Real(*v)),
+        )
+    }
+
+    /// fmi2SetInteger (Integer and Enumeration variables), all-or-nothing.
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
+        self.set_values(
+            &functions::SET_INTEGER,
+            &[ScalarType::Integer, ScalarType::Enumeration],
+            vrs,
+            values.iter().map(|v| Value::Integer(*v)),
+        )
+    }
+
+    /// fmi2SetBoolean, all-or-nothing.
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> CallResult {
+        self.set_values(
+            &functions::SET_BOOLEAN,
+            &[ScalarType::Boolean],
+            vrs,
+            values.iter().map(|v| Value::Boolean(*v)),
+        )
+    }
+
+    /// fmi2SetString: no String variables, so any value reference is refused.
+    pub fn set_string(&mut self, vrs: &[u32]) -> CallResult {
+        self.set_values(
+            &functions::SET_STRING,
+            &[],
+            vrs,
+            std::iter::repeat(Value::Boolean(false)),
+        )
+    }
+
+    // ----- directional derivatives -------------------------------------------------------------
+
+    /// fmi2GetDirectionalDerivative: `out = (∂unknowns/∂knowns)·seed`, from the model's analytic
+    /// Jacobian. Unknowns must be outputs or state derivatives, knowns states or inputs.
+    pub fn get_directional_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> CallResult {
+        const F: &str = "fmi2GetDirectionalDerivative";
+        self.check(&functions::GET_DIRECTIONAL_DERIVATIVE)?;
+        if !M::PROVIDES_DIRECTIONAL_DERIVATIVE {
+            return Err(Fmi2Error::Unsupported {
+                function: F,
+                reason: "providesDirectionalDerivative=\"false\"",
+            });
+        }
+        let info = M::info();
+        let is_state = |vr: u32| M::CONTINUOUS_STATES.iter().any(|s| s.state == vr);
+        let is_derivative = |vr: u32| M::CONTINUOUS_STATES.iter().any(|s| s.derivative == vr);
+        for vr in unknowns {
+            let variable = info.variable(*vr).ok_or(Fmi2Error::UnknownValueReference {
+                function: F,
+                value_reference: *vr,
+            })?;
+            if variable.causality != Causality::Output && !is_derivative(*vr) {
+                return Err(Fmi2Error::InvalidArgument {
+                    function: F,
+                    reason: format!(
+                        "unknown {} is neither an output nor a state derivative",
+                        variable.name
+                    ),
+                });
+            }
+        }
+        for vr in knowns {
+            let variable = info.variable(*vr).ok_or(Fmi2Error::UnknownValueReference {
+                function: F,
+                value_reference: *vr,
+            })?;
+            if variable.causality != Causality::Input && !is_state(*vr) {
+                return Err(Fmi2Error::InvalidArgument {
+                    function: F,
+                    reason: format!("known {} is neither an input nor a state", variable.name),
+                });
+            }
+        }
+        if let Some(bad) = seed.iter().find(|v| !v.is_finite()) {
+            return Err(Fmi2Error::InvalidArgument {
+                function: F,
+                reason: format!("seed value {bad} is not finite"),
+            });
+        }
+        self.core
+            .model
+            .directional_derivative(unknowns, knowns, seed, out)
+            .map_err(|reason| Fmi2Error::InvalidArgument {
+                function: F,
+                reason,
+            })?;
+        Ok(Status::Ok)
+    }
+}
