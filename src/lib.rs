@@ -11,8 +11,8 @@ pub mod variables;
 
 use fmi2::{Log, ModelInfo, Outcome};
 
-use fmi2::instance::Interface;
 use fmi2::state::{StateReader, StateWriter};
+use fmi2::{Interface, Phase};
 use model::{Drives, Parameters, PlantState, STATE_COUNT, TimeConstants};
 use solver::StepFailure;
 
@@ -261,9 +261,25 @@ impl fmi2::Model for Plant {
     /// rk4_substep, theta_max, the two drives, the 10 states, the warn-once flag.
     const STATE_VERSION: u32 = 1;
 
-    /// A co-simulation step that ends with |θ| > theta_max is discarded, so no co-simulation
-    /// state is beyond it (Model Exchange states are the environment's).
-    fn check_reachable(&self, interface: Interface) -> Result<(), String> {
+    /// Before initialization the state is the primary-position equilibrium of the parameters
+    /// (possibly not finite, which exit of initialization refuses); after it, every state is
+    /// finite, and a co-simulation step that ends with |θ| > theta_max is discarded, so no
+    /// co-simulation state is beyond it (Model Exchange states are the environment's).
+    fn check_reachable(&self, interface: Interface, phase: Phase) -> Result<(), String> {
+        if matches!(phase, Phase::Instantiated | Phase::InitializationMode) {
+            let bits = |s: &PlantState| s.to_array().map(f64::to_bits);
+            if bits(&self.state) != bits(&self.parameters.primary_equilibrium()) {
+                return Err(format!(
+                    "in {phase} the state must be the primary-position equilibrium of the \
+                     parameters, not {:?}",
+                    self.state
+                ));
+            }
+            return Ok(());
+        }
+        if !self.state.is_finite() {
+            return Err(format!("non-finite state {:?}", self.state));
+        }
         let (theta, limit) = (self.state.theta, self.solver.theta_max);
         if interface == Interface::CoSimulation && theta.abs() > limit {
             return Err(format!(
@@ -377,9 +393,6 @@ impl fmi2::Model for Plant {
         let [rk4_substep, theta_max] = input.f64s()?;
         let [muscle1, muscle2] = input.f64s()?;
         let state = PlantState::from_array(input.f64s()?);
-        if !state.is_finite() {
-            return Err(format!("non-finite state {state:?}"));
-        }
         Ok(Plant {
             parameters,
             solver: SolverSettings {

@@ -18,6 +18,7 @@
 pub mod description;
 pub mod library;
 pub mod log;
+pub mod random;
 pub mod suite;
 
 use std::ffi::CString;
@@ -376,6 +377,15 @@ macro_rules! contract_suite {
         #[test]
         fn contract_fmu_state_round_trip_through_a_fresh_instance() {
             $crate::suite::fmu_state_round_trip(fmu(), PARAMETERS);
+        }
+        #[test]
+        fn contract_random_call_sequences() {
+            let (seed, sequences) = $crate::random::settings(200);
+            $crate::random::random_call_sequences(fmu(), seed, sequences, 60);
+        }
+        #[test]
+        fn contract_independent_instances_on_threads() {
+            $crate::suite::independent_instances_on_threads(fmu(), PARAMETERS);
         }
         #[test]
         fn contract_fmu_states_are_freed_with_their_instance() {

@@ -437,6 +437,28 @@ pub fn fmu_state_round_trip(fmu: &Fmu, parameters: &[(&str, Value)]) {
     assert!(state.is_null() && restored.is_null());
 }
 
+/// Independent instances on four threads, each running the suite's drive, produce bit for bit
+/// the trajectory of the same run alone on this thread (no shared state between instances).
+pub fn independent_instances_on_threads(fmu: &Fmu, parameters: &[(&str, Value)]) {
+    let alone = run(&mut fmu.initialized("alone", parameters), 0, 0.0, 100).1;
+    std::thread::scope(|scope| {
+        let runs: Vec<_> = (0..4)
+            .map(|i| {
+                scope.spawn(move || {
+                    let mut instance = fmu.initialized(&format!("thread {i}"), parameters);
+                    run(&mut instance, 0, 0.0, 100).1
+                })
+            })
+            .collect();
+        for (i, handle) in runs.into_iter().enumerate() {
+            assert!(
+                handle.join().unwrap() == alone,
+                "thread {i} differs from the run alone"
+            );
+        }
+    });
+}
+
 /// Runs the ignored test `name` of this test executable in a process of its own (for
 /// measurements of the whole process, such as its resident memory).
 pub fn in_own_process(name: &str) {

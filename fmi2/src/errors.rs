@@ -40,6 +40,20 @@ pub enum Fmi2Error {
         /// The variable's type.
         scalar_type: &'static str,
     },
+    /// A value that is not finite at the current state (e.g. parameters without a finite
+    /// initial state): never handed out with fmi2OK.
+    #[error(
+        "{function}: {name} = {value} is not finite at the current state (check the \
+         parameters); no value is returned"
+    )]
+    NonFiniteValue {
+        /// The fmi2 function.
+        function: &'static str,
+        /// Variable name.
+        name: &'static str,
+        /// The value.
+        value: f64,
+    },
     /// A variable that may not be set now (or never).
     #[error("variable {name} ({causality}, {variability}) may not be set in state {phase}")]
     NotSettable {

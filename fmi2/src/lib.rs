@@ -135,10 +135,10 @@ pub trait Model: Clone + Send + 'static {
     /// reached. The layer then checks every settable variable against its rule.
     fn load(input: &mut state::StateReader<'_>) -> Result<Self, String>;
 
-    /// Refuses a restored model that an instance of `interface` could not have reached, beyond
-    /// what [`Model::load`] checks alone (e.g. a co-simulation state past a limit at which every
-    /// step is discarded). Called on every deserialized FMU state.
-    fn check_reachable(&self, _interface: Interface) -> Result<(), String> {
+    /// Refuses a restored model that an instance of `interface` in `phase` could not have
+    /// reached, beyond what [`Model::load`] checks alone (e.g. a co-simulation state past a limit
+    /// at which every step is discarded). Called on every deserialized FMU state.
+    fn check_reachable(&self, _interface: Interface, _phase: Phase) -> Result<(), String> {
         Ok(())
     }
 }

@@ -314,7 +314,7 @@ impl<M: Model> Snapshot<M> {
         let model = M::load(&mut record).map_err(StateError::Corrupted)?;
         record.finish().map_err(StateError::Corrupted)?;
         model
-            .check_reachable(interface)
+            .check_reachable(interface, phase)
             .map_err(StateError::Corrupted)?;
         for variable in M::info().variables.iter().filter(|v| v.settable()) {
             let value = variable.read(&model, time);

@@ -14,7 +14,7 @@ pub mod pulse_step;
 pub mod variables;
 
 use fmi2::state::{StateReader, StateWriter};
-use fmi2::{Log, ModelInfo, Outcome};
+use fmi2::{Interface, Log, ModelInfo, Outcome, Phase};
 
 use pulse_step::{PlantTimeConstants, PulseStep, SaccadeCommand};
 
@@ -138,7 +138,7 @@ impl fmi2::Model for Generator {
         let [amplitude, onset, pulse_width, pulse_max] = input.f64s()?;
         let antagonist_floor = input.bool()?;
         let primary_drive = input.f64()?;
-        let generator = Generator {
+        Ok(Generator {
             command: SaccadeCommand {
                 amplitude,
                 onset,
@@ -147,9 +147,15 @@ impl fmi2::Model for Generator {
                 antagonist_floor,
                 primary_drive,
             },
-        };
-        generator.check().map_err(|e| e.to_string())?;
-        Ok(generator)
+        })
+    }
+
+    /// Parameters that initialization refuses are reachable only before it ends.
+    fn check_reachable(&self, _interface: Interface, phase: Phase) -> Result<(), String> {
+        match phase {
+            Phase::Instantiated | Phase::InitializationMode => Ok(()),
+            _ => self.check().map_err(|e| e.to_string()),
+        }
     }
 }
 

@@ -117,13 +117,21 @@ impl<M: Model> Instance<M> {
         let time = self.core.time;
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
             let variable = Self::variable_for(function.name, *vr, types)?;
-            *slot = convert(variable.read(&self.core.model, time)).ok_or_else(|| {
-                Fmi2Error::WrongType {
+            let value = variable.read(&self.core.model, time);
+            if let Value::Real(x) = value
+                && !x.is_finite()
+            {
+                return Err(Fmi2Error::NonFiniteValue {
                     function: function.name,
                     name: variable.name,
-                    value_reference: *vr,
-                    scalar_type: variable.scalar_type.as_str(),
-                }
+                    value: x,
+                });
+            }
+            *slot = convert(value).ok_or_else(|| Fmi2Error::WrongType {
+                function: function.name,
+                name: variable.name,
+                value_reference: *vr,
+                scalar_type: variable.scalar_type.as_str(),
             })?;
         }
         Ok(Status::Ok)
