@@ -1565,3 +1565,68 @@ fn the_step_start_check_is_absolute_at_any_time() {
     assert_ne!(t, 1.0);
     assert_eq!(inst.do_step(1.0, 0.1), OK, "{}", inst.log.dump());
 }
+
+// ---------------------------------------------------------------------------------------------
+// Physics abuse: absurd drives and step sizes give fmi2OK, fmi2Warning or fmi2Discard with the
+// state kept, never garbage (issue 7).
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn physics_abuse_gives_ok_warning_or_discard_with_the_state_kept() {
+    type Drive = fn(u32) -> (f64, f64);
+    let cases: [(&str, Drive, f64, u32); 6] = [
+        ("drive 1e6 gf", |_| (1e6, N0), 1e-3, 30),
+        ("drive 1e12 gf", |_| (1e12, 1e12), 1e-3, 30),
+        (
+            "drives alternating 0/300 gf every step",
+            |k| {
+                if k % 2 == 0 {
+                    (0.0, 300.0)
+                } else {
+                    (300.0, 0.0)
+                }
+            },
+            1e-3,
+            300,
+        ),
+        ("steps of 1e-9 s", |k| pulse_step(10.0, k), 1e-9, 300),
+        (
+            "one step of 10 s",
+            |_| (ten_degree_drive(30).0, N0),
+            10.0,
+            1,
+        ),
+        ("negative drives", |_| (-1e6, -1e6), 1e-3, 30),
+    ];
+    let outputs = [vr::THETA, vr::THETA_DOT, vr::F_T1, vr::F_T2, vr::A1, vr::A2];
+    for (name, drive, h, steps) in cases {
+        let mut inst = Instance::initialized(name, 1e9, &[]);
+        let mut t = 0.0;
+        let mut counts = [0u32; 3];
+        for k in 0..steps {
+            let (n1, n2) = drive(k);
+            assert_eq!(inst.set(&[(vr::N1, n1), (vr::N2, n2)]), OK, "{name}");
+            let before = inst.snapshot();
+            let status = inst.do_step(t, h);
+            match status {
+                OK | WARNING => {
+                    t += h;
+                    let (status, values) = inst.get_real(&outputs);
+                    assert_eq!(status, OK, "{name}, step {k}: {}", inst.log.dump());
+                    assert!(values.iter().all(|v| v.is_finite()), "{name}: {values:?}");
+                }
+                DISCARD => {
+                    assert_bits_eq(&inst.snapshot(), &before, name);
+                    let (_, last) = inst.real_status(fmi2StatusKind_fmi2LastSuccessfulTime);
+                    assert_eq!(last, t, "{name}: the time stays at the step's start");
+                }
+                other => panic!(
+                    "{name}, step {k}: status {other}; log:\n{}",
+                    inst.log.dump()
+                ),
+            }
+            counts[status as usize] += 1;
+        }
+        println!("{name}: {counts:?} (OK, Warning, Discard)");
+    }
+}
