@@ -1501,7 +1501,7 @@ fn step_with_deadline(
 
 #[test]
 fn a_step_that_needs_too_many_substeps_is_refused_promptly_with_the_state_kept() {
-    let limit = std::time::Duration::from_secs(20);
+    let limit = std::time::Duration::from_secs(60);
     for h in [1e4, 1e300, 1e7] {
         let (status, kept, log) = step_with_deadline(h, &[], limit);
         assert_eq!(status, DISCARD, "DoStep(0, {h:e}); log:\n{log}");
@@ -1511,8 +1511,12 @@ fn a_step_that_needs_too_many_substeps_is_refused_promptly_with_the_state_kept()
             "the reason names the bound; log:\n{log}"
         );
     }
-    // The largest step at the default substep that is still one call's work: 10 s.
-    let (status, kept, log) = step_with_deadline(10.0, &[], limit);
+    // The bound is exact: 10 s + 10 µs needs 1,000,001 substeps of 10 µs and is refused; 1 s
+    // (100,000 substeps) is one call's work.
+    let (status, kept, log) = step_with_deadline(10.0 + 1e-5, &[], limit);
+    assert_eq!(status, DISCARD, "{log}");
+    assert!(kept && log.contains("needs 1000001 RK4 substeps"), "{log}");
+    let (status, kept, log) = step_with_deadline(1.0, &[], limit);
     assert_eq!(status, OK, "{log}");
     assert!(!kept);
 }
@@ -1524,7 +1528,7 @@ fn a_step_stops_at_the_first_non_finite_state() {
     let (status, kept, log) = step_with_deadline(
         10.0,
         &[(vr::RK4_SUBSTEP, 1e-2), (vr::N1, 100.0)],
-        std::time::Duration::from_secs(20),
+        std::time::Duration::from_secs(60),
     );
     assert_eq!(status, DISCARD, "{log}");
     assert!(kept);

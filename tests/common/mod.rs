@@ -1,27 +1,19 @@
-//! Shared helpers of the C-ABI integration tests: load `target/<profile>/libeye.so` with
-//! `dlopen`, resolve every fmi2* symbol with `dlsym`, and wrap an instance together with a
-//! logger callback that records every message the FMU sends.
+//! Shared helpers of the eye's C-ABI integration tests: `libeye.so` loaded with the contract
+//! suite's loader (fmi2-contract: dlopen, every fmi2* symbol), and an instance wrapped together
+//! with the suite's logger callback that records every message the FMU sends.
 //!
 //! Nothing here calls the FMU's Rust code: only the GUID string and the variable table of the
 //! `eye` crate are read (to instantiate and to enumerate value references).
 
 #![allow(dead_code)]
 
-use std::ffi::{CStr, CString, c_char, c_void};
+use std::ffi::CString;
 use std::path::PathBuf;
 use std::ptr;
-use std::sync::{Mutex, OnceLock};
 
 pub use fmi_sys::fmi2::*;
-
-// Calling a non-variadic Rust function through the C-variadic fmi2CallbackLogger pointer type (see
-// `collect_message`) is only known to work on the SysV x86_64 and the Linux AArch64 calling
-// conventions; refuse to build the tests elsewhere rather than corrupt the stack.
-#[cfg(not(all(
-    target_os = "linux",
-    any(target_arch = "x86_64", target_arch = "aarch64")
-)))]
-compile_error!("the ABI tests assume Linux on x86_64 or aarch64 (dlopen + variadic logger shim)");
+/// The recording logger of the workspace's contract suite (fmi2-contract).
+pub use fmi2_contract::log::{LogBook, callbacks};
 
 /// Value references of `src/variables.rs`.
 pub mod vr {
@@ -54,325 +46,23 @@ pub mod vr {
     pub const STATES: [u32; 10] = [THETA, THETA_DOT, S1, S1_DOT, S2, S2_DOT, F_T1, F_T2, A1, A2];
 }
 
-/// The inner function type of an `fmi2*TYPE` alias (which is `Option<unsafe extern "C" fn ..>`).
-pub trait Unwrapped {
-    type Function: Copy;
-}
-impl<F: Copy> Unwrapped for Option<F> {
-    type Function = F;
-}
-pub type Fun<T> = <T as Unwrapped>::Function;
+/// Every fmi2* function of the loaded library (Model Exchange included).
+pub type Api = fmi2_contract::Library;
 
-/// Path of the FMU's shared library built for this test executable.
-///
-/// `cargo test` compiles the `eye` library once with both crate types into the test
-/// executable's own directory, `target/<profile>/deps/libeye.so`. The copy in
-/// `target/<profile>/libeye.so` is only refreshed by `cargo build` (cargo "uplifts" artifacts of
-/// root units only), so it may be stale and is used only if the deps copy is missing.
+/// Path of `libeye.so` built for this test run (see [`fmi2_contract::library_path`]).
 pub fn library_path() -> PathBuf {
-    let exe = std::env::current_exe().expect("current_exe");
-    let deps = exe
-        .parent()
-        .expect("test executable has no parent directory");
-    let fresh = deps.join("libeye.so");
-    if fresh.is_file() {
-        return fresh;
-    }
-    let uplifted = deps
-        .parent()
-        .map(|profile| profile.join("libeye.so"))
-        .filter(|p| p.is_file());
-    match uplifted {
-        Some(path) => {
-            eprintln!(
-                "warning: {} missing, loading {} (may be stale)",
-                fresh.display(),
-                path.display()
-            );
-            path
-        }
-        None => panic!(
-            "libeye.so not found in {} nor in its parent: the cdylib of package `eye` must be \
-             built (cargo test builds it with the rlib; is crate-type still [\"cdylib\", \"rlib\"]?)",
-            deps.display()
-        ),
-    }
-}
-
-fn dl_error() -> String {
-    // SAFETY: dlerror returns NULL or a NUL-terminated string owned by libc.
-    let e = unsafe { libc::dlerror() };
-    if e.is_null() {
-        "unknown dl error".to_owned()
-    } else {
-        // SAFETY: non-NULL, NUL-terminated.
-        unsafe { CStr::from_ptr(e) }.to_string_lossy().into_owned()
-    }
-}
-
-/// Resolves `name` in `handle` as the function type of the alias `T`.
-fn symbol<T: Unwrapped>(handle: *mut c_void, name: &str) -> Fun<T> {
-    assert_eq!(
-        std::mem::size_of::<Fun<T>>(),
-        std::mem::size_of::<*mut c_void>()
-    );
-    let c_name = CString::new(name).unwrap();
-    // SAFETY: handle is a live dlopen handle, c_name is NUL-terminated.
-    let p = unsafe { libc::dlsym(handle, c_name.as_ptr()) };
-    assert!(!p.is_null(), "symbol {name} missing: {}", dl_error());
-    // SAFETY: the symbol is the FMU's implementation of the standard function `name`, whose C
-    // signature is the one in fmi2FunctionTypes.h that `T` was generated from; a function pointer
-    // has the size and representation of a data pointer on the supported targets (asserted above).
-    unsafe { std::mem::transmute_copy::<*mut c_void, Fun<T>>(&p) }
-}
-
-macro_rules! api {
-    ($($field:ident: $ty:ident = $name:literal;)*) => {
-        /// Every fmi2* function of the loaded library.
-        pub struct Api {
-            /// Where the library was loaded from.
-            pub path: PathBuf,
-            $(#[doc = $name] pub $field: Fun<$ty>,)*
-        }
-
-        impl Api {
-            fn load() -> Api {
-                let path = library_path();
-                let c_path = CString::new(path.to_str().unwrap()).unwrap();
-                // SAFETY: a NUL-terminated path; the library is never unloaded (the handle is
-                // leaked on purpose so that the function pointers stay valid).
-                let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
-                assert!(!handle.is_null(), "dlopen({}) failed: {}", path.display(), dl_error());
-                Api { path, $($field: symbol::<$ty>(handle, $name),)* }
-            }
-        }
-    };
-}
-
-api! {
-    get_types_platform: fmi2GetTypesPlatformTYPE = "fmi2GetTypesPlatform";
-    get_version: fmi2GetVersionTYPE = "fmi2GetVersion";
-    set_debug_logging: fmi2SetDebugLoggingTYPE = "fmi2SetDebugLogging";
-    instantiate: fmi2InstantiateTYPE = "fmi2Instantiate";
-    free_instance: fmi2FreeInstanceTYPE = "fmi2FreeInstance";
-    setup_experiment: fmi2SetupExperimentTYPE = "fmi2SetupExperiment";
-    enter_initialization_mode: fmi2EnterInitializationModeTYPE = "fmi2EnterInitializationMode";
-    exit_initialization_mode: fmi2ExitInitializationModeTYPE = "fmi2ExitInitializationMode";
-    terminate: fmi2TerminateTYPE = "fmi2Terminate";
-    reset: fmi2ResetTYPE = "fmi2Reset";
-    get_real: fmi2GetRealTYPE = "fmi2GetReal";
-    get_integer: fmi2GetIntegerTYPE = "fmi2GetInteger";
-    get_boolean: fmi2GetBooleanTYPE = "fmi2GetBoolean";
-    get_string: fmi2GetStringTYPE = "fmi2GetString";
-    set_real: fmi2SetRealTYPE = "fmi2SetReal";
-    set_integer: fmi2SetIntegerTYPE = "fmi2SetInteger";
-    set_boolean: fmi2SetBooleanTYPE = "fmi2SetBoolean";
-    set_string: fmi2SetStringTYPE = "fmi2SetString";
-    get_fmu_state: fmi2GetFMUstateTYPE = "fmi2GetFMUstate";
-    set_fmu_state: fmi2SetFMUstateTYPE = "fmi2SetFMUstate";
-    free_fmu_state: fmi2FreeFMUstateTYPE = "fmi2FreeFMUstate";
-    serialized_fmu_state_size: fmi2SerializedFMUstateSizeTYPE = "fmi2SerializedFMUstateSize";
-    serialize_fmu_state: fmi2SerializeFMUstateTYPE = "fmi2SerializeFMUstate";
-    de_serialize_fmu_state: fmi2DeSerializeFMUstateTYPE = "fmi2DeSerializeFMUstate";
-    get_directional_derivative: fmi2GetDirectionalDerivativeTYPE = "fmi2GetDirectionalDerivative";
-    set_real_input_derivatives: fmi2SetRealInputDerivativesTYPE = "fmi2SetRealInputDerivatives";
-    get_real_output_derivatives: fmi2GetRealOutputDerivativesTYPE = "fmi2GetRealOutputDerivatives";
-    do_step: fmi2DoStepTYPE = "fmi2DoStep";
-    cancel_step: fmi2CancelStepTYPE = "fmi2CancelStep";
-    get_status: fmi2GetStatusTYPE = "fmi2GetStatus";
-    get_real_status: fmi2GetRealStatusTYPE = "fmi2GetRealStatus";
-    get_integer_status: fmi2GetIntegerStatusTYPE = "fmi2GetIntegerStatus";
-    get_boolean_status: fmi2GetBooleanStatusTYPE = "fmi2GetBooleanStatus";
-    get_string_status: fmi2GetStringStatusTYPE = "fmi2GetStringStatus";
+    fmi2_contract::library_path("eye")
 }
 
 /// The library, loaded once per test process.
 pub fn api() -> &'static Api {
-    static API: OnceLock<Api> = OnceLock::new();
-    API.get_or_init(Api::load)
+    Api::open(&library_path())
 }
 
 /// The GUID of this build (read from the crate's variable table, as a host reads it from
 /// modelDescription.xml).
 pub fn guid() -> &'static str {
     eye::variables::GUID
-}
-
-/// One message received by the logger callback.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Message {
-    pub instance: String,
-    pub status: fmi2Status,
-    pub category: String,
-    /// The format string the FMU passed (always "%s" for this FMU).
-    pub format: String,
-    /// The message text (the "%s" argument).
-    pub text: String,
-}
-
-/// Messages of one instance, reached through `componentEnvironment`.
-#[derive(Debug, Default)]
-pub struct LogBook {
-    messages: Mutex<Vec<Message>>,
-}
-
-impl LogBook {
-    pub fn all(&self) -> Vec<Message> {
-        self.messages.lock().unwrap().clone()
-    }
-
-    /// Removes and returns every message so far.
-    pub fn take(&self) -> Vec<Message> {
-        std::mem::take(&mut *self.messages.lock().unwrap())
-    }
-
-    pub fn clear(&self) {
-        self.messages.lock().unwrap().clear();
-    }
-
-    pub fn dump(&self) -> String {
-        self.all()
-            .iter()
-            .map(|m| {
-                format!(
-                    "  [{}] status={} {}: {}\n",
-                    m.instance, m.status, m.category, m.text
-                )
-            })
-            .collect()
-    }
-
-    /// Messages whose status is `status` and whose text contains every needle.
-    pub fn find(&self, status: fmi2Status, needles: &[&str]) -> Vec<Message> {
-        self.all()
-            .into_iter()
-            .filter(|m| m.status == status && needles.iter().all(|n| m.text.contains(n)))
-            .collect()
-    }
-
-    /// Asserts that a message of `status` containing every needle was logged, and that its
-    /// category matches the status (logStatusError for fmi2Error, and so on).
-    pub fn assert_logged(&self, status: fmi2Status, needles: &[&str]) {
-        let found = self.find(status, needles);
-        assert!(
-            !found.is_empty(),
-            "no message with status {status} containing {needles:?}; log:\n{}",
-            self.dump()
-        );
-        let expected_category = [
-            (fmi2Status_fmi2Warning, "logStatusWarning"),
-            (fmi2Status_fmi2Discard, "logStatusDiscard"),
-            (fmi2Status_fmi2Error, "logStatusError"),
-        ]
-        .into_iter()
-        .find(|(s, _)| *s == status)
-        .map(|(_, category)| category);
-        if let Some(category) = expected_category {
-            for m in &found {
-                assert_eq!(m.category, category, "wrong category for {m:?}");
-            }
-        }
-    }
-
-    /// Asserts that nothing with a status other than fmi2OK was logged.
-    pub fn assert_no_problems(&self) {
-        let problems: Vec<_> = self
-            .all()
-            .into_iter()
-            .filter(|m| m.status != fmi2Status_fmi2OK)
-            .collect();
-        assert!(problems.is_empty(), "unexpected messages: {problems:#?}");
-    }
-}
-
-/// Converts a possibly NULL C string to an owned string.
-///
-/// # Safety
-/// `p` is NULL or NUL-terminated and valid for the call.
-unsafe fn string(p: *const c_char) -> String {
-    if p.is_null() {
-        "<NULL>".to_owned()
-    } else {
-        // SAFETY: forwarded contract.
-        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-    }
-}
-
-/// The logger callback, written without the variadic part.
-///
-/// SAFETY (of using it as fmi2CallbackLogger): stable Rust cannot define a C-variadic function,
-/// so this non-variadic function with one extra `*const c_char` parameter is transmuted to the
-/// variadic pointer type. On the SysV x86_64 ABI (and AAPCS64 on Linux), the leading named
-/// arguments and the first variadic pointer argument are passed in the same integer registers as
-/// for a non-variadic call with the same parameter list (the variadic caller additionally sets
-/// %al, which a non-variadic callee ignores), so the call is sound on those targets (enforced by
-/// the `compile_error!` above). The FMU always calls the logger with format "%s" and exactly one
-/// string argument (fmi2/src/ffi.rs, `host_sink`); `arg` is read only when the format is "%s".
-unsafe extern "C" fn collect_message(
-    environment: fmi2ComponentEnvironment,
-    instance_name: fmi2String,
-    status: fmi2Status,
-    category: fmi2String,
-    format: fmi2String,
-    arg: *const c_char,
-) {
-    // SAFETY: the FMU passes NUL-terminated strings valid during the call.
-    let format = unsafe { string(format) };
-    let text = if format == "%s" {
-        // SAFETY: with "%s" the one variadic argument is a NUL-terminated string.
-        unsafe { string(arg) }
-    } else {
-        format.clone()
-    };
-    let message = Message {
-        // SAFETY: as above.
-        instance: unsafe { string(instance_name) },
-        status,
-        // SAFETY: as above.
-        category: unsafe { string(category) },
-        format,
-        text,
-    };
-    if environment.is_null() {
-        eprintln!("log message without componentEnvironment: {message:?}");
-        return;
-    }
-    // SAFETY: every environment we hand to fmi2Instantiate is a `&LogBook` that outlives the
-    // instance (see `Instance`); it is shared, so a `&` is all that is created.
-    let book = unsafe { &*environment.cast::<LogBook>() };
-    // A poisoned lock (a failed assertion elsewhere) must not unwind out of an extern "C" fn.
-    match book.messages.lock() {
-        Ok(mut messages) => messages.push(message),
-        Err(poisoned) => poisoned.into_inner().push(message),
-    }
-}
-
-type PlainLogger = unsafe extern "C" fn(
-    fmi2ComponentEnvironment,
-    fmi2String,
-    fmi2Status,
-    fmi2String,
-    fmi2String,
-    *const c_char,
-);
-
-/// The collecting logger as the FMI callback type.
-pub fn logger_callback() -> fmi2CallbackLogger {
-    let plain: PlainLogger = collect_message;
-    // SAFETY: see `collect_message`: same leading parameters, called with exactly one variadic
-    // pointer argument, on a target where that matches the non-variadic convention.
-    Some(unsafe { std::mem::transmute::<PlainLogger, Fun<fmi2CallbackLogger>>(plain) })
-}
-
-/// Callback struct whose environment is `book`.
-pub fn callbacks(book: &LogBook) -> fmi2CallbackFunctions {
-    fmi2CallbackFunctions {
-        logger: logger_callback(),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: ptr::from_ref(book).cast_mut().cast(),
-    }
 }
 
 /// Arguments of fmi2Instantiate, to vary one at a time.
@@ -692,63 +382,9 @@ pub fn has_model_exchange() -> bool {
 // Model Exchange (added for tests/abi_model_exchange.rs and tests/abi_fmu_state.rs).
 // ---------------------------------------------------------------------------------------------
 
-/// The Model Exchange fmi2* functions of the loaded library (the ones [`Api`] lacks).
-pub struct MeApi {
-    pub enter_event_mode: Fun<fmi2EnterEventModeTYPE>,
-    pub new_discrete_states: Fun<fmi2NewDiscreteStatesTYPE>,
-    pub enter_continuous_time_mode: Fun<fmi2EnterContinuousTimeModeTYPE>,
-    pub completed_integrator_step: Fun<fmi2CompletedIntegratorStepTYPE>,
-    pub set_time: Fun<fmi2SetTimeTYPE>,
-    pub set_continuous_states: Fun<fmi2SetContinuousStatesTYPE>,
-    pub get_derivatives: Fun<fmi2GetDerivativesTYPE>,
-    pub get_event_indicators: Fun<fmi2GetEventIndicatorsTYPE>,
-    pub get_continuous_states: Fun<fmi2GetContinuousStatesTYPE>,
-    pub get_nominals_of_continuous_states: Fun<fmi2GetNominalsOfContinuousStatesTYPE>,
-}
-
-/// The Model Exchange functions, resolved once per test process in the library [`api`] loaded.
-pub fn me_api() -> &'static MeApi {
-    static ME_API: OnceLock<MeApi> = OnceLock::new();
-    ME_API.get_or_init(|| {
-        let c_path = CString::new(api().path.to_str().unwrap()).unwrap();
-        // SAFETY: a NUL-terminated path of the library `api()` already holds open, so this
-        // returns the same handle (reference count + 1, never closed).
-        let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
-        assert!(!handle.is_null(), "dlopen: {}", dl_error());
-        MeApi {
-            enter_event_mode: symbol::<fmi2EnterEventModeTYPE>(handle, "fmi2EnterEventMode"),
-            new_discrete_states: symbol::<fmi2NewDiscreteStatesTYPE>(
-                handle,
-                "fmi2NewDiscreteStates",
-            ),
-            enter_continuous_time_mode: symbol::<fmi2EnterContinuousTimeModeTYPE>(
-                handle,
-                "fmi2EnterContinuousTimeMode",
-            ),
-            completed_integrator_step: symbol::<fmi2CompletedIntegratorStepTYPE>(
-                handle,
-                "fmi2CompletedIntegratorStep",
-            ),
-            set_time: symbol::<fmi2SetTimeTYPE>(handle, "fmi2SetTime"),
-            set_continuous_states: symbol::<fmi2SetContinuousStatesTYPE>(
-                handle,
-                "fmi2SetContinuousStates",
-            ),
-            get_derivatives: symbol::<fmi2GetDerivativesTYPE>(handle, "fmi2GetDerivatives"),
-            get_event_indicators: symbol::<fmi2GetEventIndicatorsTYPE>(
-                handle,
-                "fmi2GetEventIndicators",
-            ),
-            get_continuous_states: symbol::<fmi2GetContinuousStatesTYPE>(
-                handle,
-                "fmi2GetContinuousStates",
-            ),
-            get_nominals_of_continuous_states: symbol::<fmi2GetNominalsOfContinuousStatesTYPE>(
-                handle,
-                "fmi2GetNominalsOfContinuousStates",
-            ),
-        }
-    })
+/// The Model Exchange functions: the same [`Api`] (it holds both interfaces' functions).
+pub fn me_api() -> &'static Api {
+    api()
 }
 
 /// A Model Exchange instance named `name` (not set up). Panics on NULL.

@@ -89,87 +89,89 @@ simple_call!(
     "fmi2Reset",
     reset
 );
-/// fmi2GetReal.
-///
-/// # Safety
-/// As the FMI 2.0 standard describes: `vr` and `value` hold `nvr` elements.
-pub unsafe fn get_real<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Real,
-) -> fmi2Status {
-    const F: &str = "fmi2GetReal";
-    // SAFETY: forwarded contract.
-    unsafe {
-        call::<M>(
-            c,
-            F,
-            || format!("nvr={nvr}"),
-            |instance| {
-                let vrs = slice(vr, nvr, F, "vr")?;
-                let values = slice_mut(value, nvr, F, "value")?;
-                instance.get_real(vrs, values)
-            },
-        )
-    }
+/// fmi2Get* of a type whose values the instance writes directly (Real, Integer).
+macro_rules! typed_get {
+    ($(#[$doc:meta])* $name:ident, $fmi:literal, $value:ty) => {
+        $(#[$doc])*
+        ///
+        /// # Safety
+        /// As the FMI 2.0 standard describes: `vr` and `value` hold `nvr` elements.
+        pub unsafe fn $name<M: Model>(
+            c: fmi2Component,
+            vr: *const fmi2ValueReference,
+            nvr: usize,
+            value: *mut $value,
+        ) -> fmi2Status {
+            // SAFETY: forwarded contract.
+            unsafe {
+                call::<M>(c, $fmi, || format!("nvr={nvr}"), |instance| {
+                    let vrs = slice(vr, nvr, $fmi, "vr")?;
+                    let values = slice_mut(value, nvr, $fmi, "value")?;
+                    instance.$name(vrs, values)
+                })
+            }
+        }
+    };
 }
 
-/// fmi2SetReal.
-///
-/// # Safety
-/// As the FMI 2.0 standard describes: `vr` and `value` hold `nvr` elements.
-pub unsafe fn set_real<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Real,
-) -> fmi2Status {
-    const F: &str = "fmi2SetReal";
-    // SAFETY: forwarded contract.
-    unsafe {
-        call::<M>(
-            c,
-            F,
-            || {
-                let vrs = slice(vr, nvr, F, "vr").unwrap_or_default();
-                let values = slice(value, nvr, F, "value").unwrap_or_default();
-                format!("vr={vrs:?}, value={values:?}")
-            },
-            |instance| {
-                let vrs = slice(vr, nvr, F, "vr")?;
-                let values = slice(value, nvr, F, "value")?;
-                instance.set_real(vrs, values)
-            },
-        )
-    }
+/// fmi2Set* of a type whose values the instance reads directly (Real, Integer).
+macro_rules! typed_set {
+    ($(#[$doc:meta])* $name:ident, $fmi:literal, $value:ty) => {
+        $(#[$doc])*
+        ///
+        /// # Safety
+        /// As the FMI 2.0 standard describes: `vr` and `value` hold `nvr` elements.
+        pub unsafe fn $name<M: Model>(
+            c: fmi2Component,
+            vr: *const fmi2ValueReference,
+            nvr: usize,
+            value: *const $value,
+        ) -> fmi2Status {
+            // SAFETY: forwarded contract.
+            unsafe {
+                call::<M>(
+                    c,
+                    $fmi,
+                    || {
+                        let vrs = slice(vr, nvr, $fmi, "vr").unwrap_or_default();
+                        let values = slice(value, nvr, $fmi, "value").unwrap_or_default();
+                        format!("vr={vrs:?}, value={values:?}")
+                    },
+                    |instance| {
+                        let vrs = slice(vr, nvr, $fmi, "vr")?;
+                        let values = slice(value, nvr, $fmi, "value")?;
+                        instance.$name(vrs, values)
+                    },
+                )
+            }
+        }
+    };
 }
 
-/// fmi2GetInteger.
-///
-/// # Safety
-/// As the FMI 2.0 standard describes: `vr` and `value` hold `nvr` elements.
-pub unsafe fn get_integer<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Integer,
-) -> fmi2Status {
-    const F: &str = "fmi2GetInteger";
-    // SAFETY: forwarded contract.
-    unsafe {
-        call::<M>(
-            c,
-            F,
-            || format!("nvr={nvr}"),
-            |instance| {
-                let vrs = slice(vr, nvr, F, "vr")?;
-                let values = slice_mut(value, nvr, F, "value")?;
-                instance.get_integer(vrs, values)
-            },
-        )
-    }
-}
+typed_get!(
+    /// fmi2GetReal.
+    get_real,
+    "fmi2GetReal",
+    fmi2Real
+);
+typed_set!(
+    /// fmi2SetReal: all-or-nothing.
+    set_real,
+    "fmi2SetReal",
+    fmi2Real
+);
+typed_get!(
+    /// fmi2GetInteger (Integer and Enumeration variables).
+    get_integer,
+    "fmi2GetInteger",
+    fmi2Integer
+);
+typed_set!(
+    /// fmi2SetInteger (Integer and Enumeration variables): all-or-nothing.
+    set_integer,
+    "fmi2SetInteger",
+    fmi2Integer
+);
 
 /// fmi2GetBoolean: writes fmi2True (1) or fmi2False (0).
 ///
@@ -223,36 +225,6 @@ pub unsafe fn get_string<M: Model>(
                 let vrs = slice(vr, nvr, F, "vr")?;
                 slice_mut(value, nvr, F, "value")?;
                 instance.get_string(vrs)
-            },
-        )
-    }
-}
-
-/// fmi2SetInteger (Integer and Enumeration variables).
-///
-/// # Safety
-/// As the FMI 2.0 standard describes: `vr` and `value` hold `nvr` elements.
-pub unsafe fn set_integer<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Integer,
-) -> fmi2Status {
-    const F: &str = "fmi2SetInteger";
-    // SAFETY: forwarded contract.
-    unsafe {
-        call::<M>(
-            c,
-            F,
-            || {
-                let vrs = slice(vr, nvr, F, "vr").unwrap_or_default();
-                let values = slice(value, nvr, F, "value").unwrap_or_default();
-                format!("vr={vrs:?}, value={values:?}")
-            },
-            |instance| {
-                let vrs = slice(vr, nvr, F, "vr")?;
-                let values = slice(value, nvr, F, "value")?;
-                instance.set_integer(vrs, values)
             },
         )
     }
