@@ -5,13 +5,7 @@ use std::path::Path;
 #[test]
 fn committed_model_description_matches_the_variable_table() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("modelDescription/eye.xml");
-    let committed = std::fs::read_to_string(&path).expect("modelDescription/eye.xml is committed");
-    let generated = fmi2::xml::model_description(<eye::Plant as fmi2::Model>::info());
-    assert!(
-        committed == generated,
-        "{} is stale: run `cargo run -p fmu-build -- --update-model-description` and commit it",
-        path.display()
-    );
+    fmi2::check_committed_description::<eye::Plant>(&path).unwrap();
 }
 
 #[test]

@@ -379,6 +379,10 @@ macro_rules! contract_suite {
             $crate::suite::fmu_state_round_trip(fmu(), PARAMETERS);
         }
         #[test]
+        fn contract_call_sequence_tables() {
+            $crate::random::call_sequence_tables(fmu());
+        }
+        #[test]
         fn contract_random_call_sequences() {
             let (seed, sequences) = $crate::random::settings(200);
             $crate::random::random_call_sequences(fmu(), seed, sequences, 60);

@@ -108,9 +108,11 @@ fn legal(function: &str, model: &Model) -> bool {
         | "fmi2FreeFMUstate"
         | "fmi2DeSerializeFMUstate"
         | "fmi2SetDebugLogging" => true,
-        "fmi2GetReal" | "fmi2GetInteger" | "fmi2GetBoolean" => p != Instantiated,
+        "fmi2GetReal" | "fmi2GetInteger" | "fmi2GetBoolean" | "fmi2GetString" => p != Instantiated,
         "fmi2SetReal" => p != Terminated,
-        "fmi2SetInteger" | "fmi2SetBoolean" => !matches!(p, Terminated | Continuous),
+        "fmi2SetInteger" | "fmi2SetBoolean" | "fmi2SetString" => {
+            !matches!(p, Terminated | Continuous)
+        }
         "fmi2DoStep" => p == StepComplete,
         "fmi2GetRealStatus" => matches!(p, StepComplete | Terminated),
         "fmi2EnterEventMode" | "fmi2SetTime" => matches!(p, Event | Continuous),
@@ -120,6 +122,68 @@ fn legal(function: &str, model: &Model) -> bool {
             matches!(p, Initialization | Event | Continuous | Terminated)
         }
         other => panic!("the model does not know {other}"),
+    }
+}
+
+/// The number of kinds of call that [`Sequence::call`] makes.
+const CHOICES: usize = 23;
+
+/// The call-sequence tables of FMI 2.0, exhaustively: every kind of call, with a few argument
+/// draws each, in every phase of each interface the FMU offers (reached by the shortest legal
+/// path), checked as in [`random_call_sequences`].
+pub fn call_sequence_tables(fmu: &Fmu) {
+    let interfaces = if fmu.description.model_exchange {
+        vec![false, true]
+    } else {
+        vec![false]
+    };
+    for me in interfaces {
+        let phases: &[Phase] = if me {
+            &[Instantiated, Initialization, Event, Continuous, Terminated]
+        } else {
+            &[Instantiated, Initialization, StepComplete, Terminated]
+        };
+        for &phase in phases {
+            for choice in 0..CHOICES {
+                for draw in 0..12 {
+                    let fmu_type = if me {
+                        fmi2Type_fmi2ModelExchange
+                    } else {
+                        fmi2Type_fmi2CoSimulation
+                    };
+                    let mut instance = fmu.instance("table", fmu_type);
+                    let ok = fmi2Status_fmi2OK;
+                    if phase != Instantiated {
+                        assert_eq!(instance.enter_init(), ok);
+                    }
+                    if matches!(phase, StepComplete | Event | Continuous | Terminated) {
+                        assert!(instance.exit_init() <= fmi2Status_fmi2Warning);
+                    }
+                    if phase == Continuous {
+                        // SAFETY: live instance in event mode.
+                        let status = unsafe { (fmu.lib.enter_continuous_time_mode)(instance.c) };
+                        assert_eq!(status, ok);
+                    }
+                    if phase == Terminated {
+                        assert_eq!(instance.terminate(), ok);
+                    }
+                    let seed = (choice * 100 + draw) as u64;
+                    let mut sequence = Sequence {
+                        fmu,
+                        instance: &mut instance,
+                        model: Model {
+                            me,
+                            phase,
+                            time: 0.0,
+                        },
+                        saved: Vec::new(),
+                        trace: vec![format!("(table: {phase:?}, call kind {choice})")],
+                        seed,
+                    };
+                    sequence.call(choice, &mut Rng(seed));
+                }
+            }
+        }
     }
 }
 
@@ -236,11 +300,16 @@ impl Sequence<'_, '_> {
     }
 
     fn random_call(&mut self, rng: &mut Rng) {
+        self.call(rng.below(CHOICES), rng)
+    }
+
+    /// Call number `choice` (of [`CHOICES`]), with arguments drawn from `rng`.
+    fn call(&mut self, choice: usize, rng: &mut Rng) {
         let l = self.fmu.lib;
         let c = self.instance.c;
         let h = crate::suite::step_size(self.fmu);
         let started = Instant::now();
-        match rng.below(22) {
+        match choice {
             0 => {
                 let start = if rng.chance(80) { 0.0 } else { f64::NAN };
                 let status = self.instance.setup(start, None);
@@ -285,8 +354,10 @@ impl Sequence<'_, '_> {
             6 | 7 => self.get_reals(rng, started),
             8 | 9 => self.set_real(rng, started),
             10 => self.set_discrete(rng, started),
-            11..=14 if !self.model.me => self.do_step(rng, started, h),
-            11..=14 => self.model_exchange(rng, started, h),
+            // Mostly the functions of the instance's interface, sometimes the other's.
+            11..=14 if self.model.me != rng.chance(20) => self.model_exchange(rng, started, h),
+            11..=14 => self.do_step(rng, started, h),
+            22 => self.empty_access(rng, started),
             15 | 16 => self.fmu_state(rng, started),
             17 => {
                 // Random bytes as a serialized state: never a state of this FMU.
@@ -330,6 +401,28 @@ impl Sequence<'_, '_> {
                 self.check("fmi2SetDebugLogging", Expect::Success, started, status);
             }
         }
+    }
+
+    /// A get or set of no variables (nvr = 0, NULL arrays): legal exactly where the function is.
+    fn empty_access(&mut self, rng: &mut Rng, started: Instant) {
+        let l = self.fmu.lib;
+        let c = self.instance.c;
+        let (vr, n) = (ptr::null(), 0);
+        // SAFETY: live instance; nvr = 0 with NULL arrays.
+        let (function, status) = unsafe {
+            match rng.below(8) {
+                0 => ("fmi2GetReal", (l.get_real)(c, vr, n, ptr::null_mut())),
+                1 => ("fmi2GetInteger", (l.get_integer)(c, vr, n, ptr::null_mut())),
+                2 => ("fmi2GetBoolean", (l.get_boolean)(c, vr, n, ptr::null_mut())),
+                3 => ("fmi2GetString", (l.get_string)(c, vr, n, ptr::null_mut())),
+                4 => ("fmi2SetReal", (l.set_real)(c, vr, n, ptr::null())),
+                5 => ("fmi2SetInteger", (l.set_integer)(c, vr, n, ptr::null())),
+                6 => ("fmi2SetBoolean", (l.set_boolean)(c, vr, n, ptr::null())),
+                _ => ("fmi2SetString", (l.set_string)(c, vr, n, ptr::null())),
+            }
+        };
+        let e = self.gate(function, true, false);
+        self.check(function, e, started, status);
     }
 
     fn get_reals(&mut self, rng: &mut Rng, started: Instant) {

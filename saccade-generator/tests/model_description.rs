@@ -9,15 +9,7 @@ fn committed_model_description_matches_the_variable_table() {
         .parent()
         .expect("the crate lives one level below the workspace root")
         .join("modelDescription/saccade_generator.xml");
-    let committed = std::fs::read_to_string(&path)
-        .expect("modelDescription/saccade_generator.xml is committed");
-    let generated =
-        fmi2::xml::model_description(<saccade_generator::Generator as fmi2::Model>::info());
-    assert!(
-        committed == generated,
-        "{} is stale: run `cargo run -p fmu-build -- --update-model-description` and commit it",
-        path.display()
-    );
+    fmi2::check_committed_description::<saccade_generator::Generator>(&path).unwrap();
 }
 
 #[test]
