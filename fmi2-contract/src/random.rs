@@ -83,7 +83,14 @@ struct Model {
 /// Whether the FMI 2.0 tables allow `function` for the model's interface and phase.
 fn legal(function: &str, model: &Model) -> bool {
     let p = model.phase;
-    let cs_only = matches!(function, "fmi2DoStep" | "fmi2GetRealStatus");
+    let cs_only = matches!(
+        function,
+        "fmi2DoStep"
+            | "fmi2GetRealStatus"
+            | "fmi2CancelStep"
+            | "fmi2GetBooleanStatus"
+            | "fmi2GetStatus"
+    );
     let me_only = matches!(
         function,
         "fmi2EnterEventMode"
@@ -94,6 +101,8 @@ fn legal(function: &str, model: &Model) -> bool {
             | "fmi2SetContinuousStates"
             | "fmi2GetDerivatives"
             | "fmi2GetContinuousStates"
+            | "fmi2GetNominalsOfContinuousStates"
+            | "fmi2GetEventIndicators"
     );
     if (cs_only && model.me) || (me_only && !model.me) {
         return false;
@@ -114,6 +123,11 @@ fn legal(function: &str, model: &Model) -> bool {
             !matches!(p, Terminated | Continuous)
         }
         "fmi2DoStep" => p == StepComplete,
+        "fmi2CancelStep" => false, // only while a step is pending, which never happens
+        "fmi2GetBooleanStatus" | "fmi2GetStatus" => matches!(p, StepComplete | Terminated),
+        "fmi2GetDirectionalDerivative" => p != Instantiated,
+        "fmi2GetNominalsOfContinuousStates" => p != StepComplete,
+        "fmi2GetEventIndicators" => matches!(p, Initialization | Event | Continuous | Terminated),
         "fmi2GetRealStatus" => matches!(p, StepComplete | Terminated),
         "fmi2EnterEventMode" | "fmi2SetTime" => matches!(p, Event | Continuous),
         "fmi2NewDiscreteStates" | "fmi2EnterContinuousTimeMode" => p == Event,
@@ -126,7 +140,7 @@ fn legal(function: &str, model: &Model) -> bool {
 }
 
 /// The number of kinds of call that [`Sequence::call`] makes.
-const CHOICES: usize = 23;
+const CHOICES: usize = 24;
 
 /// The call-sequence tables of FMI 2.0, exhaustively: every kind of call, with a few argument
 /// draws each, in every phase of each interface the FMU offers (reached by the shortest legal
@@ -358,6 +372,7 @@ impl Sequence<'_, '_> {
             11..=14 if self.model.me != rng.chance(20) => self.model_exchange(rng, started, h),
             11..=14 => self.do_step(rng, started, h),
             22 => self.empty_access(rng, started),
+            23 => self.other_functions(rng, started),
             15 | 16 => self.fmu_state(rng, started),
             17 => {
                 // Random bytes as a serialized state: never a state of this FMU.
@@ -400,6 +415,76 @@ impl Sequence<'_, '_> {
                 let status = unsafe { (l.set_debug_logging)(c, on, 0, ptr::null()) };
                 self.check("fmi2SetDebugLogging", Expect::Success, started, status);
             }
+        }
+    }
+
+    /// The functions the other kinds do not call: status queries, cancel, derivatives of inputs
+    /// and outputs, directional derivatives, nominals, event indicators, the two constants.
+    fn other_functions(&mut self, rng: &mut Rng, started: Instant) {
+        let l = self.fmu.lib;
+        let c = self.instance.c;
+        let n = self.fmu.description.states;
+        let mut flag = 0;
+        let mut status_value = 0;
+        let mut nominals = vec![0.0; n];
+        let (vr, reals, ints) = (ptr::null(), ptr::null(), ptr::null());
+        // SAFETY: live instance; arrays hold the counts passed with them (0, or n nominals).
+        let (function, status) = unsafe {
+            match rng.below(9) {
+                0 => ("fmi2CancelStep", (l.cancel_step)(c)),
+                1 => (
+                    "fmi2GetBooleanStatus",
+                    (l.get_boolean_status)(c, fmi2StatusKind_fmi2Terminated, &mut flag),
+                ),
+                2 => (
+                    "fmi2GetStatus",
+                    (l.get_status)(c, fmi2StatusKind_fmi2DoStepStatus, &mut status_value),
+                ),
+                3 => (
+                    "fmi2GetDirectionalDerivative",
+                    (l.get_directional_derivative)(c, vr, 0, vr, 0, reals, ptr::null_mut()),
+                ),
+                4 => (
+                    "fmi2SetRealInputDerivatives",
+                    (l.set_real_input_derivatives)(c, vr, 0, ints, reals),
+                ),
+                5 => (
+                    "fmi2GetRealOutputDerivatives",
+                    (l.get_real_output_derivatives)(c, vr, 0, ints, ptr::null_mut()),
+                ),
+                6 => (
+                    "fmi2GetNominalsOfContinuousStates",
+                    (l.get_nominals_of_continuous_states)(c, nominals.as_mut_ptr(), n),
+                ),
+                7 => (
+                    "fmi2GetEventIndicators",
+                    (l.get_event_indicators)(c, ptr::null_mut(), 0),
+                ),
+                _ => {
+                    let platform = std::ffi::CStr::from_ptr((l.get_types_platform)());
+                    let version = std::ffi::CStr::from_ptr((l.get_version)());
+                    assert_eq!((platform, version), (c"default", c"2.0"));
+                    return;
+                }
+            }
+        };
+        let e = match function {
+            // Never supported here (canInterpolateInputs false, maxOutputDerivativeOrder 0).
+            "fmi2SetRealInputDerivatives" | "fmi2GetRealOutputDerivatives" => Expect::Error,
+            // Refused for status kinds that exist only with asynchronous steps, or without
+            // providesDirectionalDerivative: legal calls that may fail.
+            "fmi2GetStatus" | "fmi2GetDirectionalDerivative" => self.gate(function, true, true),
+            _ => self.gate(function, true, false),
+        };
+        self.check(function, e, started, status);
+        if function == "fmi2GetBooleanStatus" && status == fmi2Status_fmi2OK {
+            assert_eq!(flag, 0, "fmi2Terminated: the FMU never asks to stop");
+        }
+        if function == "fmi2GetNominalsOfContinuousStates" && status == fmi2Status_fmi2OK {
+            assert!(
+                nominals.iter().all(|x| x.is_finite() && *x > 0.0),
+                "{nominals:?}"
+            );
         }
     }
 
