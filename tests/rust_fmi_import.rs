@@ -29,7 +29,7 @@ const STEP: f64 = 1e-3;
 const STOP: f64 = 0.2;
 const STEPS: usize = 200;
 
-/// Value references as documented in the README (stable interface).
+/// Value references as documented in docs/variables.md (stable interface).
 const VR_THETA: u32 = 1;
 const VR_THETA_DOT: u32 = 2;
 const VR_N1: u32 = 10;

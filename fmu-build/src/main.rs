@@ -177,8 +177,8 @@ fn documentation(fmu: &Fmu) -> String {
     format!(
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{id}</title></head><body>\n\
          <h1>{id}</h1>\n<p>Built by oculomotor-fmu {version}. The model, its variables and how it \
-         departs from the printed paper are described in the project's README.md and \
-         docs/model.md.</p>\n</body></html>\n",
+         departs from the printed paper are described in the project's docs/: model.md, \
+         variables.md, departures.md, fmi-support.md.</p>\n</body></html>\n",
         id = fmu.model_identifier,
         version = env!("CARGO_PKG_VERSION"),
     )
