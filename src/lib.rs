@@ -216,16 +216,8 @@ impl fmi2::Model for Plant {
         out: &mut [f64],
     ) -> Result<(), String> {
         let (a, b) = model::jacobian::jacobian(&self.parameters, &self.state, &self.drives);
-        let state_index = |vr: u32| {
-            variables::CONTINUOUS_STATES
-                .iter()
-                .position(|s| s.state == vr)
-        };
-        let derivative_index = |vr: u32| {
-            variables::CONTINUOUS_STATES
-                .iter()
-                .position(|s| s.derivative == vr)
-        };
+        let state_index = fmi2::state_index::<Plant>;
+        let derivative_index = fmi2::derivative_index::<Plant>;
         let info = &variables::INFO;
         let input_index = |vr: u32| {
             variables::DRIVE_INPUTS

@@ -349,56 +349,16 @@ pub const DRIVE_INPUTS: [&str; 2] = ["N1", "N2"];
 /// The continuous states z1..z10 (Model Exchange), with their derivative variables and nominal
 /// magnitudes (a 10-20 deg saccade: angles ~10 deg, velocities ~400 deg/s, forces ~20-100 gf).
 pub static CONTINUOUS_STATES: [ContinuousState; crate::model::STATE_COUNT] = [
-    ContinuousState {
-        state: 1,
-        derivative: 40,
-        nominal: 10.0,
-    },
-    ContinuousState {
-        state: 2,
-        derivative: 41,
-        nominal: 400.0,
-    },
-    ContinuousState {
-        state: 20,
-        derivative: 42,
-        nominal: 10.0,
-    },
-    ContinuousState {
-        state: 21,
-        derivative: 43,
-        nominal: 400.0,
-    },
-    ContinuousState {
-        state: 22,
-        derivative: 44,
-        nominal: 10.0,
-    },
-    ContinuousState {
-        state: 23,
-        derivative: 45,
-        nominal: 400.0,
-    },
-    ContinuousState {
-        state: 3,
-        derivative: 46,
-        nominal: 20.0,
-    },
-    ContinuousState {
-        state: 4,
-        derivative: 47,
-        nominal: 20.0,
-    },
-    ContinuousState {
-        state: 5,
-        derivative: 48,
-        nominal: 100.0,
-    },
-    ContinuousState {
-        state: 6,
-        derivative: 49,
-        nominal: 100.0,
-    },
+    ContinuousState::new("theta", "der(theta)", 10.0),
+    ContinuousState::new("theta_dot", "der(theta_dot)", 400.0),
+    ContinuousState::new("s1", "der(s1)", 10.0),
+    ContinuousState::new("s1_dot", "der(s1_dot)", 400.0),
+    ContinuousState::new("s2", "der(s2)", 10.0),
+    ContinuousState::new("s2_dot", "der(s2_dot)", 400.0),
+    ContinuousState::new("F_t1", "der(F_t1)", 20.0),
+    ContinuousState::new("F_t2", "der(F_t2)", 20.0),
+    ContinuousState::new("a1", "der(a1)", 100.0),
+    ContinuousState::new("a2", "der(a2)", 100.0),
 ];
 
 /// Everything modelDescription.xml says about the plant.

@@ -104,11 +104,7 @@ static INFO: ModelInfo<Decay> = ModelInfo {
     variables: &VARIABLES,
 };
 
-static STATES: [ContinuousState; 1] = [ContinuousState {
-    state: 1,
-    derivative: 2,
-    nominal: 1.0,
-}];
+static STATES: [ContinuousState; 1] = [ContinuousState::new("x", "der(x)", 1.0)];
 
 impl Decay {
     fn derivative(&self) -> f64 {

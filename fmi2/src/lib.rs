@@ -143,6 +143,22 @@ pub trait Model: Clone + Send + 'static {
     }
 }
 
+/// The index (in [`Model::CONTINUOUS_STATES`]) of the state whose variable has value reference
+/// `vr`.
+pub fn state_index<M: Model>(vr: u32) -> Option<usize> {
+    let name = M::info().variable(vr)?.name;
+    M::CONTINUOUS_STATES.iter().position(|s| s.state == name)
+}
+
+/// The index (in [`Model::CONTINUOUS_STATES`]) of the state whose derivative variable has value
+/// reference `vr`.
+pub fn derivative_index<M: Model>(vr: u32) -> Option<usize> {
+    let name = M::info().variable(vr)?.name;
+    M::CONTINUOUS_STATES
+        .iter()
+        .position(|s| s.derivative == name)
+}
+
 /// The `main` of every FMU crate's model-description binary: prints the FMU's
 /// modelDescription.xml, generated from its variable table (fmu-build packages it), or with
 /// `--markdown` the variable table as the docs show it.
@@ -269,7 +285,9 @@ pub fn table_problems<M: Model>() -> Vec<String> {
         }
     }
     for state in M::CONTINUOUS_STATES {
-        if info.variable(state.state).is_none() || info.variable(state.derivative).is_none() {
+        if info.variable_named(state.state).is_none()
+            || info.variable_named(state.derivative).is_none()
+        {
             problems.push(format!("continuous state {state:?} not in the table"));
         }
     }

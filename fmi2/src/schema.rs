@@ -672,12 +672,23 @@ pub mod declare {
 /// state's nominal magnitude (fmi2GetNominalsOfContinuousStates).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContinuousState {
-    /// Value reference of the state variable.
-    pub state: u32,
-    /// Value reference of its derivative variable (declared with `derivative=` in the XML).
-    pub derivative: u32,
+    /// Name of the state variable (in the variable table).
+    pub state: &'static str,
+    /// Name of its derivative variable (declared with `derivative=` in the XML).
+    pub derivative: &'static str,
     /// Typical magnitude, for integrator error scaling.
     pub nominal: f64,
+}
+
+impl ContinuousState {
+    /// The state `state` with derivative `derivative` (variable names) and `nominal` magnitude.
+    pub const fn new(state: &'static str, derivative: &'static str, nominal: f64) -> Self {
+        ContinuousState {
+            state,
+            derivative,
+            nominal,
+        }
+    }
 }
 
 /// A unit of UnitDefinitions, with its SI base-unit exponents and factor (value_SI = factor·value).

@@ -279,19 +279,19 @@ fn write_type_element<M: Model>(
         element = element.with_attribute(("unit", info.unit_of(variable).unwrap_or("")));
         let state_of = M::CONTINUOUS_STATES
             .iter()
-            .find(|s| s.derivative == variable.value_reference);
+            .find(|s| s.derivative == variable.name);
         if let Some(state) = state_of {
             let index = info
                 .variables
                 .iter()
-                .position(|v| v.value_reference == state.state)
+                .position(|v| v.name == state.state)
                 .expect("every continuous state is in the variable table")
                 + 1;
             element = element.with_attribute(("derivative", index.to_string().as_str()));
         }
         if let Some(state) = M::CONTINUOUS_STATES
             .iter()
-            .find(|s| s.state == variable.value_reference)
+            .find(|s| s.state == variable.name)
         {
             element = element.with_attribute(("nominal", real(state.nominal).as_str()));
         }
@@ -336,15 +336,15 @@ fn write_unknowns(w: &mut Writer<Vec<u8>>, element: &str, indices: &[usize]) -> 
 
 fn write_structure<M: Model>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result<()> {
     let outputs = indices(info, |v| v.causality == Causality::Output);
-    let is_state = |vr: u32| M::CONTINUOUS_STATES.iter().any(|s| s.state == vr);
-    let is_derivative = |vr: u32| M::CONTINUOUS_STATES.iter().any(|s| s.derivative == vr);
+    let is_state = |vr: u32| crate::state_index::<M>(vr).is_some();
+    let is_derivative = |vr: u32| crate::derivative_index::<M>(vr).is_some();
     // In the order of the states, as FMI 2.0 requires for Derivatives.
     let derivatives: Vec<usize> = M::CONTINUOUS_STATES
         .iter()
         .map(|s| {
             info.variables
                 .iter()
-                .position(|v| v.value_reference == s.derivative)
+                .position(|v| v.name == s.derivative)
                 .expect("every state derivative is in the variable table")
                 + 1
         })

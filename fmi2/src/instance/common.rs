@@ -304,8 +304,8 @@ impl<M: Model> Instance<M> {
             });
         }
         let info = M::info();
-        let is_state = |vr: u32| M::CONTINUOUS_STATES.iter().any(|s| s.state == vr);
-        let is_derivative = |vr: u32| M::CONTINUOUS_STATES.iter().any(|s| s.derivative == vr);
+        let is_state = |vr: u32| crate::state_index::<M>(vr).is_some();
+        let is_derivative = |vr: u32| crate::derivative_index::<M>(vr).is_some();
         for vr in unknowns {
             let variable = info.variable(*vr).ok_or(Fmi2Error::UnknownValueReference {
                 function: F,

@@ -191,11 +191,7 @@ mod tests {
         variables: &VARIABLES,
     };
 
-    static STATES: [ContinuousState; 1] = [ContinuousState {
-        state: 0,
-        derivative: 1,
-        nominal: 1.0,
-    }];
+    static STATES: [ContinuousState; 1] = [ContinuousState::new("x", "der(x)", 1.0)];
 
     impl Model for Decay {
         type Error = DecayError;

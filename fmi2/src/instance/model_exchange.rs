@@ -39,7 +39,7 @@ impl<M: Model> Instance<M> {
         self.check_state_count(F, x.len())?;
         if let Some((i, value)) = x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
             let name = M::info()
-                .variable(M::CONTINUOUS_STATES[i].state)
+                .variable_named(M::CONTINUOUS_STATES[i].state)
                 .map_or("?", |v| v.name);
             return Err(Fmi2Error::ValueRejected {
                 name,
