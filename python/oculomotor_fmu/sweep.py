@@ -10,11 +10,12 @@ eye.fmu, the generator's time constants copied onto the plant), one row per run 
 NAME is any parameter of either FMU, as its modelDescription.xml declares it (Real, Integer,
 Boolean true/false, Enumeration by item name), written eye.NAME or generator.NAME where both
 FMUs have it (N0). Names and values are checked against the declarations before anything runs.
-The workers need dask, fmpy and numpy but no checkout and no FMU files: the FMUs' bytes and
-this package's code travel with the tasks. A run that an FMU refuses (a value out of its
-range, a combination refused at initialization) or discards (a step leaving |theta| <
-theta_max) is a row with its `error`; the sweep goes on. Results do not depend on where they
-ran: a local and a cluster run write identical files.
+The workers need dask, fmpy and numpy but no checkout and no FMU files: the FMUs' bytes
+travel with the tasks and this package's code is uploaded to the cluster's workers. A run
+that an FMU refuses (a value out of its range, a combination refused at initialization) or
+discards (a step taking |theta| beyond theta_max) is a row with its `error`; the sweep goes
+on. Results do not depend on where they ran: a local and a cluster run write identical
+files.
 
 Columns: amplitude (deg), one per --set parameter (as written), peak_velocity (deg/s, signed),
 duration_ms (5 % of peak velocity), final_theta (deg, at the end of the run), t_peak_ms,
@@ -171,14 +172,22 @@ def connect(scheduler: str | None, workers: int | None,
     return Client(cluster)
 
 
-def ship_code_with_tasks() -> None:
-    """Pickle this package's functions and classes by value, so that workers without the
-    package (no checkout, no install) can run the tasks."""
-    import cloudpickle
+def ship_package(client) -> None:
+    """Sends this package's code to every worker of the cluster (Dask's upload_file: a zip
+    on the workers' import path, also for workers that join later), so that workers need no
+    checkout and no install of it, only dask, fmpy and numpy."""
+    import tempfile
+    import zipfile
 
     import oculomotor_fmu
 
-    cloudpickle.register_pickle_by_value(oculomotor_fmu)
+    package = Path(oculomotor_fmu.__file__).parent
+    with tempfile.TemporaryDirectory(prefix="oculomotor-fmu-upload-") as tmp:
+        archive = Path(tmp) / "oculomotor_fmu.zip"
+        with zipfile.ZipFile(archive, "w") as z:
+            for source in sorted(package.glob("*.py")):
+                z.write(source, f"oculomotor_fmu/{source.name}")
+        client.upload_file(str(archive), load=True)
 
 
 def run_sweep(fmus: FmuFiles, grid: Grid, stop_time: float, step: float,
@@ -190,9 +199,10 @@ def run_sweep(fmus: FmuFiles, grid: Grid, stop_time: float, step: float,
     runs = grid.runs()
     fmu_bytes = (fmus.eye.read_bytes(), fmus.generator.read_bytes())
     key = hashlib.sha256(fmu_bytes[0] + b"\0" + fmu_bytes[1]).hexdigest()
-    ship_code_with_tasks()
     client = connect(scheduler, workers, timeout)
     try:
+        if scheduler:
+            ship_package(client)
         [shared] = client.scatter([fmu_bytes], broadcast=True)
         futures = [client.submit(simulate_run, run, shared, key, stop_time, step,
                                  key=f"saccade-{key[:12]}-{stop_time!r}-{step!r}-{i}")

@@ -1,0 +1,232 @@
+"""`oculomotor-fmu sweep` on Dask: a 2-process local cluster, and a cluster of `dask
+scheduler` and two `dask worker` processes on 127.0.0.1, started here in other temporary
+folders, whose workers cannot import the package from any checkout or install (a preload
+script refuses it; the sweep uploads its code). The two runs must write identical files; the
+rows are checked against reference.py; refused and discarded runs are rows with an error;
+bad names and values and an unreachable scheduler are refused before anything runs."""
+
+from __future__ import annotations
+
+import csv
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import reference as ref
+from oculomotor_fmu import cli
+
+BIN = Path(sys.executable).parent
+STOP, STEP = 0.3, 1e-4
+# amplitude 10 with pulse_max 30 is refused at initialization (cap below the 44.1 gf step),
+# with theta_max 8 discarded when the eye passes 8 deg; amplitude 3 runs in all four
+GRID = ["--amplitudes", "3,10", "--set", "pulse_max=0,30", "--set", "theta_max=90,8",
+        "--stop-time", str(STOP), "--step", str(STEP), "--no-progress"]
+REFUSED = "initialization failed"
+FAILING = {(10.0, 30.0, 90.0): REFUSED, (10.0, 30.0, 8.0): REFUSED, (10.0, 0.0, 8.0): "discard"}
+
+# A worker preload: the package may be imported only from what the client uploads (a zip).
+NO_CHECKOUT = '''
+import sys
+
+class NoLocalPackage:
+    busy = False
+
+    def find_spec(self, name, path=None, target=None):
+        if name.split(".")[0] != "oculomotor_fmu" or self.busy:
+            return None
+        self.busy = True            # the other finders may search sys.meta_path again
+        try:
+            refused = []
+            for finder in sys.meta_path:
+                if finder is self or not hasattr(finder, "find_spec"):
+                    continue
+                spec = finder.find_spec(name, path, target)
+                if spec is not None:
+                    if ".zip" in (spec.origin or ""):
+                        return spec
+                    refused.append(spec.origin)
+            if refused:
+                raise ImportError(f"{name} at {refused}: this worker has no checkout")
+            return None
+        finally:
+            self.busy = False
+
+sys.meta_path.insert(0, NoLocalPackage())
+'''
+
+
+def sweep(fmus, output: Path, *extra: str) -> int:
+    return cli.main(["sweep", "--fmu-dir", str(fmus.directory), *GRID, "--output", str(output),
+                     *extra])
+
+
+def read_rows(path: Path) -> list[dict]:
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture(scope="module")
+def local_csv(fmus, tmp_path_factory):
+    out = tmp_path_factory.mktemp("local") / "sweep.csv"
+    assert sweep(fmus, out, "--workers", "2") == 0
+    return out
+
+
+@pytest.fixture(scope="module")
+def dask_cluster(tmp_path_factory):
+    """`dask scheduler` and two `dask worker` processes, each in its own temporary folder;
+    all of them are stopped (their process groups) at teardown."""
+    port = free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    processes = []
+
+    def start(args, folder):
+        log = open(folder / "log.txt", "w")
+        processes.append(subprocess.Popen([str(BIN / "dask"), *args], cwd=folder, stdout=log,
+                                          stderr=subprocess.STDOUT, start_new_session=True))
+
+    try:
+        start(["scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
+              tmp_path_factory.mktemp("scheduler"))
+        for k in range(2):
+            folder = tmp_path_factory.mktemp(f"worker{k}")
+            (folder / "no_checkout.py").write_text(NO_CHECKOUT)
+            start(["worker", address, "--nthreads", "1", "--no-dashboard", "--preload",
+                   str(folder / "no_checkout.py"), "--local-directory", str(folder)], folder)
+        def probe():           # nested: pickled by value, runs on workers without the package
+            try:
+                import oculomotor_fmu  # noqa: F401
+                return "imported"
+            except ImportError as e:
+                return str(e)
+
+        from distributed import Client
+        with Client(address, timeout=60) as client:
+            client.wait_for_workers(2, timeout=60)
+            answers = client.run(probe)
+        assert len(answers) == 2
+        assert all("this worker has no checkout" in a for a in answers.values()), answers
+        yield address
+    finally:
+        for p in processes:
+            if p.poll() is None:
+                os.killpg(p.pid, signal.SIGTERM)
+        for p in processes:
+            try:
+                p.wait(timeout=15)
+            except subprocess.TimeoutExpired:
+                os.killpg(p.pid, signal.SIGKILL)
+                p.wait()
+
+
+@pytest.fixture(scope="module")
+def cluster_csv(fmus, dask_cluster, tmp_path_factory):
+    out = tmp_path_factory.mktemp("cluster") / "sweep.csv"
+    assert sweep(fmus, out, "--scheduler", dask_cluster) == 0
+    return out
+
+
+def test_one_row_per_combination_with_the_errors(local_csv):
+    rows = read_rows(local_csv)
+    assert list(rows[0]) == ["amplitude", "pulse_max", "theta_max", "peak_velocity",
+                             "duration_ms", "final_theta", "t_peak_ms", "skewness",
+                             "overshoot", "n_velocity_peaks", "error"]
+    combos = [(float(r["amplitude"]), float(r["pulse_max"]), float(r["theta_max"]))
+              for r in rows]
+    assert combos == [(a, p, t) for a in (3.0, 10.0) for p in (0.0, 30.0) for t in (90.0, 8.0)]
+    for combo, row in zip(combos, rows):
+        if combo in FAILING:
+            assert FAILING[combo] in row["error"], row
+            assert row["peak_velocity"] == "", row
+        else:
+            assert row["error"] == "" and float(row["peak_velocity"]) > 100, row
+    errors = {combo: row["error"] for combo, row in zip(combos, rows) if combo in FAILING}
+    assert "pulse_max = 30 gf" in errors[(10.0, 30.0, 90.0)]       # the FMU's own message
+    assert "theta_max = 8 deg" in errors[(10.0, 0.0, 8.0)]
+
+
+def test_rows_follow_the_reference(local_csv):
+    """Seed law (pulse_max 0) at 3 and the cap of 30 gf at 3 deg against reference.py."""
+    rows = {(float(r["amplitude"]), float(r["pulse_max"]), float(r["theta_max"])): r
+            for r in read_rows(local_csv)}
+    t = np.round(np.arange(0, round(STOP / STEP) + 1) * STEP, 12)
+    seed = ref.pulse_step(3.0, 0.05)
+    capped = ref.Segments(seed.t, np.minimum(seed.N1, 30.0), seed.N2)
+    for pulse_max, segments in ((0.0, seed), (30.0, capped)):
+        z = ref.simulate_reference(t, segments, params=ref.make_params(ref.pulse_step_taus(3.0)))
+        m = ref.saccade_metrics(t, z[:, 0], z[:, 1])
+        for theta_max in (90.0, 8.0):
+            row = rows[(3.0, pulse_max, theta_max)]
+            assert float(row["peak_velocity"]) == pytest.approx(m["peak_velocity"], abs=1e-4)
+            assert float(row["final_theta"]) == pytest.approx(z[-1, 0], abs=1e-6)
+            assert float(row["duration_ms"]) == pytest.approx(m["duration"] * 1e3, abs=1e-4)
+    assert float(rows[(3.0, 30.0, 90.0)]["peak_velocity"]) < \
+        float(rows[(3.0, 0.0, 90.0)]["peak_velocity"]) - 20        # the cap matters
+
+
+def test_cluster_without_checkout_writes_the_same_file(local_csv, cluster_csv):
+    assert cluster_csv.read_bytes() == local_csv.read_bytes()
+
+
+def test_parquet_holds_the_same_rows(fmus, dask_cluster, local_csv, tmp_path):
+    import pyarrow.parquet as pq
+    out = tmp_path / "sweep.parquet"
+    assert sweep(fmus, out, "--scheduler", dask_cluster) == 0
+    table = pq.read_table(out).to_pylist()
+    rows = read_rows(local_csv)
+    assert len(table) == len(rows)
+    for got, expected in zip(table, rows):
+        for column, text in expected.items():
+            if column == "error":
+                assert (got[column] or "") == text
+            elif text == "":
+                assert got[column] is None
+            else:
+                assert got[column] == (int(text) if column == "n_velocity_peaks"
+                                       else float(text)), column
+
+
+@pytest.mark.parametrize("setting,message", [
+    ("nope=1", "no FMU has a parameter 'nope'"),
+    ("N0=20", "generator.N0 or eye.N0"),
+    ("eye.B=-1,0.06", "eye.B = -1.0 is outside its declared range"),
+    ("antagonist_floor=2", "antagonist_floor"),
+    ("amplitude=5", "given twice"),
+])
+def test_bad_names_and_values_are_refused_before_running(fmus, tmp_path, capsys, setting,
+                                                         message):
+    out = tmp_path / "sweep.csv"
+    code = cli.main(["sweep", "--fmu-dir", str(fmus.directory), "--amplitudes", "10",
+                     "--set", setting, "--output", str(out), "--scheduler",
+                     "tcp://127.0.0.1:9"])      # never contacted: the check comes first
+    assert code == 2
+    assert message in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_an_unreachable_scheduler_is_an_error_not_a_local_run(fmus, tmp_path):
+    out = tmp_path / "sweep.csv"
+    started = time.monotonic()
+    r = subprocess.run([str(BIN / "oculomotor-fmu"), "sweep", "--fmu-dir", str(fmus.directory),
+                        "--amplitudes", "10", "--output", str(out), "--scheduler",
+                        f"tcp://127.0.0.1:{free_port()}", "--timeout", "2"],
+                       capture_output=True, text=True, timeout=120)
+    elapsed = time.monotonic() - started
+    assert r.returncode == 2, r.stdout + r.stderr
+    assert "cannot reach the Dask scheduler" in r.stderr and "nothing was run" in r.stderr
+    assert "Traceback" not in r.stderr
+    assert not out.exists()
+    print(f"unreachable scheduler: exit {r.returncode} after {elapsed:.1f} s (timeout 2 s)")
