@@ -106,7 +106,7 @@
     <Category name="logStatusDiscard" description="Discarded steps: numerical blow-up or non-physiological state; the state before the step is kept"/>
     <Category name="logStatusError" description="Errors: bad arguments, illegal calls, rejected values, internal errors"/>
   </LogCategories>
-  <DefaultExperiment startTime="0.0" stopTime="0.5" stepSize="0.001"/>
+  <DefaultExperiment startTime="0.0" stopTime="0.5" stepSize="1.5625e-5"/>
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="theta" valueReference="1" description="Eye angle (z1), positive towards muscle 1" causality="output" variability="continuous" initial="calculated">

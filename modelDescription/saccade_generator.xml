@@ -36,7 +36,7 @@
     <Category name="logStatusDiscard" description="Discarded steps: numerical blow-up or non-physiological state; the state before the step is kept"/>
     <Category name="logStatusError" description="Errors: bad arguments, illegal calls, rejected values, internal errors"/>
   </LogCategories>
-  <DefaultExperiment startTime="0.0" stopTime="0.3" stepSize="0.001"/>
+  <DefaultExperiment startTime="0.0" stopTime="0.5" stepSize="0.001"/>
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="N1" valueReference="1" description="Neural drive of muscle 1 (agonist of a positive saccade); connect to the plant&apos;s N1" causality="output" variability="continuous" initial="calculated">

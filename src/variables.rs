@@ -548,10 +548,13 @@ pub static INFO: ModelInfo<Plant> = ModelInfo {
     license: "MIT OR Apache-2.0",
     units: &UNITS,
     types: &TYPES,
+    // stop: the saccade and its drift (as the generator and saccade.ssp). step: 1/64 ms, a step
+    // that explicit fixed-step ME solvers (forward Euler) survive for every amplitude (the 50 deg
+    // saccade diverges above about 1e-4 s, the 10 deg one at 2.5e-4 s) and that divides 1 ms.
     default_experiment: DefaultExperiment {
         start_time: 0.0,
         stop_time: 0.5,
-        step_size: 1e-3,
+        step_size: 1.5625e-5,
     },
     variables: &VARIABLES,
 };

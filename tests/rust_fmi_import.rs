@@ -156,7 +156,7 @@ fn model_description_through_fmi_schema() {
     let ex = md.default_experiment.as_ref().expect("DefaultExperiment");
     assert_eq!(ex.start_time, Some(0.0));
     assert_eq!(ex.stop_time, Some(0.5));
-    assert_eq!(ex.step_size, Some(1e-3));
+    assert_eq!(ex.step_size, Some(1.5625e-5));
 }
 
 fn initialized_cs(import: &Fmi2Import) -> InstanceCS {

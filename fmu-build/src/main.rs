@@ -61,8 +61,8 @@ const DEMO_AMPLITUDE: f64 = 10.0;
 const DEMO_ONSET: f64 = 0.05;
 const DEMO_STOP: f64 = 0.5;
 
-/// DefaultExperiment stop time of the coupled system, s: the saccade and most of its drift.
-const SSP_STOP: f64 = 0.3;
+/// DefaultExperiment stop time of the coupled system, s: the FMUs' (both stop at 0.5 s).
+const SSP_STOP: f64 = DEMO_STOP;
 
 fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))

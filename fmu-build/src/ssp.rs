@@ -389,13 +389,13 @@ mod tests {
 
     #[test]
     fn every_system_parameter_reaches_its_element() {
-        let ssd = system_structure(0.3);
+        let ssd = system_structure(0.5);
         for &(name, element, ..) in SYSTEM_PARAMETERS {
             let needle = format!(
                 "startConnector=\"{name}\" endElement=\"{element}\" endConnector=\"{name}\""
             );
             assert_eq!(ssd.matches(&needle).count(), 1, "{needle}");
         }
-        assert!(ssd.contains("<ssd:DefaultExperiment startTime=\"0.0\" stopTime=\"0.3\"/>"));
+        assert!(ssd.contains("<ssd:DefaultExperiment startTime=\"0.0\" stopTime=\"0.5\"/>"));
     }
 }

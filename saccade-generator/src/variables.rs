@@ -230,9 +230,10 @@ pub static INFO: ModelInfo<Generator> = ModelInfo {
     license: "MIT OR Apache-2.0",
     units: &UNITS,
     types: &TYPES,
+    // stop: the same as the plant's and saccade.ssp's
     default_experiment: DefaultExperiment {
         start_time: 0.0,
-        stop_time: 0.3,
+        stop_time: 0.5,
         step_size: 1e-3,
     },
     variables: &VARIABLES,

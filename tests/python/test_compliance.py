@@ -177,6 +177,25 @@ def test_me_euler(fmu_path, saccade_input, cs_result):
         assert 1.8 < e2[i] / e1[i] < 2.2, errs              # first order
 
 
+def test_me_euler_at_the_default_experiment_step(fmu_path, model_description, saccade_input,
+                                                 cs_result):
+    """An explicit fixed-step ME importer that steps at the DefaultExperiment stepSize (FMU
+    Compliance Checker's forward Euler does; fmpy's Euler steps at its output interval, here
+    set to it) runs the whole 10 deg saccade; at 1 ms (the old default) it diverges."""
+    h = float(model_description.defaultExperiment.stepSize)
+    assert 1e-3 / h == round(1e-3 / h), h                  # divides the pulse-step's switches
+    r = drop_event_duplicates(simulate(fmu_path, fmi_type="ModelExchange", solver="Euler",
+                                       step_size=h, output_interval=h, input=saccade_input,
+                                       output=["theta", "theta_dot"]))
+    sub = r[::round(DT / h)]
+    assert len(sub) == len(cs_result)
+    assert max_err(sub, cs_result, "theta") < 5e-3               # first order in h
+    diverged = simulate(fmu_path, fmi_type="ModelExchange", solver="Euler", step_size=1e-3,
+                        output_interval=1e-3, input=saccade_input, stop_time=0.2,
+                        output=["theta"])
+    assert not np.all(np.abs(diverged["theta"]) < 90.0)
+
+
 # --------------------------------------------------------------------------
 # validators
 # --------------------------------------------------------------------------

@@ -112,7 +112,7 @@ def test_model_description_contract(model_description):
     assert ex is not None
     assert float(ex.startTime) == 0.0
     assert float(ex.stopTime) == pytest.approx(0.5)
-    assert float(ex.stepSize) == pytest.approx(1e-3)
+    assert float(ex.stepSize) == 1.5625e-5        # explicit ME survives it (test_compliance)
     var = {v.name: v for v in md.modelVariables}
     for n in ("N1", "N2"):
         assert var[n].causality == "input" and var[n].type == "Real"

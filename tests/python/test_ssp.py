@@ -72,6 +72,22 @@ def test_ssd_validates_and_connects_the_drives(ssp_file):
     assert kinds["amplitude"] == "parameter" and kinds["theta"] == "output"
 
 
+def test_one_default_experiment(fmus, ssp_file):
+    """The plant, the generator and the SSP stop at the same time (the README's 0.5 s)."""
+    import xml.etree.ElementTree as ET
+    import zipfile
+
+    from fmpy import read_model_description
+    stops = {path.name: float(read_model_description(str(path)).defaultExperiment.stopTime)
+             for path in (fmus.eye, fmus.generator)}
+    with zipfile.ZipFile(ssp_file) as z:
+        ssd = ET.fromstring(z.read("SystemStructure.ssd"))
+    experiment = ssd.find("{http://ssp-standard.org/SSP1/SystemStructureDescription}"
+                          "DefaultExperiment")
+    stops["saccade.ssp"] = float(experiment.get("stopTime"))
+    assert set(stops.values()) == {0.5}, stops
+
+
 # ----------------------------------------------------------------------------------------
 # fmpy's SSP runner
 # ----------------------------------------------------------------------------------------
