@@ -1,6 +1,11 @@
 //! The coupled saccade as an SSP 1.0 archive (`saccade.ssp`): the generator's N1, N2 connected
-//! to the plant's inputs, the saccade parameters and the plant's activation time constants
-//! exposed as system parameters, and the eye's outputs as system outputs.
+//! to the plant's inputs, the amplitude and the plant's activation time constants for it bound
+//! on the two components (ParameterBindings with inline parameter sets, a 10 deg saccade).
+//!
+//! Every connection joins two components: stricter importers (libcosim) refuse connections to
+//! the system's own connectors, and no master here applied them anyway (fmpy's runner and
+//! fmucontainer take their parameter values from elsewhere). The DefaultExperiment carries the
+//! Open Simulation Platform's fixed-step annotation, so that libcosim runs the archive as it is.
 //!
 //! The archive holds `SystemStructure.ssd` and the two FMUs under `resources/`. The SSD is
 //! written with quick-xml and is deterministic.
@@ -25,6 +30,11 @@ pub const EYE: &str = "eye";
 const NS_SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
 const NS_SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
 const NS_SSV: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValues";
+const NS_OSP: &str = "http://opensimulationplatform.com/SSP/OSPAnnotations";
+
+/// Communication step of the OSP fixed-step annotation, s: divides the switch times of integer
+/// amplitudes (model.md 4.2).
+pub const BASE_STEP: f64 = 1e-3;
 
 /// SSP connector kinds used here.
 #[derive(Clone, Copy)]
@@ -44,82 +54,37 @@ impl Kind {
     }
 }
 
-/// A connector: name, kind, unit, description.
-type Connector = (&'static str, Kind, &'static str, &'static str);
+/// A connector: name, kind, unit.
+type Connector = (&'static str, Kind, &'static str);
 
-/// System parameters: each is connected to the generator's or the plant's parameter of the
-/// same name; the value is the 10 deg default written into the system's ParameterBinding.
-const SYSTEM_PARAMETERS: &[(&str, &str, &str, f64, &str)] = &[
-    (
-        "amplitude",
-        GENERATOR,
-        "deg",
-        10.0,
-        "Saccade amplitude, deg; negative towards muscle 2",
-    ),
-    ("onset", GENERATOR, "s", 0.05, "Start of the pulse, s"),
-    (
-        "pulse_width",
-        GENERATOR,
-        "s",
-        0.0,
-        "Agonist pulse width, s; 0 = seed law (10 + |A|) ms",
-    ),
-    (
-        "pulse_max",
-        GENERATOR,
-        "gf",
-        0.0,
-        "Cap on the agonist pulse height, gf; 0 = no cap",
-    ),
-    (
-        "antagonist_floor",
-        GENERATOR,
-        "1",
-        0.0,
-        "1 = floor the antagonist step at 0 (deficit added to the agonist step)",
-    ),
-    (
-        "tau1_act",
-        EYE,
-        "s",
-        9.7e-3,
-        "Plant time constant; set to the generator's calculated tau1_act for the amplitude",
-    ),
-    (
-        "tau1_deact",
-        EYE,
-        "s",
-        2.0e-3,
-        "Plant time constant; set to the generator's calculated tau1_deact",
-    ),
-    (
-        "tau2_act",
-        EYE,
-        "s",
-        1.9e-3,
-        "Plant time constant; set to the generator's calculated tau2_act",
-    ),
-    (
-        "tau2_deact",
-        EYE,
-        "s",
-        2.4e-3,
-        "Plant time constant; set to the generator's calculated tau2_deact",
-    ),
+/// The bound parameters, the 10 deg saccade: (element, name, unit, value). The time constants
+/// are what the generator calculates for 10 deg (and the plant's defaults); a test checks them
+/// against the generator FMU. A user binding another amplitude binds the generator's
+/// calculated time constants for it too (oculomotor_fmu does).
+const BOUND_PARAMETERS: &[(&str, &str, &str, f64)] = &[
+    (GENERATOR, "amplitude", "deg", 10.0),
+    (EYE, "tau1_act", "s", 9.7e-3),
+    (EYE, "tau1_deact", "s", 2.0e-3),
+    (EYE, "tau2_act", "s", 1.9e-3),
+    (EYE, "tau2_deact", "s", 2.4e-3),
 ];
 
-/// System outputs: each is the plant's (or the generator's) output of the same name.
-const SYSTEM_OUTPUTS: &[(&str, &str, &str)] = &[
-    ("theta", EYE, "deg"),
-    ("theta_dot", EYE, "deg/s"),
-    ("F_t1", EYE, "gf"),
-    ("F_t2", EYE, "gf"),
-    ("a1", EYE, "gf"),
-    ("a2", EYE, "gf"),
+/// Connectors of the generator besides its bound parameters.
+const GENERATOR_CONNECTORS: &[Connector] =
+    &[("N1", Kind::Output, "gf"), ("N2", Kind::Output, "gf")];
+
+/// Connectors of the plant besides its bound parameters: the drives and every output.
+const EYE_CONNECTORS: &[Connector] = &[
+    ("N1", Kind::Input, "gf"),
+    ("N2", Kind::Input, "gf"),
+    ("theta", Kind::Output, "deg"),
+    ("theta_dot", Kind::Output, "deg/s"),
+    ("F_t1", Kind::Output, "gf"),
+    ("F_t2", Kind::Output, "gf"),
+    ("a1", Kind::Output, "gf"),
+    ("a2", Kind::Output, "gf"),
 ];
 
-/// A unit: name, SI base-unit exponents, factor to SI.
 /// The units of the SSD's connectors: the FMUs' own (fmi2's shared units), so that names and
 /// factors agree with their modelDescription.xml.
 const UNITS: [fmi2::Unit; 5] = [
@@ -137,15 +102,9 @@ fn real(value: f64) -> String {
 fn connectors(w: &mut Writer<Vec<u8>>, list: &[Connector]) -> io::Result<()> {
     w.create_element("ssd:Connectors")
         .write_inner_content(|w| {
-            for &(name, kind, unit, description) in list {
-                let mut element = w
-                    .create_element("ssd:Connector")
-                    .with_attribute(("name", name));
-                if !description.is_empty() {
-                    element = element.with_attribute(("description", description));
-                }
-                element
-                    .with_attribute(("kind", kind.as_str()))
+            for &(name, kind, unit) in list {
+                w.create_element("ssd:Connector")
+                    .with_attributes([("name", name), ("kind", kind.as_str())])
                     .write_inner_content(|w| {
                         w.create_element("ssc:Real")
                             .with_attribute(("unit", unit))
@@ -158,8 +117,20 @@ fn connectors(w: &mut Writer<Vec<u8>>, list: &[Connector]) -> io::Result<()> {
     Ok(())
 }
 
-fn component(w: &mut Writer<Vec<u8>>, name: &str, fmu: &str, list: &[Connector]) -> io::Result<()> {
+/// One component: its bound parameters as connectors, then `extra`, then the binding.
+fn component(
+    w: &mut Writer<Vec<u8>>,
+    name: &str,
+    fmu: &str,
+    extra: &[Connector],
+) -> io::Result<()> {
     let source = format!("resources/{fmu}.fmu");
+    let bound: Vec<_> = BOUND_PARAMETERS.iter().filter(|p| p.0 == name).collect();
+    let mut list: Vec<Connector> = bound
+        .iter()
+        .map(|&&(_, parameter, unit, _)| (parameter, Kind::Parameter, unit))
+        .collect();
+    list.extend_from_slice(extra);
     w.create_element("ssd:Component")
         .with_attributes([
             ("name", name),
@@ -167,44 +138,23 @@ fn component(w: &mut Writer<Vec<u8>>, name: &str, fmu: &str, list: &[Connector])
             ("source", source.as_str()),
             ("implementation", "CoSimulation"),
         ])
-        .write_inner_content(|w| connectors(w, list))?;
+        .write_inner_content(|w| {
+            connectors(w, &list)?;
+            parameter_binding(w, &format!("{name}_10deg"), &bound)
+        })?;
     Ok(())
 }
 
-fn connection(
-    w: &mut Writer<Vec<u8>>,
-    start: (Option<&str>, &str),
-    end: (Option<&str>, &str),
-) -> io::Result<()> {
-    let mut element = w.create_element("ssd:Connection");
-    if let Some(element_name) = start.0 {
-        element = element.with_attribute(("startElement", element_name));
-    }
-    element = element.with_attribute(("startConnector", start.1));
-    if let Some(element_name) = end.0 {
-        element = element.with_attribute(("endElement", element_name));
-    }
-    element
-        .with_attribute(("endConnector", end.1))
+fn connection(w: &mut Writer<Vec<u8>>, start: (&str, &str), end: (&str, &str)) -> io::Result<()> {
+    w.create_element("ssd:Connection")
+        .with_attributes([
+            ("startElement", start.0),
+            ("startConnector", start.1),
+            ("endElement", end.0),
+            ("endConnector", end.1),
+        ])
         .write_empty()?;
     Ok(())
-}
-
-/// The connectors of one element: its parameters exposed by the system, then `extra`.
-fn element_connectors(element: &str, extra: &[Connector]) -> Vec<Connector> {
-    let mut list: Vec<Connector> = SYSTEM_PARAMETERS
-        .iter()
-        .filter(|p| p.1 == element)
-        .map(|&(name, _, unit, _, _)| (name, Kind::Parameter, unit, ""))
-        .collect();
-    list.extend_from_slice(extra);
-    list.extend(
-        SYSTEM_OUTPUTS
-            .iter()
-            .filter(|o| o.1 == element)
-            .map(|&(name, _, unit)| (name, Kind::Output, unit, "")),
-    );
-    list
 }
 
 fn write_system(w: &mut Writer<Vec<u8>>, stop_time: f64) -> io::Result<()> {
@@ -214,68 +164,55 @@ fn write_system(w: &mut Writer<Vec<u8>>, stop_time: f64) -> io::Result<()> {
             (
                 "description",
                 "Pulse-step saccade generator driving the horizontal eye plant: generator.N1 -> \
-                 eye.N1, generator.N2 -> eye.N2",
+                 eye.N1, generator.N2 -> eye.N2; a 10 deg saccade, the plant's time constants \
+                 bound to the generator's for it",
             ),
         ])
         .write_inner_content(|w| {
-            let mut system: Vec<Connector> = SYSTEM_PARAMETERS
-                .iter()
-                .map(|&(name, _, unit, _, description)| (name, Kind::Parameter, unit, description))
-                .collect();
-            system.extend(
-                SYSTEM_OUTPUTS
-                    .iter()
-                    .map(|&(name, _, unit)| (name, Kind::Output, unit, "")),
-            );
-            connectors(w, &system)?;
-            parameter_binding(w)?;
             w.create_element("ssd:Elements").write_inner_content(|w| {
-                component(
-                    w,
-                    GENERATOR,
-                    "saccade_generator",
-                    &element_connectors(
-                        GENERATOR,
-                        &[
-                            ("N1", Kind::Output, "gf", ""),
-                            ("N2", Kind::Output, "gf", ""),
-                        ],
-                    ),
-                )?;
-                component(
-                    w,
-                    EYE,
-                    "eye",
-                    &element_connectors(
-                        EYE,
-                        &[("N1", Kind::Input, "gf", ""), ("N2", Kind::Input, "gf", "")],
-                    ),
-                )
+                component(w, GENERATOR, "saccade_generator", GENERATOR_CONNECTORS)?;
+                component(w, EYE, "eye", EYE_CONNECTORS)
             })?;
             w.create_element("ssd:Connections")
                 .write_inner_content(|w| {
                     for drive in ["N1", "N2"] {
-                        connection(w, (Some(GENERATOR), drive), (Some(EYE), drive))?;
-                    }
-                    for &(name, element, ..) in SYSTEM_PARAMETERS {
-                        connection(w, (None, name), (Some(element), name))?;
-                    }
-                    for &(name, element, _) in SYSTEM_OUTPUTS {
-                        connection(w, (Some(element), name), (None, name))?;
+                        connection(w, (GENERATOR, drive), (EYE, drive))?;
                     }
                     Ok(())
                 })?;
             Ok(())
         })?;
     write_units(w)?;
+    let step = real(BASE_STEP);
     w.create_element("ssd:DefaultExperiment")
         .with_attributes([("startTime", "0.0"), ("stopTime", real(stop_time).as_str())])
-        .write_empty()?;
+        .write_inner_content(|w| {
+            w.create_element("ssd:Annotations")
+                .write_inner_content(|w| {
+                    w.create_element("ssc:Annotation")
+                        .with_attribute(("type", "com.opensimulationplatform"))
+                        .write_inner_content(|w| {
+                            w.create_element("osp:Algorithm").write_inner_content(|w| {
+                                w.create_element("osp:FixedStepAlgorithm")
+                                    .with_attribute(("baseStepSize", step.as_str()))
+                                    .write_empty()?;
+                                Ok(())
+                            })?;
+                            Ok(())
+                        })?;
+                    Ok(())
+                })?;
+            Ok(())
+        })?;
     Ok(())
 }
 
-/// The system's defaults (a 10 deg saccade) as an inline parameter set.
-fn parameter_binding(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
+/// A component's bound values as an inline parameter set.
+fn parameter_binding(
+    w: &mut Writer<Vec<u8>>,
+    set_name: &str,
+    bound: &[&(&str, &str, &str, f64)],
+) -> io::Result<()> {
     w.create_element("ssd:ParameterBindings")
         .write_inner_content(|w| {
             w.create_element("ssd:ParameterBinding")
@@ -283,26 +220,10 @@ fn parameter_binding(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
                     w.create_element("ssd:ParameterValues")
                         .write_inner_content(|w| {
                             w.create_element("ssv:ParameterSet")
-                                .with_attributes([("version", "1.0"), ("name", "saccade_10deg")])
+                                .with_attributes([("version", "1.0"), ("name", set_name)])
                                 .write_inner_content(|w| {
-                                    w.create_element("ssv:Parameters").write_inner_content(
-                                        |w| {
-                                            for &(name, _, unit, value, _) in SYSTEM_PARAMETERS {
-                                                w.create_element("ssv:Parameter")
-                                                    .with_attribute(("name", name))
-                                                    .write_inner_content(|w| {
-                                                        w.create_element("ssv:Real")
-                                                            .with_attributes([
-                                                                ("value", real(value).as_str()),
-                                                                ("unit", unit),
-                                                            ])
-                                                            .write_empty()?;
-                                                        Ok(())
-                                                    })?;
-                                            }
-                                            Ok(())
-                                        },
-                                    )?;
+                                    w.create_element("ssv:Parameters")
+                                        .write_inner_content(|w| parameters(w, bound))?;
                                     Ok(())
                                 })?;
                             Ok(())
@@ -311,6 +232,20 @@ fn parameter_binding(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
                 })?;
             Ok(())
         })?;
+    Ok(())
+}
+
+fn parameters(w: &mut Writer<Vec<u8>>, bound: &[&(&str, &str, &str, f64)]) -> io::Result<()> {
+    for &&(_, name, unit, value) in bound {
+        w.create_element("ssv:Parameter")
+            .with_attribute(("name", name))
+            .write_inner_content(|w| {
+                w.create_element("ssv:Real")
+                    .with_attributes([("value", real(value).as_str()), ("unit", unit)])
+                    .write_empty()?;
+                Ok(())
+            })?;
+    }
     Ok(())
 }
 
@@ -335,6 +270,7 @@ pub fn system_structure(stop_time: f64) -> String {
                 ("xmlns:ssc", NS_SSC),
                 ("xmlns:ssd", NS_SSD),
                 ("xmlns:ssv", NS_SSV),
+                ("xmlns:osp", NS_OSP),
                 ("version", "1.0"),
                 ("name", SYSTEM_NAME),
                 (
@@ -376,8 +312,8 @@ mod tests {
     use super::*;
 
     #[test]
-    fn every_element_input_is_connected_once() {
-        let ssd = system_structure(0.3);
+    fn every_connection_joins_two_components() {
+        let ssd = system_structure(0.5);
         for drive in ["N1", "N2"] {
             let needle = format!(
                 "startElement=\"generator\" startConnector=\"{drive}\" endElement=\"eye\" \
@@ -385,17 +321,31 @@ mod tests {
             );
             assert_eq!(ssd.matches(&needle).count(), 1, "{needle}\n{ssd}");
         }
+        assert_eq!(ssd.matches("<ssd:Connection ").count(), 2, "{ssd}");
+        assert_eq!(ssd.matches("startElement=").count(), 2);
+        assert_eq!(ssd.matches("endElement=").count(), 2);
     }
 
     #[test]
-    fn every_system_parameter_reaches_its_element() {
+    fn every_bound_parameter_is_a_connector_of_its_component() {
         let ssd = system_structure(0.5);
-        for &(name, element, ..) in SYSTEM_PARAMETERS {
-            let needle = format!(
-                "startConnector=\"{name}\" endElement=\"{element}\" endConnector=\"{name}\""
+        for &(element, name, ..) in BOUND_PARAMETERS {
+            let component = ssd
+                .split("<ssd:Component ")
+                .find(|c| c.starts_with(&format!("name=\"{element}\"")))
+                .expect("component");
+            assert!(
+                component.contains(&format!(
+                    "<ssd:Connector name=\"{name}\" kind=\"parameter\">"
+                )),
+                "{name}"
             );
-            assert_eq!(ssd.matches(&needle).count(), 1, "{needle}");
+            assert!(
+                component.contains(&format!("<ssv:Parameter name=\"{name}\">")),
+                "{name}"
+            );
         }
-        assert!(ssd.contains("<ssd:DefaultExperiment startTime=\"0.0\" stopTime=\"0.5\"/>"));
+        assert!(ssd.contains("<ssd:DefaultExperiment startTime=\"0.0\" stopTime=\"0.5\">"));
+        assert!(ssd.contains("<osp:FixedStepAlgorithm baseStepSize=\"0.001\"/>"));
     }
 }

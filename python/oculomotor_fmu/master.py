@@ -1,10 +1,6 @@
-"""The coupled saccade, generator FMU driving the eye FMU. Three ways to run it:
-
-``simulate_ssp_saccade``  saccade.ssp with fmpy's SSP runner (fmpy.ssp.simulation.simulate_ssp),
-                          with the two corrections that runner needs (see its docstring).
-``build_container``       fmu-manipulation-toolbox's fmucontainer: the SSP as one FMU.
-``CoupledSaccade``        a small fixed-step master in this process over one generator and one
-                          eye instance, reused for any number of saccades (figures, sweeps).
+"""The coupled saccade, generator FMU driving the eye FMU, in this process: ``CoupledSaccade``,
+a small fixed-step master over one generator and one eye instance, reused for any number of
+saccades (figures, sweeps). The SSP and the tools that run it are in ``oculomotor_fmu.ssp``.
 
 The plant's activation time constants depend on the amplitude (docs/model.md section 5). The
 generator calculates them: every calculatedParameter of the generator that is also a
@@ -195,78 +191,6 @@ def coupled_parameters(fmus: FmuFiles, amplitude: float, **options) -> dict[str,
     calculated = generator_values(fmus.generator, amplitude, **options)
     values.update({f"eye.{k}": v for k, v in calculated.items() if k in plant})
     return values
-
-
-# ----------------------------------------------------------------------------------------
-# fmpy's SSP runner
-# ----------------------------------------------------------------------------------------
-
-def ssp_parameter_set(fmus: FmuFiles, amplitude: float, plant: Mapping[str, object] | None = None,
-                      **options):
-    """fmpy ParameterSet for simulate_ssp: fmpy's runner ignores the SSD's parameter
-    bindings and applies only the set it is given, by element-qualified name
-    (``generator.amplitude``, ``eye.tau1_act``). ``plant`` adds further eye parameters."""
-    from fmpy.ssp.ssd import Parameter, ParameterSet
-
-    from .parameters import ParameterSpace
-
-    space = ParameterSpace.of(fmus)
-    values = coupled_parameters(fmus, amplitude, **options)
-    values.update({f"eye.{k}": v for k, v in (plant or {}).items()})
-    parameters = []
-    for name, value in values.items():
-        declared = space.resolve(name)
-        fmi_value = declared.to_fmi(value)
-        kind = "Integer" if declared.type == "Enumeration" else declared.type
-        parameters.append(Parameter(name=name, type=kind, value=fmi_value))
-    return ParameterSet(name="saccade", parameters=parameters)
-
-
-def simulate_ssp_saccade(fmus: FmuFiles, amplitude: float = 10.0, step_size: float = 1e-3,
-                         stop_time: float = 0.3, warmup: float = 1.0,
-                         ssp: Path | None = None, plant: Mapping[str, object] | None = None,
-                         **options) -> np.ndarray:
-    """One coupled saccade through fmpy's SSP runner (``ssp``: default the fmu directory's).
-
-    What that runner does at the connection: every step it first steps every FMU, then copies
-    each output to the inputs connected to it, so the plant's step from t uses the
-    generator's output at t (its value after the previous step): a zero-order hold, as when
-    the plant is driven directly. But the runner starts every connector at 0.0 and does not
-    read the outputs after initialization, so the plant's first step sees N1 = N2 = 0; and each
-    result row is labelled with the start time of its step while holding the values at its
-    end. This function starts ``warmup`` seconds before 0 (the rest before the saccade absorbs
-    the zero-drive first step), relabels the rows with the time of their values, and returns
-    only t >= 0. ``options`` are generator parameters, ``plant`` eye parameters.
-    """
-    from fmpy.ssp.simulation import simulate_ssp
-
-    result = simulate_ssp(str(require(ssp or fmus.ssp)), start_time=-warmup,
-                          stop_time=stop_time, step_size=step_size,
-                          parameter_set=ssp_parameter_set(fmus, amplitude, plant,
-                                                                **options))
-    result = result.copy()
-    result["time"] = result["time"] + step_size
-    keep = (result["time"] > -1e-9) & (result["time"] < stop_time + 1e-9)
-    out = result[keep]
-    out["time"] = np.round(out["time"] / step_size) * step_size
-    return out
-
-
-# ----------------------------------------------------------------------------------------
-# fmu-manipulation-toolbox's container
-# ----------------------------------------------------------------------------------------
-
-def build_container(ssp: Path, out_dir: Path, step_size: float = 1e-3) -> Path:
-    """Turns the SSP into one FMU with fmucontainer (in this process) and returns its path.
-    The container's internal step is fixed here (``step_size``)."""
-    from fmu_manipulation_toolbox.assembly import Assembly
-
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    shutil.copy(require(ssp), out_dir / "saccade.ssp")
-    assembly = Assembly("saccade.ssp", default_step_size=step_size, fmu_directory=out_dir)
-    assembly.make_fmu()
-    return out_dir / "saccade.fmu"
 
 
 def record(step, read, names: list[str], stop_time: float, step_size: float) -> np.ndarray:

@@ -1,28 +1,34 @@
-"""One coupled saccade: saccade_generator.fmu driving eye.fmu as saccade.ssp, run with fmpy's
-SSP runner, the plant's time constants being those the generator calculates for the amplitude.
+"""One coupled saccade: saccade_generator.fmu driving eye.fmu as saccade.ssp, run with an SSP
+tool (fmpy's SSP runner, or libcosim on a copy of the SSP with the saccade's parameters bound),
+the plant's time constants being those the generator calculates for the amplitude.
 
 Writes OUT_DIR/saccade_<A>deg.csv (time, theta, theta_dot, F_t1, F_t2, a1, a2, N1, N2) and
 OUT_DIR/saccade_<A>deg.png (angle, velocity and tendon forces against time), then prints the
 time constants, peak velocity, duration (5 % of peak velocity) and final angle.
 
   oculomotor-fmu saccade --amplitude -25 --set pulse_max=250 --set eye.B=0.05
+  oculomotor-fmu saccade --amplitude 20 --tool libcosim
 """
 
 from __future__ import annotations
 
 import argparse
+import tempfile
 from pathlib import Path
 
 from .fmus import FmuFiles, default_stop_time, require
-from .master import simulate_ssp_saccade
+from .master import coupled_parameters
 from .metrics import saccade_metrics
 from .parameters import ParameterError, ParameterSpace, parse_assignment, split_by_element
 
 NAME = "saccade"
-HELP = "one coupled saccade through saccade.ssp: CSV, PNG and its metrics"
+HELP = "one coupled saccade through saccade.ssp (fmpy or libcosim): CSV, PNG and its metrics"
+
+OUTPUTS = ["theta", "theta_dot", "F_t1", "F_t2", "a1", "a2"]
 
 
-def add_arguments(p: argparse.ArgumentParser) -> None:
+def add_saccade_arguments(p: argparse.ArgumentParser) -> None:
+    """The options that choose one saccade (also those of the `ssp` subcommand)."""
     p.add_argument("--amplitude", type=float, default=10.0,
                    help="saccade amplitude, deg (default 10; negative: towards muscle 2)")
     p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
@@ -32,18 +38,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="cap on the agonist pulse height, gf (same as --set pulse_max=GF)")
     p.add_argument("--antagonist-floor", action="store_true",
                    help="floor the antagonist step at 0 gf (matters above 27.8 deg)")
-    p.add_argument("--step", type=float, default=1e-3, help="communication step, s "
-                   "(default 1e-3; use a step that divides the switch times)")
-    p.add_argument("--stop-time", type=float, default=None,
-                   help="s (default: the FMUs' DefaultExperiment stopTime)")
-    p.add_argument("--ssp", type=Path, default=None,
-                   help="the SSP to run (default FMU_DIR/saccade.ssp)")
-    p.add_argument("--out-dir", type=Path, default=Path("target") / "saccade")
 
 
-def run(args) -> int:
-    fmus = FmuFiles.at(args.fmu_dir, ssp=args.ssp is None)
-    ssp = require(args.ssp) if args.ssp is not None else fmus.ssp
+def saccade_settings(fmus: FmuFiles, args) -> tuple[float, dict, dict]:
+    """(amplitude, generator options, plant values) from the options, checked against the
+    FMUs' declarations (ParameterError)."""
     space = ParameterSpace.of(fmus)
     assignments = {}
     for text in args.set:
@@ -60,34 +59,61 @@ def run(args) -> int:
     if amplitude_parameter in assignments:
         raise ParameterError("give the amplitude with --amplitude")
     options, plant = split_by_element(assignments)
+    return args.amplitude, options, plant
 
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    add_saccade_arguments(p)
+    p.add_argument("--tool", choices=("fmpy", "libcosim"), default="fmpy",
+                   help="fmpy's SSP runner (default) or libcosim (the SSP's own fixed step, "
+                        "1 ms)")
+    p.add_argument("--step", type=float, default=1e-3, help="communication step of fmpy's "
+                   "runner, s (default 1e-3; use a step that divides the switch times)")
+    p.add_argument("--stop-time", type=float, default=None,
+                   help="s (default: the FMUs' DefaultExperiment stopTime)")
+    p.add_argument("--ssp", type=Path, default=None,
+                   help="the SSP to run (default FMU_DIR/saccade.ssp)")
+    p.add_argument("--out-dir", type=Path, default=Path("target") / "saccade")
+
+
+def run(args) -> int:
+    from . import ssp as tools
+
+    fmus = FmuFiles.at(args.fmu_dir, ssp=args.ssp is None)
+    ssp = require(args.ssp) if args.ssp is not None else fmus.ssp
+    amplitude, options, plant = saccade_settings(fmus, args)
     stop_time = args.stop_time if args.stop_time is not None else default_stop_time(fmus.eye)
 
     import numpy as np
 
-    r = simulate_ssp_saccade(fmus, args.amplitude, step_size=args.step, stop_time=stop_time,
-                             ssp=ssp, plant=plant, **options)
+    if args.tool == "libcosim":
+        with tempfile.TemporaryDirectory(prefix="oculomotor-fmu-") as tmp:
+            bound = tools.bind_saccade(fmus, Path(tmp) / "saccade.ssp", amplitude, plant,
+                                       ssp=ssp, **options)
+            r = tools.simulate_libcosim(bound, stop_time)
+    else:
+        r = tools.simulate_ssp_saccade(fmus, amplitude, step_size=args.step,
+                                       stop_time=stop_time, ssp=ssp, plant=plant, **options)
     t = r["time"]
-    outputs = ["theta", "theta_dot", "F_t1", "F_t2", "a1", "a2"]
-    from .master import coupled_parameters
-    taus = {k.split(".", 1)[1]: v for k, v in coupled_parameters(fmus, args.amplitude,
-                                                                   **options).items()
+    taus = {k.split(".", 1)[1]: v
+            for k, v in coupled_parameters(fmus, amplitude, **options).items()
             if k.startswith("eye.")}
     taus.update({k: v for k, v in plant.items() if k in taus})
 
-    label = f"{args.amplitude:g}deg"
+    label = f"{amplitude:g}deg"
     args.out_dir.mkdir(parents=True, exist_ok=True)
     csv_path = args.out_dir / f"saccade_{label}.csv"
-    # eye.N1/N2: the drive the plant receives on the step that starts at each row's time
-    data = np.column_stack([t] + [r[n] for n in outputs] + [r["eye.N1"], r["eye.N2"]])
+    # N1/N2: the drive the plant receives on the step that starts at each row's time
+    columns = OUTPUTS + ["N1", "N2"]
+    data = np.column_stack([t] + [r[n] for n in columns])
     with open(csv_path, "w") as f:          # shortest round-trip float repr
-        f.write(",".join(["time"] + outputs + ["N1", "N2"]) + "\n")
+        f.write(",".join(["time"] + columns) + "\n")
         for row in data:
             f.write(",".join(repr(float(x)) for x in row) + "\n")
 
     m = saccade_metrics(t, r["theta"], r["theta_dot"])
     png_path = args.out_dir / f"saccade_{label}.png"
-    plot(r, m, args.amplitude, png_path)
+    plot(r, m, amplitude, png_path, args.tool)
 
     print(f"wrote {csv_path}")
     print(f"wrote {png_path}")
@@ -100,7 +126,7 @@ def run(args) -> int:
     return 0
 
 
-def plot(r, m: dict, amplitude: float, path: Path) -> None:
+def plot(r, m: dict, amplitude: float, path: Path, tool: str = "fmpy") -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -111,7 +137,7 @@ def plot(r, m: dict, amplitude: float, path: Path) -> None:
     ax[0].axhline(amplitude, color="0.6", ls=":", lw=1)
     ax[0].set_ylabel("eye angle θ (deg)")
     ax[0].set_title(f"{amplitude:g}° coupled saccade: saccade_generator.fmu → eye.fmu "
-                    "(saccade.ssp, fmpy)")
+                    f"(saccade.ssp, {tool})")
     ax[1].plot(ms, r["theta_dot"], "k")
     ax[1].axvspan(m["t_start"] * 1e3, m["t_end"] * 1e3, color="0.9")
     ax[1].set_ylabel("velocity θ̇ (deg/s)")

@@ -16,7 +16,7 @@ import reference as ref
 from oculomotor_fmu import cli
 from oculomotor_fmu.parameters import Parameter, ParameterError, ParameterSpace
 
-COMMANDS = ("saccade", "figures", "sweep")
+COMMANDS = ("saccade", "figures", "sweep", "ssp")
 
 
 def console_script():
@@ -42,7 +42,8 @@ def test_every_subcommand_has_help_with_fmu_dir(command, capsys):
 
 @pytest.mark.parametrize("command,extra", [("saccade", []), ("figures", []),
                                            ("sweep", ["--amplitudes", "10", "--output",
-                                                      "x.csv"])])
+                                                      "x.csv"]),
+                                           ("ssp", ["--output", "x.csv"])])
 def test_missing_fmus_name_the_build_command(command, extra, tmp_path):
     r = subprocess.run([console_script(), command, "--fmu-dir", str(tmp_path / "nothing"),
                         *extra], capture_output=True, text=True, timeout=60, cwd=tmp_path)

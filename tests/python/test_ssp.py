@@ -1,6 +1,7 @@
 """The coupled system target/fmu/saccade.ssp: generator FMU -> eye FMU.
 
-Each way of running it (fmpy's SSP runner, fmucontainer's single FMU, the in-process master of
+Each way of running it (libcosim on the SSP as shipped and on copies with other parameters
+bound, fmpy's SSP runner, fmucontainer's single FMU, the in-process master of
 oculomotor_fmu.master) must reproduce the eye FMU driven directly with the seed's
 pulse-step as reference.py writes it, with model.md 5's time constants."""
 
@@ -16,6 +17,7 @@ import reference as ref
 from conftest import REPO_ROOT
 from oculomotor_fmu import cli
 from oculomotor_fmu import master as ss
+from oculomotor_fmu import ssp as tools
 
 AMPLITUDES = [10.0, -20.0, 30.0]
 STOP = 0.3
@@ -36,9 +38,12 @@ def direct(fmus):
             for A in AMPLITUDES}
 
 
-def system_parameters(fmus, amplitude):
-    """The container's parameters (the SSP's system parameters) for one saccade."""
-    return {k.split(".", 1)[1]: v for k, v in ss.coupled_parameters(fmus, amplitude).items()}
+def container_parameters(fmus, amplitude):
+    """The container's parameters for one saccade: fmucontainer names them after the FMU
+    files (saccade_generator.amplitude, eye.tau1_act)."""
+    files = {"generator": "saccade_generator", "eye": "eye"}
+    return {f"{files[k.split('.')[0]]}.{k.split('.', 1)[1]}": v
+            for k, v in ss.coupled_parameters(fmus, amplitude).items()}
 
 
 def max_error(result, expected, name="theta"):
@@ -55,7 +60,7 @@ def max_error(result, expected, name="theta"):
 # the SSD
 # ----------------------------------------------------------------------------------------
 
-def test_ssd_validates_and_connects_the_drives(ssp_file):
+def test_ssd_validates_and_every_connection_joins_two_components(ssp_file):
     from fmpy.ssp.ssd import read_ssd
     ssd = read_ssd(str(ssp_file), validate=True)       # against the SSP 1.0 schema
     system = ssd.system
@@ -63,13 +68,21 @@ def test_ssd_validates_and_connects_the_drives(ssp_file):
     assert sorted(e.name for e in system.elements) == ["eye", "generator"]
     links = {(c.startElement, c.startConnector, c.endElement, c.endConnector)
              for c in system.connections}
-    assert ("generator", "N1", "eye", "N1") in links
-    assert ("generator", "N2", "eye", "N2") in links
-    assert (None, "amplitude", "generator", "amplitude") in links
-    for tau in PLANT_TIME_CONSTANTS:
-        assert (None, tau, "eye", tau) in links
-    kinds = {c.name: c.kind for c in system.connectors}
-    assert kinds["amplitude"] == "parameter" and kinds["theta"] == "output"
+    assert links == {("generator", "N1", "eye", "N1"), ("generator", "N2", "eye", "N2")}
+    kinds = {e.name: {c.name: c.kind for c in e.connectors} for e in system.elements}
+    assert kinds["generator"]["amplitude"] == "parameter"
+    assert kinds["eye"]["theta"] == "output" and kinds["eye"]["tau1_act"] == "parameter"
+
+
+def test_the_bindings_are_the_generators_values(fmus, ssp_file):
+    """The shipped SSP binds a 10 deg saccade: the plant's time constants that the generator
+    FMU calculates for the bound amplitude."""
+    system = tools.read_system(ssp_file)
+    amplitude = float(system.bindings["generator"]["amplitude"])
+    assert amplitude == 10.0
+    calculated = ss.generator_values(fmus.generator, amplitude, PLANT_TIME_CONSTANTS)
+    assert {k: float(v) for k, v in system.bindings["eye"].items()} == calculated
+    assert system.base_step == 1e-3
 
 
 def test_one_default_experiment(fmus, ssp_file):
@@ -94,7 +107,7 @@ def test_one_default_experiment(fmus, ssp_file):
 
 @pytest.mark.parametrize("amplitude", AMPLITUDES)
 def test_fmpy_runner_reproduces_the_directly_driven_plant(fmus, direct, amplitude):
-    r = ss.simulate_ssp_saccade(fmus, amplitude, step_size=1e-3, stop_time=STOP, warmup=1.0)
+    r = tools.simulate_ssp_saccade(fmus, amplitude, step_size=1e-3, stop_time=STOP, warmup=1.0)
     assert max_error(r, direct[amplitude]) < 1e-6
     assert max_error(r, direct[amplitude], "F_t1") < 1e-5
     assert np.max(np.abs(r["theta"])) > 0.9 * abs(amplitude)
@@ -105,7 +118,7 @@ def test_fmpy_runner_feeds_zero_on_its_first_step(fmus, direct):
     the first step [0, h) and the pulse-step after it: the connection is a zero-order hold of
     the generator's output at the step's start, except that the runner starts it at 0."""
     h = 1e-3
-    r = ss.simulate_ssp_saccade(fmus, 10.0, step_size=h, stop_time=STOP, warmup=0.0)
+    r = tools.simulate_ssp_saccade(fmus, 10.0, step_size=h, stop_time=STOP, warmup=0.0)
     seed = ref.pulse_step(10.0, 0.05)
     zero_first = ref.Segments(np.r_[0.0, h, seed.t[1:]], np.r_[0.0, seed.N1],
                               np.r_[0.0, seed.N2])
@@ -118,7 +131,7 @@ def test_fmpy_runner_error_shrinks_with_the_step(fmus, direct):
     """Without the warm-up the error of the zero first step is proportional to h."""
     errors = {}
     for h in (1e-3, 1e-4, 1e-5):
-        r = ss.simulate_ssp_saccade(fmus, 10.0, step_size=h, stop_time=STOP, warmup=0.0)
+        r = tools.simulate_ssp_saccade(fmus, 10.0, step_size=h, stop_time=STOP, warmup=0.0)
         on_grid = r[np.isclose(r["time"] / 1e-3, np.round(r["time"] / 1e-3), atol=1e-6)]
         errors[h] = max_error(on_grid, direct[10.0])
     print("fmpy runner, no warm-up: max |theta - direct| =", errors)
@@ -135,7 +148,7 @@ def test_time_constants_must_be_bound(ssp_file, direct):
     unbound = ParameterSet(parameters=[Parameter(name="generator.amplitude", value=30.0)])
     r = simulate_ssp(str(ssp_file), start_time=-1.0, stop_time=STOP, step_size=1e-3,
                      parameter_set=unbound)
-    theta = r["theta"][r["time"] > -0.5e-3][: len(direct[30.0]) - 1]
+    theta = r["eye.theta"][r["time"] > -0.5e-3][: len(direct[30.0]) - 1]
     assert np.max(np.abs(theta - direct[30.0]["theta"][1:])) > 0.3
 
 
@@ -145,13 +158,14 @@ def test_time_constants_must_be_bound(ssp_file, direct):
 
 @pytest.fixture(scope="module")
 def container_fmu(ssp_file, tmp_path_factory):
-    """Built with the fmucontainer command line, as a user would."""
+    """Built with the fmucontainer command line, as a user would, from the description the
+    package derives from the SSP (its FMUs and connections; every parameter exposed)."""
     out = tmp_path_factory.mktemp("container")
-    (out / "saccade.ssp").write_bytes(ssp_file.read_bytes())
+    description = tools.container_description(ssp_file, out, step_size=1e-3)
     fmucontainer = REPO_ROOT / ".venv" / "bin" / "fmucontainer"
     command = [str(fmucontainer)] if fmucontainer.exists() else \
         [sys.executable, "-m", "fmu_manipulation_toolbox.cli.fmucontainer"]
-    r = subprocess.run(command + ["-container", "saccade.ssp:1e-3", "-fmu-directory", str(out)],
+    r = subprocess.run(command + ["-container", description.name, "-fmu-directory", str(out)],
                        capture_output=True, text=True, timeout=300, cwd=out)
     assert r.returncode == 0, r.stdout + r.stderr
     path = out / "saccade.fmu"
@@ -165,23 +179,80 @@ def test_container_interface(container_fmu):
     assert validate_fmu(str(container_fmu)) == []
     md = read_model_description(str(container_fmu))
     var = {v.name: v for v in md.modelVariables}
-    assert var["amplitude"].causality == "parameter"
+    assert var["saccade_generator.amplitude"].causality == "parameter"
     for tau in PLANT_TIME_CONSTANTS:
-        assert var[tau].causality == "parameter"
+        assert var[f"eye.{tau}"].causality == "parameter"
     for n in OUTPUTS:
         assert var[n].causality == "output"
+    assert float(md.defaultExperiment.stopTime) == 0.5       # one default experiment
 
 
 @pytest.mark.parametrize("amplitude", AMPLITUDES)
 def test_container_reproduces_the_directly_driven_plant(fmus, container_fmu, direct, amplitude):
-    """fmpy runs the container with the bound parameters; the container's own master (parallel
-    mode) reads the outputs after initialization and holds each over the next step, so the
-    result matches the directly driven plant to round-off at the container's 1 ms step."""
+    """fmpy runs the container with the saccade's parameters; the container's own master
+    (parallel mode) reads the outputs after initialization and holds each over the next step,
+    so the result matches the directly driven plant to round-off at the container's 1 ms
+    step."""
     from fmpy import simulate_fmu
-    r = simulate_fmu(str(container_fmu), start_values=system_parameters(fmus, amplitude),
+    r = simulate_fmu(str(container_fmu), start_values=container_parameters(fmus, amplitude),
                      output=list(OUTPUTS), stop_time=STOP, output_interval=1e-3)
     assert max_error(r, direct[amplitude]) < 1e-9
     assert max_error(r, direct[amplitude], "F_t2") < 1e-9
+
+
+# ----------------------------------------------------------------------------------------
+# libcosim (Open Simulation Platform): a strict SSP importer
+# ----------------------------------------------------------------------------------------
+
+def test_libcosim_runs_the_ssp_as_shipped(fmus, ssp_file, direct):
+    """libcosim loads saccade.ssp unchanged (its bindings: 10 deg and the generator's time
+    constants for it; its OSP fixed step, 1 ms; its stop time) and reproduces the directly
+    driven plant and the in-process master."""
+    r = tools.simulate_libcosim(ssp_file)
+    assert r["time"][-1] == pytest.approx(0.5) and len(r) == 501
+    n = len(direct[10.0])
+    assert max_error(r[:n], direct[10.0]) < 1e-9
+    assert max_error(r[:n], direct[10.0], "F_t1") < 1e-9
+    master = ss.CoupledSaccade(fmus)
+    try:
+        expected = master.run(10.0, stop_time=0.5, step_size=1e-3)
+    finally:
+        master.close()
+    assert max_error(r, expected) < 1e-12
+
+
+@pytest.mark.parametrize("amplitude", [-20.0, 30.0])
+def test_libcosim_runs_a_copy_with_another_saccade_bound(fmus, direct, amplitude, tmp_path):
+    """The amplitude and the generator's time constants for it, bound on the components of a
+    copy (`oculomotor-fmu ssp`), are what libcosim applies: the result is the directly driven
+    plant of that amplitude, not the 10 deg defaults."""
+    path = tmp_path / "bound.ssp"
+    assert cli.main(["ssp", "--fmu-dir", str(fmus.directory), "--amplitude", str(amplitude),
+                     "--output", str(path)]) == 0
+    bound = tools.read_system(path).bindings
+    assert float(bound["generator"]["amplitude"]) == amplitude
+    assert {k: float(v) for k, v in bound["eye"].items()} == \
+        pytest.approx(ref.pulse_step_taus(amplitude), rel=1e-12)
+    r = tools.simulate_libcosim(path, stop_time=STOP)
+    assert max_error(r, direct[amplitude]) < 1e-9
+    assert max_error(r, direct[amplitude], "F_t2") < 1e-9
+    from fmpy.ssp.ssd import read_ssd
+    read_ssd(str(path), validate=True)                   # still valid SSP 1.0
+
+
+def test_a_bound_plant_parameter_reaches_libcosim(fmus, tmp_path):
+    """A plant parameter bound with --set (Fig. 7: no muscle viscosity, a tenth of the globe
+    damping) changes libcosim's saccade exactly as it changes the in-process master's."""
+    path = tools.bind_saccade(fmus, tmp_path / "fig7.ssp", 10.0, plant={"Bm": 0.0, "B": 0.006})
+    r = tools.simulate_libcosim(path, stop_time=STOP)
+    master = ss.CoupledSaccade(fmus)
+    try:
+        low = master.run(10.0, stop_time=STOP, step_size=1e-3, plant={"Bm": 0.0, "B": 0.006})
+        nominal = master.run(10.0, stop_time=STOP, step_size=1e-3)
+    finally:
+        master.close()
+    assert max_error(r, low) < 1e-12
+    assert max_error(r, nominal) > 0.1
 
 
 # ----------------------------------------------------------------------------------------
@@ -202,9 +273,10 @@ def test_in_process_master_reproduces_the_directly_driven_plant(fmus, direct):
 # the README's main job
 # ----------------------------------------------------------------------------------------
 
-def test_demo_runs_the_coupled_saccade(fmus, tmp_path, capsys, direct):
+@pytest.mark.parametrize("tool", ["fmpy", "libcosim"])
+def test_demo_runs_the_coupled_saccade(fmus, tmp_path, capsys, direct, tool):
     assert cli.main(["saccade", "--amplitude", "-20", "--stop-time", "0.3", "--out-dir",
-                     str(tmp_path), "--fmu-dir", str(fmus.directory)]) == 0
+                     str(tmp_path), "--fmu-dir", str(fmus.directory), "--tool", tool]) == 0
     printed = capsys.readouterr().out
     assert "peak velocity" in printed and "final angle" in printed
     assert (tmp_path / "saccade_-20deg.png").stat().st_size > 10_000
