@@ -161,11 +161,18 @@ def connect(scheduler: str | None, workers: int | None,
 
     if scheduler:
         try:
-            return Client(scheduler, timeout=timeout)
+            client = Client(scheduler, timeout=timeout)
         except Exception as e:     # OSError, TimeoutError, ValueError for a bad address
             raise CommandError(f"cannot reach the Dask scheduler at {scheduler} within "
                                f"{timeout:g} s ({type(e).__name__}: {e}); nothing was run") \
                 from None
+        try:
+            client.wait_for_workers(1, timeout=timeout)
+        except TimeoutError:
+            client.close()
+            raise CommandError(f"the Dask cluster at {scheduler} has no workers (waited "
+                               f"{timeout:g} s); nothing was run") from None
+        return client
     cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
                            processes=True, dashboard_address=None,
                            silence_logs=logging.ERROR)
@@ -194,6 +201,7 @@ def run_sweep(fmus: FmuFiles, grid: Grid, stop_time: float, step: float,
               scheduler: str | None = None, workers: int | None = None,
               progress: bool = True, timeout: float = DEFAULT_CONNECT_TIMEOUT) -> list[dict]:
     """Runs every run of the grid on Dask; the rows in grid order."""
+    from dask.base import tokenize
     from distributed import as_completed
 
     runs = grid.runs()
@@ -204,9 +212,11 @@ def run_sweep(fmus: FmuFiles, grid: Grid, stop_time: float, step: float,
         if scheduler:
             ship_package(client)
         [shared] = client.scatter([fmu_bytes], broadcast=True)
+        # task keys from the run's content: equal runs share a result, different sweeps on
+        # one cluster never mix theirs
         futures = [client.submit(simulate_run, run, shared, key, stop_time, step,
-                                 key=f"saccade-{key[:12]}-{stop_time!r}-{step!r}-{i}")
-                   for i, run in enumerate(runs)]
+                                 key=f"saccade-{tokenize(run, key, stop_time, step)}")
+                   for run in runs]
         from tqdm import tqdm
         with tqdm(total=len(futures), desc="sweep", unit="saccade", file=sys.stderr,
                   disable=not progress) as bar:
@@ -283,6 +293,8 @@ def run(args) -> int:
             import pyarrow  # noqa: F401
         except ImportError:
             raise CommandError("Parquet output needs pyarrow (pip install pyarrow)") from None
+    if args.workers is not None and args.workers < 1:
+        raise CommandError("--workers must be at least 1")
     if args.scheduler and args.workers is not None:
         raise CommandError("--workers is for the local cluster; the cluster at --scheduler "
                            "has its own workers")

@@ -85,6 +85,36 @@ def local_csv(fmus, tmp_path_factory):
     return out
 
 
+def wait_listening(port: int, timeout: float = 60.0) -> None:
+    deadline = time.monotonic() + timeout
+    while True:
+        with socket.socket() as s:
+            if s.connect_ex(("127.0.0.1", port)) == 0:
+                return
+        assert time.monotonic() < deadline, f"nothing listens on port {port}"
+        time.sleep(0.2)
+
+
+def start_dask(processes: list, args: list[str], folder: Path) -> None:
+    """Starts `dask ARGS` in ``folder`` (its own process group, output in log.txt)."""
+    with open(folder / "log.txt", "w") as log:
+        processes.append(subprocess.Popen([str(BIN / "dask"), *args], cwd=folder, stdout=log,
+                                          stderr=subprocess.STDOUT, start_new_session=True))
+
+
+def stop_dask(processes: list) -> None:
+    """Stops what start_dask started: SIGTERM to each process group, SIGKILL after 15 s."""
+    for p in processes:
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGTERM)
+    for p in processes:
+        try:
+            p.wait(timeout=15)
+        except subprocess.TimeoutExpired:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.wait()
+
+
 @pytest.fixture(scope="module")
 def dask_cluster(tmp_path_factory):
     """`dask scheduler` and two `dask worker` processes, each in its own temporary folder;
@@ -94,9 +124,7 @@ def dask_cluster(tmp_path_factory):
     processes = []
 
     def start(args, folder):
-        log = open(folder / "log.txt", "w")
-        processes.append(subprocess.Popen([str(BIN / "dask"), *args], cwd=folder, stdout=log,
-                                          stderr=subprocess.STDOUT, start_new_session=True))
+        start_dask(processes, args, folder)
 
     try:
         start(["scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
@@ -121,15 +149,7 @@ def dask_cluster(tmp_path_factory):
         assert all("this worker has no checkout" in a for a in answers.values()), answers
         yield address
     finally:
-        for p in processes:
-            if p.poll() is None:
-                os.killpg(p.pid, signal.SIGTERM)
-        for p in processes:
-            try:
-                p.wait(timeout=15)
-            except subprocess.TimeoutExpired:
-                os.killpg(p.pid, signal.SIGKILL)
-                p.wait()
+        stop_dask(processes)
 
 
 @pytest.fixture(scope="module")
@@ -230,3 +250,22 @@ def test_an_unreachable_scheduler_is_an_error_not_a_local_run(fmus, tmp_path):
     assert "Traceback" not in r.stderr
     assert not out.exists()
     print(f"unreachable scheduler: exit {r.returncode} after {elapsed:.1f} s (timeout 2 s)")
+
+
+def test_a_cluster_without_workers_is_an_error(fmus, tmp_path):
+    port = free_port()
+    processes = []
+    try:
+        start_dask(processes, ["scheduler", "--host", "127.0.0.1", "--port", str(port),
+                               "--no-dashboard"], tmp_path)
+        wait_listening(port)
+        out = tmp_path / "sweep.csv"
+        r = subprocess.run([str(BIN / "oculomotor-fmu"), "sweep", "--fmu-dir",
+                            str(fmus.directory), "--amplitudes", "10", "--output", str(out),
+                            "--scheduler", f"tcp://127.0.0.1:{port}", "--timeout", "3"],
+                           capture_output=True, text=True, timeout=120)
+        assert r.returncode == 2, r.stdout + r.stderr
+        assert "has no workers" in r.stderr and "nothing was run" in r.stderr, r.stderr
+        assert not out.exists()
+    finally:
+        stop_dask(processes)
