@@ -39,9 +39,10 @@ NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
 for _prefix, _uri in NS.items():
     ET.register_namespace(_prefix, _uri)
 
-#: ssv element and connector type of each FMI type.
+#: ssv element and connector type of each FMI type. Enumerations are bound by their item's
+#: integer value (ssv:Integer): libcosim aborts the process on an ssv:Enumeration value.
 _SSV_TYPE = {"Real": "Real", "Integer": "Integer", "Boolean": "Boolean",
-             "Enumeration": "Enumeration", "String": "String"}
+             "Enumeration": "Integer", "String": "String"}
 
 
 def _q(prefixed: str) -> str:
@@ -97,9 +98,6 @@ def read_system(ssp: Path) -> System:
 def _value_text(parameter, value) -> str:
     if parameter.type == "Boolean":
         return "true" if parameter.to_fmi(value) else "false"
-    if parameter.type == "Enumeration":
-        return value if isinstance(value, str) else \
-            {v: k for k, v in parameter.items}[int(value)]
     if parameter.type == "Real":
         return repr(float(value))
     return str(parameter.to_fmi(value))

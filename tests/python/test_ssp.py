@@ -286,3 +286,21 @@ def test_demo_runs_the_coupled_saccade(fmus, tmp_path, capsys, direct, tool):
                                "N1", "N2")
     assert max_error(csv, direct[-20.0]) < 1e-6
     assert csv["N2"][np.isclose(csv["time"], 0.05)][0] == pytest.approx(55 + 11 * 20)
+
+
+def test_a_bound_boolean_reaches_libcosim(fmus, tmp_path):
+    """A Boolean generator parameter bound with --set (antagonist_floor at 35 deg, where the
+    seed's antagonist step is negative) is applied by libcosim."""
+    path = tmp_path / "floor.ssp"
+    assert cli.main(["ssp", "--fmu-dir", str(fmus.directory), "--amplitude", "35", "--set",
+                     "antagonist_floor=true", "--output", str(path)]) == 0
+    assert tools.read_system(path).bindings["generator"]["antagonist_floor"] == "true"
+    r = tools.simulate_libcosim(path, stop_time=STOP)
+    master = ss.CoupledSaccade(fmus)
+    try:
+        floored = master.run(35.0, stop_time=STOP, step_size=1e-3, antagonist_floor=True)
+        seed = master.run(35.0, stop_time=STOP, step_size=1e-3)
+    finally:
+        master.close()
+    assert max_error(r, floored) < 1e-12
+    assert max_error(r, seed) > 0.5
