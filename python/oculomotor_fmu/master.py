@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import atexit
 import shutil
+import weakref
 from pathlib import Path
 from typing import Iterable, Mapping
 
@@ -83,6 +84,8 @@ class Slave:
         # unpacked into a new directory (in unzip_dir if given), removed by close()
         self.unzipdir = extract(str(self.path), unzipdir=tempfile.mkdtemp(
             prefix=f"{self.path.stem}-", dir=unzip_dir))
+        # the directory goes with close(), or with this object, or at exit
+        self._remove_unzipdir = weakref.finalize(self, shutil.rmtree, self.unzipdir, True)
         self.variables = {v.name: v for v in self.model_description.modelVariables}
         self.vr = {name: v.valueReference for name, v in self.variables.items()}
         self.fmu = FMU2Slave(guid=self.model_description.guid, unzipDirectory=self.unzipdir,
@@ -141,7 +144,7 @@ class Slave:
     def close(self):
         self.fmu.freeInstance()
         _LOGS.pop(self._callbacks.componentEnvironment or 0, None)
-        shutil.rmtree(self.unzipdir, ignore_errors=True)
+        self._remove_unzipdir()
 
 
 def copied_time_constants(generator: Slave, eye: Slave) -> list[str]:
