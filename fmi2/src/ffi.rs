@@ -16,13 +16,49 @@ use crate::state::Snapshot;
 use crate::sys::*;
 use crate::{Log, Model};
 
-/// Tag stored in every instance, checked on every call to catch pointers that are not ours.
-const MAGIC: u64 = u64::from_be_bytes(*b"oculomot");
+/// The tag at offset 0 of every instance of model `M`: the address of `M`'s [`crate::ModelInfo`],
+/// different for every model in the process (each FMU library has its own), so that a handle of
+/// another FMU, even one built on this crate, is refused. Freed handles have the tag 0.
+fn instance_tag<M: Model>() -> u64 {
+    ptr::from_ref(M::info()) as usize as u64
+}
 
-/// What fmi2Instantiate hands out as fmi2Component.
+/// The tag at offset 0 of every FMU state of `M`: the instance tag with bit 0 set (a ModelInfo
+/// is at least 8-byte aligned), so that a state is never taken for an instance or back.
+fn state_tag<M: Model>() -> u64 {
+    instance_tag::<M>() | 1
+}
+
+/// Reads the 8-byte tag at the start of a handle the host passed, and nothing more.
+///
+/// # Safety
+/// `p` is non-NULL and points to at least 8 readable bytes: true of every handle this crate
+/// hands out (whose first field is the tag) and of any object of at least 8 bytes.
+unsafe fn read_tag(p: *const std::ffi::c_void) -> u64 {
+    // SAFETY: per this function's contract; unaligned, since a stray pointer may be anything.
+    unsafe { p.cast::<u64>().read_unaligned() }
+}
+
+/// What fmi2Instantiate hands out as fmi2Component: the tag first, at a fixed offset, then the
+/// instance and the FMU states it made (which it owns: fmi2FreeInstance frees those the host
+/// did not free, FMI 2.0 §2.1.5).
+#[repr(C)]
 struct Handle<M: Model> {
-    magic: u64,
+    tag: u64,
     instance: Instance<M>,
+    /// Every live FMU state made by this instance (from `Box::into_raw`).
+    states: Vec<*mut StateHandle<M>>,
+}
+
+impl<M: Model> Drop for Handle<M> {
+    fn drop(&mut self) {
+        for state in self.states.drain(..) {
+            // SAFETY: every registered pointer came from Box::into_raw in `store_state` and is
+            // still live: fmi2FreeFMUstate unregisters what it frees.
+            let mut owned = unsafe { Box::from_raw(state) };
+            owned.tag = 0;
+        }
+    }
 }
 
 fn status_code(status: Status) -> fmi2Status {
@@ -125,12 +161,15 @@ unsafe fn handle<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Handle<M>> {
     if c.is_null() {
         return None;
     }
-    // SAFETY: per this function's contract, c came from Box::into_raw(Box<Handle<M>>) in
-    // `instantiate` and the host calls one function of an instance at a time (FMI 2.0 §2.1.5),
-    // so no other reference to it exists during this call. The magic tag rejects most stray
-    // pointers (a best effort: a pointer that is not ours at all cannot be detected reliably).
-    let handle = unsafe { &mut *c.cast::<Handle<M>>() };
-    (handle.magic == MAGIC).then_some(handle)
+    // SAFETY: a non-NULL handle is at least 8 bytes (FMI 2.0: c comes from fmi2Instantiate of
+    // some FMU); only those 8 bytes are read before the tag says the handle is ours.
+    if unsafe { read_tag(c) } != instance_tag::<M>() {
+        return None;
+    }
+    // SAFETY: the tag says c came from Box::into_raw(Box<Handle<M>>) in `instantiate` of this
+    // model and is not freed; the host calls one function of an instance at a time (FMI 2.0
+    // §2.1.5), so no other reference to it exists during this call.
+    Some(unsafe { &mut *c.cast::<Handle<M>>() })
 }
 
 /// Runs `body` on the instance behind `c`, catching panics and logging errors.
@@ -144,11 +183,28 @@ unsafe fn call<M: Model>(
     body: impl FnOnce(&mut Instance<M>) -> CallResult,
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
+    unsafe { call_with_states::<M>(c, function, arguments, |instance, _| body(instance)) }
+}
+
+/// [`call`] for the FMU-state functions, whose body also gets the instance's registry of the
+/// FMU states it made.
+///
+/// # Safety
+/// `c` is NULL or a live instance from [`instantiate`] (FMI 2.0 calling contract).
+unsafe fn call_with_states<M: Model>(
+    c: fmi2Component,
+    function: &'static str,
+    arguments: impl FnOnce() -> String,
+    body: impl FnOnce(&mut Instance<M>, &mut Vec<*mut StateHandle<M>>) -> CallResult,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
     let Some(handle) = (unsafe { handle::<M>(c) }) else {
         // Without a valid instance there is no logger to report through.
         return fmi2Status_fmi2Error;
     };
-    let instance = &mut handle.instance;
+    let Handle {
+        instance, states, ..
+    } = handle;
     if instance.logger().enabled(LogCategory::Calls) {
         instance.logger().log(
             Status::Ok,
@@ -156,7 +212,7 @@ unsafe fn call<M: Model>(
             &format!("{function}({})", arguments()),
         );
     }
-    match catch_unwind(AssertUnwindSafe(|| body(instance))) {
+    match catch_unwind(AssertUnwindSafe(|| body(instance, states))) {
         Ok(Ok(status)) => status_code(status),
         Ok(Err(error)) => {
             instance
@@ -283,8 +339,9 @@ pub unsafe fn instantiate<M: Model>(
             Some(_) => {}
         }
         Some(Box::new(Handle {
-            magic: MAGIC,
+            tag: instance_tag::<M>(),
             instance: Instance::<M>::new(name, interface, logger),
+            states: Vec::new(),
         }))
     }));
     match result {
@@ -300,8 +357,8 @@ pub unsafe fn instantiate<M: Model>(
 pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
     // SAFETY: forwarded contract.
     if let Some(handle) = unsafe { handle::<M>(c) } {
-        handle.magic = 0;
-        // SAFETY: c came from Box::into_raw in `instantiate` and is freed exactly once (the magic
+        handle.tag = 0;
+        // SAFETY: c came from Box::into_raw in `instantiate` and is freed exactly once (the
         // tag was just cleared, so a second call is refused).
         let owned = unsafe { Box::from_raw(c.cast::<Handle<M>>()) };
         // Nothing here is expected to panic; if it did, the instance is leaked, not unwound
@@ -875,12 +932,10 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
     }
 }
 
-/// Tag stored in every FMU state handed to the host, checked when it comes back.
-const STATE_MAGIC: u64 = u64::from_be_bytes(*b"fmustate");
-
-/// What fmi2GetFMUstate hands out as fmi2FMUstate.
+/// What fmi2GetFMUstate hands out as fmi2FMUstate: the tag first, at a fixed offset.
+#[repr(C)]
 struct StateHandle<M: Model> {
-    magic: u64,
+    tag: u64,
     snapshot: Snapshot<M>,
 }
 
@@ -900,23 +955,25 @@ unsafe fn state_handle<'a, M: Model>(
     if state.is_null() {
         return Err(refuse("the FMU state pointer is NULL"));
     }
-    // SAFETY: per the contract, state came from Box::into_raw(Box<StateHandle<M>>) below and the
-    // host does not use it concurrently; the tag rejects most stray pointers (best effort).
-    let handle = unsafe { &mut *state.cast::<StateHandle<M>>() };
-    if handle.magic != STATE_MAGIC {
+    // SAFETY: a non-NULL FMU state is at least 8 bytes; only those are read before the tag says
+    // it is ours.
+    if unsafe { read_tag(state) } != state_tag::<M>() {
         return Err(refuse("not an FMU state of this FMU (or already freed)"));
     }
-    Ok(handle)
+    // SAFETY: the tag says state came from Box::into_raw(Box<StateHandle<M>>) below for this
+    // model and is not freed; the host does not use it concurrently.
+    Ok(unsafe { &mut *state.cast::<StateHandle<M>>() })
 }
 
 /// Stores `snapshot` into `*state`: overwrites the FMU state already there if `*state` is one of
-/// ours (FMI 2.0 §2.1.8), else allocates a new one.
+/// ours (FMI 2.0 §2.1.8), else allocates a new one, registered in `states` (its owner's).
 ///
 /// # Safety
 /// `state` is writable; `*state` is NULL or a live FMU state of this FMU.
 unsafe fn store_state<M: Model>(
     state: *mut fmi2FMUstate,
     snapshot: Snapshot<M>,
+    states: &mut Vec<*mut StateHandle<M>>,
     function: &'static str,
 ) -> CallResult<()> {
     if state.is_null() {
@@ -933,12 +990,13 @@ unsafe fn store_state<M: Model>(
         handle.snapshot = snapshot;
         return Ok(());
     }
-    let handle = Box::new(StateHandle {
-        magic: STATE_MAGIC,
+    let handle = Box::into_raw(Box::new(StateHandle {
+        tag: state_tag::<M>(),
         snapshot,
-    });
+    }));
+    states.push(handle);
     // SAFETY: non-NULL and writable per the contract.
-    unsafe { state.write(Box::into_raw(handle).cast()) };
+    unsafe { state.write(handle.cast()) };
     Ok(())
 }
 
@@ -951,8 +1009,8 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
     const F: &str = "fmi2GetFMUstate";
     // SAFETY: forwarded contract.
     unsafe {
-        call::<M>(c, F, String::new, |instance| {
-            store_state(state, instance.get_fmu_state()?, F)?;
+        call_with_states::<M>(c, F, String::new, |instance, states| {
+            store_state(state, instance.get_fmu_state()?, states, F)?;
             Ok(Status::Ok)
         })
     }
@@ -973,7 +1031,9 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
     }
 }
 
-/// fmi2FreeFMUstate: frees `*state` and sets it to NULL; a NULL `*state` is fine.
+/// fmi2FreeFMUstate: frees `*state`, one of the states this instance made, and sets it to NULL;
+/// a NULL `*state` is fine. A state of another instance is refused (free it with the instance
+/// that made it; fmi2FreeInstance of that instance frees it too).
 ///
 /// # Safety
 /// `c` is NULL or a live instance; `state` is NULL or writable with `*state` NULL or a live FMU
@@ -982,16 +1042,27 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstat
     const F: &str = "fmi2FreeFMUstate";
     // SAFETY: forwarded contract.
     unsafe {
-        call::<M>(c, F, String::new, |instance| {
+        call_with_states::<M>(c, F, String::new, |instance, states| {
             instance.require_fmu_state_call(F)?;
             if state.is_null() || (*state).is_null() {
                 return Ok(Status::Ok);
             }
-            let handle = state_handle::<M>(*state, F)?;
-            handle.magic = 0;
-            // SAFETY: the pointer came from Box::into_raw in `store_state` and is freed once
-            // (its tag was just cleared).
-            drop(Box::from_raw((*state).cast::<StateHandle<M>>()));
+            let target = (*state).cast::<StateHandle<M>>();
+            let Some(index) = states.iter().position(|s| *s == target) else {
+                state_handle::<M>(*state, F)?;
+                return Err(Fmi2Error::BadFmuState {
+                    function: F,
+                    reason: "it was made by another instance: free it with that one (its \
+                             fmi2FreeInstance frees it too)"
+                        .to_owned(),
+                });
+            };
+            states.swap_remove(index);
+            // SAFETY: the pointer came from Box::into_raw in `store_state`, was registered in
+            // this instance's list, and is unregistered now, so it is freed exactly once.
+            let mut owned = Box::from_raw(target);
+            owned.tag = 0;
+            drop(owned);
             state.write(ptr::null_mut());
             Ok(Status::Ok)
         })
@@ -1072,14 +1143,14 @@ pub unsafe fn de_serialize_fmu_state<M: Model>(
     const F: &str = "fmi2DeSerializeFMUstate";
     // SAFETY: forwarded contract.
     unsafe {
-        call::<M>(
+        call_with_states::<M>(
             c,
             F,
             || format!("size={size}"),
-            |instance| {
+            |instance, states| {
                 let input = slice(bytes.cast::<u8>(), size, F, "serializedState")?;
                 let snapshot = instance.deserialize_fmu_state(input)?;
-                store_state(state, snapshot, F)?;
+                store_state(state, snapshot, states, F)?;
                 Ok(Status::Ok)
             },
         )
@@ -1468,6 +1539,13 @@ mod tests {
         }
         fn do_step(&mut self, _: f64, _: f64, _: &dyn Log) -> Result<crate::Outcome, Never> {
             panic!("deliberate panic inside the model");
+        }
+        const STATE_VERSION: u32 = 1;
+        fn save(&self, _: &mut crate::state::StateWriter) {
+            let Panicky = self;
+        }
+        fn load(_: &mut crate::state::StateReader<'_>) -> Result<Self, String> {
+            Ok(Panicky)
         }
     }
 
