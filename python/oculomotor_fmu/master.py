@@ -12,7 +12,9 @@ runners, by ``coupled_parameters``.
 from __future__ import annotations
 
 import atexit
+import itertools
 import shutil
+import threading
 import weakref
 from pathlib import Path
 from typing import Iterable, Mapping
@@ -32,7 +34,9 @@ STATUS_LABELS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
 # fmpy's native logger proxy (it formats the C varargs) keeps one logger per process, so there
 # is one logger here too, dispatching each message by the instance's componentEnvironment.
 _LOGS: dict[int, list[tuple[int, str]]] = {}
+_ENVIRONMENTS = itertools.count(1)       # next() is atomic: Slaves of several threads
 _LOGGER = None
+_LOGGER_LOCK = threading.Lock()
 
 
 def _log_message(environment, instance_name, status, category, message):
@@ -51,9 +55,10 @@ def _callbacks(log: list) -> object:
     from fmpy.fmi2 import defaultCallbacks, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
 
     global _LOGGER
-    if _LOGGER is None:
-        _LOGGER = fmi2CallbackLoggerTYPE(_log_message)
-    environment = max(_LOGS, default=0) + 1
+    with _LOGGER_LOCK:        # one logger object, alive for the process
+        if _LOGGER is None:
+            _LOGGER = fmi2CallbackLoggerTYPE(_log_message)
+    environment = next(_ENVIRONMENTS)
     _LOGS[environment] = log
     callbacks = fmi2CallbackFunctions()
     callbacks.logger = _LOGGER

@@ -31,6 +31,7 @@ import itertools
 import math
 import os
 import sys
+import threading
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -107,14 +108,16 @@ def parse_grid(space: ParameterSpace, amplitudes: str, assignments: list[str]) -
 # The task (runs on the workers)
 # ----------------------------------------------------------------------------------------
 
-_MASTERS: dict[str, CoupledSaccade] = {}
+# One master per worker thread (an FMU instance takes one call at a time), by FMU digest.
+_THREAD = threading.local()
 
 
 def _master(key: str, fmu_bytes: tuple[bytes, bytes]) -> CoupledSaccade:
-    """The worker process's coupled master for these FMU bytes, made on first use: the FMUs
+    """This worker thread's coupled master for these FMU bytes, made on first use: the FMUs
     are written and unpacked into the Dask worker's local directory (removed by Dask with
     the worker), or a temporary directory outside a worker."""
-    if key not in _MASTERS:
+    masters = _THREAD.__dict__.setdefault("masters", {})
+    if key not in masters:
         import tempfile
         try:
             from distributed import get_worker
@@ -125,8 +128,8 @@ def _master(key: str, fmu_bytes: tuple[bytes, bytes]) -> CoupledSaccade:
         files = FmuFiles(directory)
         files.eye.write_bytes(fmu_bytes[0])
         files.generator.write_bytes(fmu_bytes[1])
-        _MASTERS[key] = CoupledSaccade(files, unzip_dir=directory)
-    return _MASTERS[key]
+        masters[key] = CoupledSaccade(files, unzip_dir=directory)
+    return masters[key]
 
 
 def simulate_run(run: dict, fmu_bytes: tuple[bytes, bytes], key: str, stop_time: float,

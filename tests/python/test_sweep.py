@@ -1,9 +1,10 @@
 """`oculomotor-fmu sweep` on Dask: a 2-process local cluster, and a cluster of `dask
-scheduler` and two `dask worker` processes on 127.0.0.1, started here in other temporary
-folders, whose workers cannot import the package from any checkout or install (a preload
-script refuses it; the sweep uploads its code). The two runs must write identical files; the
-rows are checked against reference.py; refused and discarded runs are rows with an error;
-bad names and values and an unreachable scheduler are refused before anything runs."""
+scheduler` and two `dask worker` processes on 127.0.0.1 (two threads and one), started here
+in other temporary folders, whose workers cannot import the package from any checkout or
+install (a preload script refuses it; the sweep uploads its code). The two runs must write
+identical files; the rows are checked against reference.py; refused and discarded runs are
+rows with an error; bad names and values, an unreachable scheduler and one without workers
+are refused before anything runs."""
 
 from __future__ import annotations
 
@@ -132,7 +133,8 @@ def dask_cluster(tmp_path_factory):
         for k in range(2):
             folder = tmp_path_factory.mktemp(f"worker{k}")
             (folder / "no_checkout.py").write_text(NO_CHECKOUT)
-            start(["worker", address, "--nthreads", "1", "--no-dashboard", "--preload",
+            # one worker of two threads (each thread has its own FMU instances), one of one
+            start(["worker", address, "--nthreads", str(2 - k), "--no-dashboard", "--preload",
                    str(folder / "no_checkout.py"), "--local-directory", str(folder)], folder)
         def probe():           # nested: pickled by value, runs on workers without the package
             try:
