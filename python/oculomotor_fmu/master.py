@@ -187,6 +187,35 @@ def generator_values(generator_fmu: Path, amplitude: float, names: Iterable[str]
     return values
 
 
+def check_with_fmus(fmus: FmuFiles, values) -> None:
+    """Sets each (Parameter, value) on a fresh instance of its FMU, one at a time, before
+    anything runs: a value that the FMU refuses whatever the other parameters are (e.g. 0 for
+    a parameter that must be > 0, which modelDescription.xml cannot say) is a ParameterError
+    with the FMU's message. Values valid alone but not together are refused at
+    initialization, by the run."""
+    from .parameters import ParameterError
+
+    slaves: dict[str, Slave] = {}
+    refused = []
+    try:
+        for parameter, value in values:
+            if parameter.fmu not in slaves:
+                path = fmus.generator if parameter.fmu == "generator" else fmus.eye
+                slaves[parameter.fmu] = Slave(path, f"check_{parameter.fmu}")
+            slave = slaves[parameter.fmu]
+            slave.log.clear()
+            try:
+                slave.set({parameter.name: value})
+            except Exception:
+                logged = "; ".join(m for s, m in slave.log if s > 0) or "refused"
+                refused.append(f"{parameter.qualified} = {value!r}: {logged}")
+    finally:
+        for slave in slaves.values():
+            slave.close()
+    if refused:
+        raise ParameterError("the FMUs refuse " + "; ".join(refused))
+
+
 def coupled_parameters(fmus: FmuFiles, amplitude: float, **options) -> dict[str, object]:
     """The parameters of one coupled saccade by element-qualified name: the generator's
     (``generator.amplitude`` and ``options``) and the plant's time constants that the

@@ -17,7 +17,7 @@ import tempfile
 from pathlib import Path
 
 from .fmus import FmuFiles, default_stop_time, require
-from .master import coupled_parameters
+from .master import check_with_fmus, coupled_parameters
 from .metrics import saccade_metrics
 from .parameters import ParameterError, ParameterSpace, parse_assignment, split_by_element
 
@@ -58,6 +58,7 @@ def saccade_settings(fmus: FmuFiles, args) -> tuple[float, dict, dict]:
     amplitude_parameter.check(args.amplitude)
     if amplitude_parameter in assignments:
         raise ParameterError("give the amplitude with --amplitude")
+    check_with_fmus(fmus, assignments.items())
     options, plant = split_by_element(assignments)
     return args.amplitude, options, plant
 

@@ -37,7 +37,7 @@ from pathlib import Path
 
 from .errors import CommandError
 from .fmus import FmuFiles, default_stop_time
-from .master import CoupledSaccade, FmuError
+from .master import CoupledSaccade, FmuError, check_with_fmus
 from .metrics import saccade_metrics
 from .parameters import Parameter, ParameterError, ParameterSpace, parse_assignment
 
@@ -302,6 +302,7 @@ def run(args) -> int:
         raise CommandError("--workers is for the local cluster; the cluster at --scheduler "
                            "has its own workers")
     grid = parse_grid(ParameterSpace.of(fmus), args.amplitudes, args.set)
+    check_with_fmus(fmus, [(axis.parameter, v) for axis in grid.axes for v in axis.values])
     stop_time = args.stop_time if args.stop_time is not None else default_stop_time(fmus.eye)
     if not (args.step > 0 and stop_time > 0):
         raise CommandError("--step and --stop-time must be positive")

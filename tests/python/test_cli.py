@@ -118,10 +118,14 @@ def test_boolean_integer_and_enumeration_values():
         enumeration.parse("euler")
 
 
-def test_saccade_refuses_a_bad_value_before_running(fmus, tmp_path, capsys):
-    assert cli.main(["saccade", "--fmu-dir", str(fmus.directory), "--set", "eye.B=-1",
+@pytest.mark.parametrize("setting,message", [
+    ("eye.B=-1", "eye.B = -1"),                                   # below the declared min
+    ("Kt=0", "Kt = 0 rejected: it must be finite and > 0"),      # the FMU's own check
+])
+def test_saccade_refuses_a_bad_value_before_running(fmus, tmp_path, capsys, setting, message):
+    assert cli.main(["saccade", "--fmu-dir", str(fmus.directory), "--set", setting,
                      "--out-dir", str(tmp_path)]) == 2
-    assert "eye.B = -1" in capsys.readouterr().err
+    assert message in capsys.readouterr().err
     assert not list(tmp_path.iterdir())
 
 
