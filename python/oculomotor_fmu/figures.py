@@ -159,7 +159,8 @@ def plot(numbers: dict, traces: dict, out_dir: Path) -> list[Path]:
     cmap = plt.get_cmap("coolwarm")
     for k, w in enumerate(PULSE_WIDTHS_MS):
         r = traces[("fig5", w)]
-        style = dict(color="k", lw=2) if w == 20 else dict(color=cmap(k / (len(PULSE_WIDTHS_MS) - 1)), lw=1)
+        shade = cmap(k / (len(PULSE_WIDTHS_MS) - 1))
+        style = dict(color="k", lw=2) if w == 20 else dict(color=shade, lw=1)
         ax[0].plot(r["time"] * 1e3, r["theta"], label=f"{w} ms", **style)
         ax[1].plot(r["time"] * 1e3, r["theta_dot"], **style)
     ax[0].axhline(10.0, color="0.6", ls=":", lw=1)
