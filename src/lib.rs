@@ -11,7 +11,9 @@ pub mod variables;
 
 use fmi2::{Log, ModelInfo, Outcome};
 
-use model::{Drives, Parameters, PlantState, STATE_COUNT};
+use fmi2::instance::Interface;
+use fmi2::state::{StateReader, StateWriter};
+use model::{Drives, Parameters, PlantState, STATE_COUNT, TimeConstants};
 use solver::StepFailure;
 
 /// Settings of the integrator and of the step-failure check.
@@ -31,12 +33,32 @@ impl SolverSettings {
     };
 }
 
+/// The most RK4 substeps that one fmi2DoStep takes, so that every call returns promptly (about
+/// 0.2 s of CPU in a release build): a step that needs more is refused with fmi2Discard and the
+/// state kept, and the master can split it. At the default 10 µs substep this allows steps up to
+/// 10 s.
+pub const MAX_SUBSTEPS_PER_STEP: u64 = 1_000_000;
+
 /// Why the plant refused to initialize or to step.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PlantError {
     /// A communication step failed; the caller keeps the state before it.
     #[error(transparent)]
     Step(#[from] StepFailure),
+    /// The step needs more substeps than one call may take ([`MAX_SUBSTEPS_PER_STEP`]).
+    #[error(
+        "a step of {step} s needs {substeps} RK4 substeps of at most rk4_substep = {substep} s, \
+         but one fmi2DoStep takes at most {MAX_SUBSTEPS_PER_STEP}: take smaller communication \
+         steps"
+    )]
+    TooManySubsteps {
+        /// The communication step, s.
+        step: f64,
+        /// Substeps it would need (saturated).
+        substeps: u64,
+        /// The largest substep in force, s.
+        substep: f64,
+    },
     /// The parameters give no finite primary-position equilibrium.
     #[error("the primary-position equilibrium is not finite for these parameters: {0:?}")]
     NonFiniteEquilibrium(PlantState),
@@ -89,8 +111,17 @@ impl Plant {
         Outcome::Warning
     }
 
-    /// Integrates one communication step in place (the FMI layer calls this on a copy).
-    pub fn advance(&mut self, time: f64, step: f64) -> Result<(), StepFailure> {
+    /// Integrates one communication step in place (the FMI layer calls this on a copy), refusing
+    /// a step of more than [`MAX_SUBSTEPS_PER_STEP`] substeps.
+    pub fn advance(&mut self, time: f64, step: f64) -> Result<(), PlantError> {
+        let substeps = solver::substep_count(step, self.solver.rk4_substep);
+        if substeps > MAX_SUBSTEPS_PER_STEP {
+            return Err(PlantError::TooManySubsteps {
+                step,
+                substeps,
+                substep: self.solver.rk4_substep,
+            });
+        }
         self.state = solver::integrate(
             &self.parameters,
             &self.state,
@@ -226,39 +257,139 @@ impl fmi2::Model for Plant {
         Ok(())
     }
 
-    /// Every settable variable (table order), then the 10 states and the warn-once flag.
-    fn save(&self, out: &mut Vec<f64>) {
-        for variable in variables::VARIABLES.iter().filter(|v| v.settable()) {
-            out.push(fmi2::value_bits(variable.read(self, 0.0)));
+    /// Version 1: the 17 physical parameters and 4 time constants (in [`Parameters`] order),
+    /// rk4_substep, theta_max, the two drives, the 10 states, the warn-once flag.
+    const STATE_VERSION: u32 = 1;
+
+    /// A co-simulation step that ends with |θ| > theta_max is discarded, so no co-simulation
+    /// state is beyond it (Model Exchange states are the environment's).
+    fn check_reachable(&self, interface: Interface) -> Result<(), String> {
+        let (theta, limit) = (self.state.theta, self.solver.theta_max);
+        if interface == Interface::CoSimulation && theta.abs() > limit {
+            return Err(format!(
+                "theta = {theta} deg is beyond theta_max = {limit} deg: no co-simulation step \
+                 ends there"
+            ));
         }
-        out.extend_from_slice(&self.state.to_array());
-        out.push(if self.negative_tendon_reported {
-            1.0
-        } else {
-            0.0
-        });
+        Ok(())
     }
 
-    fn load(&mut self, values: &[f64]) -> Result<(), String> {
-        let mut values = values.iter().copied();
-        let mut next = || values.next().ok_or("too few values".to_owned());
-        for variable in variables::VARIABLES.iter().filter(|v| v.settable()) {
-            fmi2::load_variable(self, variable, next()?)?;
+    fn save(&self, out: &mut StateWriter) {
+        let Plant {
+            parameters,
+            solver,
+            drives,
+            state,
+            negative_tendon_reported,
+        } = self;
+        let Parameters {
+            globe_inertia,
+            globe_damping,
+            globe_stiffness,
+            tendon_stiffness,
+            node_mass,
+            muscle_viscosity,
+            passive_linear,
+            passive_quadratic,
+            passive_constant,
+            force_length_slope,
+            hill_a,
+            hill_b,
+            eccentric_slope,
+            primary_drive,
+            primary_shortening,
+            muscle1_time_constants,
+            muscle2_time_constants,
+        } = parameters;
+        out.f64s(&[
+            *globe_inertia,
+            *globe_damping,
+            *globe_stiffness,
+            *tendon_stiffness,
+            *node_mass,
+            *muscle_viscosity,
+            *passive_linear,
+            *passive_quadratic,
+            *passive_constant,
+            *force_length_slope,
+            *hill_a,
+            *hill_b,
+            *eccentric_slope,
+            *primary_drive,
+            *primary_shortening,
+        ]);
+        for TimeConstants {
+            activation,
+            deactivation,
+        } in [muscle1_time_constants, muscle2_time_constants]
+        {
+            out.f64s(&[*activation, *deactivation]);
         }
-        let mut z = [0.0; STATE_COUNT];
-        for value in z.iter_mut() {
-            *value = next()?;
-        }
-        self.state = PlantState::from_array(z);
-        if !self.state.is_finite() {
-            return Err(format!("non-finite state {:?}", self.state));
-        }
-        self.negative_tendon_reported = match next()? {
-            0.0 => false,
-            1.0 => true,
-            other => return Err(format!("warn-once flag {other}")),
+        let SolverSettings {
+            rk4_substep,
+            theta_max,
+        } = solver;
+        out.f64s(&[*rk4_substep, *theta_max]);
+        let Drives { muscle1, muscle2 } = drives;
+        out.f64s(&[*muscle1, *muscle2]);
+        out.f64s(&state.to_array());
+        out.bool(*negative_tendon_reported);
+    }
+
+    fn load(input: &mut StateReader<'_>) -> Result<Self, String> {
+        let [
+            globe_inertia,
+            globe_damping,
+            globe_stiffness,
+            tendon_stiffness,
+            node_mass,
+            muscle_viscosity,
+            passive_linear,
+            passive_quadratic,
+            passive_constant,
+            force_length_slope,
+            hill_a,
+            hill_b,
+            eccentric_slope,
+            primary_drive,
+            primary_shortening,
+        ] = input.f64s()?;
+        let [activation1, deactivation1, activation2, deactivation2] = input.f64s()?;
+        let parameters = Parameters {
+            globe_inertia,
+            globe_damping,
+            globe_stiffness,
+            tendon_stiffness,
+            node_mass,
+            muscle_viscosity,
+            passive_linear,
+            passive_quadratic,
+            passive_constant,
+            force_length_slope,
+            hill_a,
+            hill_b,
+            eccentric_slope,
+            primary_drive,
+            primary_shortening,
+            muscle1_time_constants: TimeConstants::new(activation1, deactivation1),
+            muscle2_time_constants: TimeConstants::new(activation2, deactivation2),
         };
-        Ok(())
+        let [rk4_substep, theta_max] = input.f64s()?;
+        let [muscle1, muscle2] = input.f64s()?;
+        let state = PlantState::from_array(input.f64s()?);
+        if !state.is_finite() {
+            return Err(format!("non-finite state {state:?}"));
+        }
+        Ok(Plant {
+            parameters,
+            solver: SolverSettings {
+                rk4_substep,
+                theta_max,
+            },
+            drives: Drives { muscle1, muscle2 },
+            state,
+            negative_tendon_reported: input.bool()?,
+        })
     }
 }
 

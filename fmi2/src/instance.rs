@@ -15,6 +15,23 @@ pub enum Interface {
     CoSimulation,
 }
 
+impl Interface {
+    /// The code in a serialized FMU state (fmi2Type's values).
+    pub fn code(self) -> u8 {
+        match self {
+            Interface::ModelExchange => 0,
+            Interface::CoSimulation => 1,
+        }
+    }
+
+    /// The interface of a code.
+    pub fn from_code(code: u8) -> Option<Interface> {
+        [Interface::ModelExchange, Interface::CoSimulation]
+            .into_iter()
+            .find(|i| i.code() == code)
+    }
+}
+
 /// Status of a call, as fmi2Status.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Status {
@@ -66,7 +83,7 @@ pub enum Phase {
 }
 
 impl Phase {
-    /// Every phase (the order is the serialized code).
+    /// Every phase.
     pub const ALL: [Phase; 7] = [
         Phase::Instantiated,
         Phase::InitializationMode,
@@ -79,6 +96,25 @@ impl Phase {
 }
 
 impl Phase {
+    /// The code of the phase in a serialized FMU state: explicit, so that reordering or adding
+    /// phases cannot change the meaning of stored states (0 is no phase).
+    pub fn code(self) -> u8 {
+        match self {
+            Phase::Instantiated => 1,
+            Phase::InitializationMode => 2,
+            Phase::StepComplete => 3,
+            Phase::EventMode => 4,
+            Phase::ContinuousTimeMode => 5,
+            Phase::Terminated => 6,
+            Phase::Error => 7,
+        }
+    }
+
+    /// The phase of a code.
+    pub fn from_code(code: u8) -> Option<Phase> {
+        Phase::ALL.into_iter().find(|p| p.code() == code)
+    }
+
     fn name(self) -> &'static str {
         match self {
             Phase::Instantiated => "instantiated",
@@ -127,6 +163,9 @@ mod allowed {
         EventMode,
         ContinuousTimeMode,
     ];
+    /// fmi2SetInteger, fmi2SetBoolean, fmi2SetString: not in continuous-time mode, where only
+    /// fmi2SetReal is allowed (FMI 2.0 §3.2.3).
+    pub const SET_DISCRETE: &[Phase] = &[Instantiated, InitializationMode, StepComplete, EventMode];
     pub const DO_STEP: &[Phase] = &[StepComplete];
     pub const STATUS: &[Phase] = &[StepComplete, Terminated];
     pub const OUTPUT_DERIVATIVES: &[Phase] = &[StepComplete, Terminated, ErrorPhase];
@@ -421,11 +460,13 @@ pub enum StatusKind {
     Terminated,
 }
 
-/// Relative tolerance on time comparisons (communication point against the FMU's time, stop time).
-const TIME_TOLERANCE: f64 = 1e-9;
+/// Absolute tolerance on time comparisons (communication point against the FMU's time, stop
+/// time), s: absorbs the round-off of hosts that count time differently (10 × 0.1 s against
+/// 1.0 s) and, unlike a relative tolerance, cannot hide a real mismatch at large times.
+pub const TIME_TOLERANCE: f64 = 1e-9;
 
 fn times_match(a: f64, b: f64) -> bool {
-    (a - b).abs() <= TIME_TOLERANCE * a.abs().max(b.abs()).max(1.0)
+    a == b || (a - b).abs() <= TIME_TOLERANCE
 }
 
 /// One FMU instance.
@@ -536,7 +577,6 @@ impl<M: Model> Instance<M> {
         }
         self.core.time = start_time;
         self.core.stop_time = stop_time;
-        self.core.model.set_start_time(start_time);
         Ok(Status::Ok)
     }
 
@@ -754,7 +794,7 @@ impl<M: Model> Instance<M> {
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
         self.set_values(
             "fmi2SetInteger",
-            allowed::SET,
+            allowed::SET_DISCRETE,
             &[ScalarType::Integer, ScalarType::Enumeration],
             vrs,
             values.iter().map(|v| Value::Integer(*v)),
@@ -765,7 +805,7 @@ impl<M: Model> Instance<M> {
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> CallResult {
         self.set_values(
             "fmi2SetBoolean",
-            allowed::SET,
+            allowed::SET_DISCRETE,
             &[ScalarType::Boolean],
             vrs,
             values.iter().map(|v| Value::Boolean(*v)),
@@ -776,7 +816,7 @@ impl<M: Model> Instance<M> {
     pub fn set_string(&mut self, vrs: &[u32]) -> CallResult {
         self.set_values(
             "fmi2SetString",
-            allowed::SET,
+            allowed::SET_DISCRETE,
             &[],
             vrs,
             std::iter::repeat(Value::Boolean(false)),
@@ -801,7 +841,7 @@ impl<M: Model> Instance<M> {
         if !current_time.is_finite() || !times_match(current_time, self.core.time) {
             return Err(invalid(format!(
                 "currentCommunicationPoint = {current_time} s is not the FMU's time {} s \
-                 (steps must be contiguous)",
+                 (steps must be contiguous; tolerance {TIME_TOLERANCE} s)",
                 self.core.time
             )));
         }
@@ -1271,12 +1311,14 @@ mod tests {
         fn derivatives(&self, dx: &mut [f64]) {
             dx[0] = self.u - self.k * self.x;
         }
-        fn save(&self, out: &mut Vec<f64>) {
-            out.extend([self.k, self.u, self.x]);
+        const STATE_VERSION: u32 = 1;
+        fn save(&self, out: &mut crate::state::StateWriter) {
+            let Decay { x, k, u } = self;
+            out.f64s(&[*x, *k, *u]);
         }
-        fn load(&mut self, values: &[f64]) -> Result<(), String> {
-            (self.k, self.u, self.x) = (values[0], values[1], values[2]);
-            Ok(())
+        fn load(input: &mut crate::state::StateReader<'_>) -> Result<Self, String> {
+            let [x, k, u] = input.f64s()?;
+            Ok(Decay { x, k, u })
         }
     }
 
