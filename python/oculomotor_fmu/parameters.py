@@ -43,9 +43,12 @@ class Parameter:
             return "one of " + ", ".join(name for name, _ in self.items)
         if self.type == "Boolean":
             return "true or false"
-        low = "-inf" if self.min is None else f"{self.min:g}"
-        high = "inf" if self.max is None else f"{self.max:g}"
-        return f"{self.type} in [{low}, {high}]"
+        # a bound of the smallest subnormal is how modelDescription.xml says "> 0" / "< 0"
+        low = "[-inf" if self.min is None else \
+            "(0" if self.min == math.ulp(0.0) else f"[{self.min:g}"
+        high = "inf]" if self.max is None else \
+            "0)" if self.max == -math.ulp(0.0) else f"{self.max:g}]"
+        return f"{self.type} in {low}, {high}"
 
     def parse(self, text: str):
         """The value written as ``text``, checked (ParameterError when not allowed)."""

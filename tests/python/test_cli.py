@@ -119,14 +119,24 @@ def test_boolean_integer_and_enumeration_values():
 
 
 @pytest.mark.parametrize("setting,message", [
-    ("eye.B=-1", "eye.B = -1"),                                   # below the declared min
-    ("Kt=0", "Kt = 0 rejected: it must be finite and > 0"),      # the FMU's own check
+    ("eye.B=-1", "eye.B = -1.0 is outside its declared range (Real in [0, inf] gf.s/deg)"),
+    ("Kt=0", "eye.Kt = 0.0 is outside its declared range (Real in (0, inf] gf/deg)"),
 ])
 def test_saccade_refuses_a_bad_value_before_running(fmus, tmp_path, capsys, setting, message):
     assert cli.main(["saccade", "--fmu-dir", str(fmus.directory), "--set", setting,
                      "--out-dir", str(tmp_path)]) == 2
     assert message in capsys.readouterr().err
     assert not list(tmp_path.iterdir())
+
+
+def test_values_are_checked_by_the_fmus_too(fmus, space):
+    """check_with_fmus sets each value on a fresh instance: what the FMU refuses is a
+    ParameterError with the FMU's message (here a value past the declared bound, which the
+    FMU refuses as well)."""
+    from oculomotor_fmu.master import check_with_fmus
+    check_with_fmus(fmus, [(space.resolve("eye.J"), 4.3e-5), (space.resolve("onset"), 0.1)])
+    with pytest.raises(ParameterError, match="eye.J = 0.0: J = 0 rejected: it must be finite"):
+        check_with_fmus(fmus, [(space.resolve("eye.J"), 1e-5), (space.resolve("eye.J"), 0.0)])
 
 
 # ----------------------------------------------------------------------------------------

@@ -227,7 +227,7 @@ def test_parquet_holds_the_same_rows(fmus, dask_cluster, local_csv, tmp_path):
     ("eye.B=-1,0.06", "eye.B = -1.0 is outside its declared range"),
     ("antagonist_floor=2", "antagonist_floor"),
     ("amplitude=5", "given twice"),
-    ("J=1e-5,0", "eye.J = 0.0: J = 0 rejected: it must be finite and > 0"),  # the FMU's check
+    ("J=1e-5,0", "eye.J = 0.0 is outside its declared range (Real in (0, inf]"),
 ])
 def test_bad_names_and_values_are_refused_before_running(fmus, tmp_path, capsys, setting,
                                                          message):
