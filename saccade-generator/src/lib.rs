@@ -62,7 +62,7 @@ impl Generator {
 
     /// The plant time constants for the amplitude in force, s.
     pub fn plant_time_constants(&self) -> PlantTimeConstants {
-        pulse_step::plant_time_constants(self.command.amplitude)
+        self.command.plant_time_constants()
     }
 
     /// The drives `(N1, N2)` at the current time, gf.

@@ -1,8 +1,9 @@
-//! The seed's pulse–step neural controller (docs/model.md §4.2), with the two optional changes
-//! this FMU offers: a cap on the agonist pulse height (pulse-width modulation, model.md §6) and a
-//! floor on the antagonist step. Pure, safe Rust: no FMI, no I/O.
+//! The pulse–step neural controller: the seed's law (docs/model.md §4.2), with the two optional
+//! changes this FMU offers (a cap on the agonist pulse height, pulse-width modulation, model.md §6;
+//! a floor on the antagonist step), and a human law fitted to the human main sequence
+//! ([`Law::Human`], docs/human-saccades.md). Pure, safe Rust: no FMI, no I/O.
 //!
-//! For a saccade of amplitude `A` degrees (`a = |A|`), starting at `onset`:
+//! The seed's law, for a saccade of amplitude `A` degrees (`a = |A|`), starting at `onset`:
 //!
 //! | quantity | law | unit |
 //! |---|---|---|
@@ -29,6 +30,81 @@ pub const PAUSE_EXTENSION: f64 = 6e-3;
 /// switch time by floating-point round-off (0.05 + 0.026 = 0.07600000000000001) still sees it.
 pub const SWITCH_TOLERANCE: f64 = 1e-9;
 
+/// Which pulse–step law codes the amplitude.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Law {
+    /// The seed's law (model.md §4.2): pulse 55 + 11·a gf for (10 + a) ms, agonist rise
+    /// (11.7 − 0.2·a) ms. Reproduces the paper's figures; too fast above 15 deg for a human.
+    Seed,
+    /// The human law of [`HumanCoefficients`]: a saturating burst, a width that grows with the
+    /// amplitude, a step that holds the eye on target.
+    Human,
+}
+
+/// The static gain of the nominal plant that the human law's step inverts: the step
+/// difference N_ag − N_an (gf) per degree of eye position that holds the eye at the target.
+/// From the plant's statics (model.md §2, table 4.1) with the antagonist step floored at 0:
+/// the gain that lands exactly is 3.190 ± 0.004 gf/deg over 1–50 deg (3.09 · 1.0324; the seed's
+/// 3.09 holds the eye about 3 % short).
+pub const HUMAN_STEP_GAIN: f64 = 3.19;
+
+/// The agonist's share of the step difference (the seed's 2.35 / 3.09): motoneurons of the
+/// agonist gain rate with eye position faster than the antagonist's lose it.
+pub const AGONIST_STEP_SHARE: f64 = 2.35 / 3.09;
+
+/// Agonist activation time constant of the human law, s: constant, so that the activation
+/// dynamics of the muscle do not depend on the amplitude asked for (the seed's (11.7 − 0.2·a)
+/// ms does); 12 ms gives the human skewness of about 0.45 for small saccades.
+pub const HUMAN_AGONIST_ACTIVATION: f64 = 12e-3;
+
+/// The coefficients of the human law, fitted through the FMUs to the human main sequence
+/// (docs/human-saccades.md; refit them with `oculomotor-fmu fit --main-sequence FILE.csv`).
+///
+/// With `a = |A|` and the burst's saturation `S(a) = 1 − exp(−a / burst_saturation)`:
+///
+/// | quantity | law | unit |
+/// |---|---|---|
+/// | agonist step | N0 + 0.7605 · 3.19 · a | gf |
+/// | antagonist step | max(N0 − 0.2395 · 3.19 · a, 0), the deficit added to the agonist step | gf |
+/// | agonist pulse height | N0 + tonic_share · 3.19 · a + burst_max · S(a) | gf |
+/// | agonist pulse width T1 | width_build · S(a) + width_slope · a | s |
+/// | antagonist pause | 0.5 gf for T1 + 6 ms | |
+///
+/// The pulse is a tonic part proportional to the position signal 3.19·a gf that the step
+/// holds (motoneurons add the burst to the integrator's position signal) plus a burst that
+/// saturates with the amplitude (burst neurons' firing rate saturates); the width grows with
+/// the amplitude, building up with the burst for small saccades.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HumanCoefficients {
+    /// Saturated height of the burst on top of the pulse's tonic part, gf.
+    pub burst_max: f64,
+    /// Amplitude over which the burst saturates (1 − 1/e of `burst_max`), deg.
+    pub burst_saturation: f64,
+    /// Share of the position signal `HUMAN_STEP_GAIN · a` carried by the pulse, 1.
+    pub tonic_share: f64,
+    /// Part of the pulse width that builds up with the burst, s.
+    pub width_build: f64,
+    /// Growth of the pulse width with the amplitude, s/deg.
+    pub width_slope: f64,
+}
+
+impl HumanCoefficients {
+    /// The shipped coefficients: the fit of docs/human-saccades.md to the human data of
+    /// `human_main_sequence.csv` shipped with the Python package.
+    pub const FITTED: HumanCoefficients = HumanCoefficients {
+        burst_max: 64.062,
+        burst_saturation: 7.1357,
+        tonic_share: 1.2852,
+        width_build: 15.230e-3,
+        width_slope: 1.9887e-3,
+    };
+
+    /// The burst's saturation `S(a)` at `a = |A|` deg, in 0..1.
+    pub fn saturation(&self, a: f64) -> f64 {
+        -(-a / self.burst_saturation).exp_m1()
+    }
+}
+
 /// What the controller is asked for (the generator's parameters).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SaccadeCommand {
@@ -48,6 +124,10 @@ pub struct SaccadeCommand {
     pub antagonist_floor: bool,
     /// Drive of both muscles at rest, gf (the plant's `N0`).
     pub primary_drive: f64,
+    /// Which law codes the amplitude.
+    pub law: Law,
+    /// The coefficients of [`Law::Human`] (unused by the seed's law).
+    pub human: HumanCoefficients,
 }
 
 impl SaccadeCommand {
@@ -59,8 +139,27 @@ impl SaccadeCommand {
         pulse_max: 0.0,
         antagonist_floor: false,
         primary_drive: PRIMARY_DRIVE,
+        law: Law::Seed,
+        human: HumanCoefficients::FITTED,
     };
+
+    /// The plant's time constants that go with this saccade (model.md §5).
+    pub fn plant_time_constants(&self) -> PlantTimeConstants {
+        match self.law {
+            Law::Seed => plant_time_constants(self.amplitude),
+            Law::Human => assign_time_constants(
+                self.amplitude,
+                (HUMAN_AGONIST_ACTIVATION, AGONIST_DEACTIVATION),
+            ),
+        }
+    }
 }
+
+/// Agonist deactivation time constant, s (the seed's t1d, both laws).
+pub const AGONIST_DEACTIVATION: f64 = 2.0e-3;
+
+/// Antagonist (activation, deactivation) time constants, s (the seed's, both laws).
+pub const ANTAGONIST_TIME_CONSTANTS: (f64, f64) = (1.9e-3, 2.4e-3);
 
 /// The plant's activation time constants that go with a saccade (model.md §5), s, named after
 /// the plant's parameters.
@@ -101,25 +200,47 @@ pub struct PulseStep {
 
 impl PulseStep {
     /// The pulse–step for `command` (model.md §4.2 and the options of [`SaccadeCommand`]).
+    /// The human law always floors the antagonist step; the cap and an explicit width apply to
+    /// both laws.
     pub fn new(command: &SaccadeCommand) -> PulseStep {
         let a = command.amplitude.abs();
         let n0 = command.primary_drive;
-        let mut agonist_step = n0 + 2.35 * a;
-        let mut antagonist_step = n0 - 0.74 * a;
-        if command.antagonist_floor && antagonist_step < 0.0 {
+        let (step_gain, floor) = match command.law {
+            Law::Seed => ((2.35, 0.74), command.antagonist_floor),
+            Law::Human => (
+                (
+                    AGONIST_STEP_SHARE * HUMAN_STEP_GAIN,
+                    (1.0 - AGONIST_STEP_SHARE) * HUMAN_STEP_GAIN,
+                ),
+                true,
+            ),
+        };
+        let mut agonist_step = n0 + step_gain.0 * a;
+        let mut antagonist_step = n0 - step_gain.1 * a;
+        if floor && antagonist_step < 0.0 {
             agonist_step -= antagonist_step;
             antagonist_step = 0.0;
         }
-        let seed_height = 55.0 + 11.0 * a;
+        let (law_height, law_width) = match command.law {
+            Law::Seed => (55.0 + 11.0 * a, (10.0 + a) * 1e-3),
+            Law::Human => {
+                let h = &command.human;
+                let s = h.saturation(a);
+                (
+                    n0 + h.tonic_share * HUMAN_STEP_GAIN * a + h.burst_max * s,
+                    h.width_build * s + h.width_slope * a,
+                )
+            }
+        };
         let agonist_pulse = if command.pulse_max > 0.0 {
-            seed_height.min(command.pulse_max)
+            law_height.min(command.pulse_max)
         } else {
-            seed_height
+            law_height
         };
         let pulse_duration = if command.pulse_width > 0.0 {
             command.pulse_width
         } else {
-            (10.0 + a) * 1e-3
+            law_width
         };
         PulseStep {
             towards_muscle1: command.amplitude >= 0.0,
@@ -192,8 +313,13 @@ impl PulseStep {
 /// with 2.4 ms; for a negative amplitude muscle 2 is the agonist.
 pub fn plant_time_constants(amplitude: f64) -> PlantTimeConstants {
     let a = amplitude.abs();
-    let agonist = ((11.7 - 0.2 * a) * 1e-3, 2.0e-3);
-    let antagonist = (1.9e-3, 2.4e-3);
+    assign_time_constants(amplitude, ((11.7 - 0.2 * a) * 1e-3, AGONIST_DEACTIVATION))
+}
+
+/// The agonist's (activation, deactivation) on the agonist of a saccade of `amplitude` deg, the
+/// antagonist's on the other muscle.
+fn assign_time_constants(amplitude: f64, agonist: (f64, f64)) -> PlantTimeConstants {
+    let antagonist = ANTAGONIST_TIME_CONSTANTS;
     let ((tau1_act, tau1_deact), (tau2_act, tau2_deact)) = if amplitude >= 0.0 {
         (agonist, antagonist)
     } else {
@@ -354,5 +480,109 @@ mod tests {
         assert_eq!(lines[6], "0.076,44.1,0.5");
         assert_eq!(lines[7], "0.076,44.1,13.2");
         assert_eq!(lines[8], "0.5,44.1,13.2");
+    }
+
+    fn human(amplitude: f64) -> SaccadeCommand {
+        SaccadeCommand {
+            law: Law::Human,
+            ..command(amplitude)
+        }
+    }
+
+    #[test]
+    fn human_step_holds_the_plants_static_gain_and_floors_the_antagonist() {
+        for a in [1.0, 5.0, 10.0, 20.0, 25.0, 40.0, 50.0] {
+            let p = PulseStep::new(&human(a));
+            let difference = p.agonist_step - p.antagonist_step;
+            assert!((difference - 3.19 * a).abs() < 1e-12, "{a}: {difference}");
+            assert!(p.antagonist_step >= 0.0);
+        }
+        // 20.6 / (0.2395 · 3.19) = 26.96 deg: above it the antagonist step is 0
+        let p = PulseStep::new(&human(40.0));
+        assert_eq!(p.antagonist_step, 0.0);
+        assert!((p.agonist_step - 3.19 * 40.0).abs() < 1e-12);
+        let p = PulseStep::new(&human(20.0));
+        assert!((p.agonist_step - (20.6 + 2.35 / 3.09 * 3.19 * 20.0)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn human_pulse_follows_its_coefficients() {
+        let h = HumanCoefficients::FITTED;
+        for a in [2.0, 10.0, 30.0] {
+            let p = PulseStep::new(&human(a));
+            let s = 1.0 - (-a / h.burst_saturation).exp();
+            let height = 20.6 + h.tonic_share * 3.19 * a + h.burst_max * s;
+            assert!((p.agonist_pulse - height).abs() < 1e-9, "{a}");
+            let width = h.width_build * s + h.width_slope * a;
+            assert!((p.pulse_duration - width).abs() < 1e-15, "{a}");
+            assert!((p.pause_duration - width - 6e-3).abs() < 1e-15, "{a}");
+            assert_eq!(p.antagonist_pause, 0.5);
+        }
+    }
+
+    #[test]
+    fn human_pulse_saturates_and_width_grows() {
+        let p = |a: f64| PulseStep::new(&human(a));
+        let mut previous = (20.6, 0.0, f64::INFINITY);
+        for k in 1..=50 {
+            let a = k as f64;
+            let (height, width) = (p(a).agonist_pulse, p(a).pulse_duration);
+            let rise = height - previous.0;
+            assert!(height > p(a).agonist_step, "{a} deg: no pulse");
+            assert!(
+                rise > 0.0 && width > previous.1,
+                "{a} deg: {height} gf, {width} s"
+            );
+            // smooth, no kink where the antagonist step reaches 0: ever more slowly
+            assert!(rise < previous.2, "{a} deg: the pulse rose by {rise} gf");
+            previous = (height, width, rise);
+        }
+        // a vanishing saccade has a vanishing pulse
+        let tiny = p(1e-9);
+        assert!((tiny.agonist_pulse - 20.6).abs() < 1e-6 && tiny.pulse_duration < 1e-9);
+    }
+
+    #[test]
+    fn human_law_mirrors_and_has_constant_time_constants() {
+        for a in [5.0, 30.0] {
+            let (plus, minus) = (PulseStep::new(&human(a)), PulseStep::new(&human(-a)));
+            for t in [0.0, 0.05, 0.06, 0.09, 0.2] {
+                let (n1, n2) = plus.drives_at(t);
+                assert_eq!(minus.drives_at(t), (n2, n1), "{a} deg, t = {t}");
+            }
+            let (p, m) = (
+                human(a).plant_time_constants(),
+                human(-a).plant_time_constants(),
+            );
+            assert_eq!(
+                (p.tau1_act, p.tau1_deact, p.tau2_act, p.tau2_deact),
+                (12e-3, 2.0e-3, 1.9e-3, 2.4e-3)
+            );
+            assert_eq!((m.tau1_act, m.tau1_deact), (p.tau2_act, p.tau2_deact));
+            assert_eq!((m.tau2_act, m.tau2_deact), (p.tau1_act, p.tau1_deact));
+        }
+    }
+
+    #[test]
+    fn options_apply_to_the_human_law() {
+        let capped = PulseStep::new(&SaccadeCommand {
+            pulse_max: 150.0,
+            ..human(40.0)
+        });
+        assert_eq!(capped.agonist_pulse, 150.0);
+        let wide = PulseStep::new(&SaccadeCommand {
+            pulse_width: 0.03,
+            ..human(10.0)
+        });
+        assert_eq!(wide.pulse_duration, 0.03);
+        // the seed's law is untouched by the human coefficients
+        let odd = SaccadeCommand {
+            human: HumanCoefficients {
+                burst_max: 1.0,
+                ..HumanCoefficients::FITTED
+            },
+            ..command(10.0)
+        };
+        assert_eq!(PulseStep::new(&odd), PulseStep::new(&command(10.0)));
     }
 }

@@ -32,7 +32,7 @@ fn main() {
         "{}",
         pulse_step::input_csv(&PulseStep::new(&command).segments(), stop)
     );
-    let taus = pulse_step::plant_time_constants(command.amplitude);
+    let taus = command.plant_time_constants();
     eprintln!(
         "plant time constants for {} deg: tau1_act = {} s, tau1_deact = {} s, tau2_act = {} s, \
          tau2_deact = {} s",
