@@ -43,13 +43,13 @@ pub enum Law {
 
 /// The static gain of the nominal plant that the human law's step inverts: the step
 /// difference N_ag − N_an (gf) per degree of eye position that holds the eye at the target.
-/// From the plant's statics (model.md §2, table 4.1) with the antagonist step floored at 0:
-/// the gain that lands exactly is 3.190 ± 0.004 gf/deg over 1–50 deg (3.09 · 1.0324; the seed's
-/// 3.09 holds the eye about 3 % short).
+/// From the plant's statics (model.md §2, table 4.1) with the antagonist step of
+/// [`human_step`]: the gain that holds the eye exactly on target is 3.183–3.195 gf/deg over
+/// 1–50 deg, so 3.19 holds it within 0.22 % (the seed's 3.09 holds it about 3 % short).
 pub const HUMAN_STEP_GAIN: f64 = 3.19;
 
-/// The agonist's share of the step difference (the seed's 2.35 / 3.09): motoneurons of the
-/// agonist gain rate with eye position faster than the antagonist's lose it.
+/// The agonist's share of the step difference at small amplitudes (the seed's 2.35 / 3.09):
+/// motoneurons of the agonist gain rate with eye position faster than the antagonist's lose it.
 pub const AGONIST_STEP_SHARE: f64 = 2.35 / 3.09;
 
 /// Agonist activation time constant of the human law, s: constant, so that the activation
@@ -64,13 +64,15 @@ pub const HUMAN_AGONIST_ACTIVATION: f64 = 12e-3;
 ///
 /// | quantity | law | unit |
 /// |---|---|---|
-/// | agonist step | N0 + 0.7605 · 3.19 · a | gf |
-/// | antagonist step | max(N0 − 0.2395 · 3.19 · a, 0), the deficit added to the agonist step | gf |
+/// | antagonist step | N0 · exp(−0.2395 · 3.19 · a / N0) ([`human_step`]) | gf |
+/// | agonist step | antagonist step + 3.19 · a | gf |
 /// | agonist pulse height | N0 + tonic_share · 3.19 · a + burst_max · S(a) | gf |
 /// | agonist pulse width T1 | width_build · S(a) + width_slope · a | s |
-/// | antagonist pause | 0.5 gf for T1 + 6 ms | |
+/// | antagonist pause | 0.5 gf for T1 + 6 ms · S(a) | |
 ///
-/// The pulse is a tonic part proportional to the position signal 3.19·a gf that the step
+/// The antagonist's pause outlasts the pulse by the seed's 6 ms only once the burst has
+/// saturated: a full 6 ms after a 2 ms pulse would by itself throw a 1 deg saccade 30 % beyond
+/// its target. The pulse is a tonic part proportional to the position signal 3.19·a gf that the step
 /// holds (motoneurons add the burst to the integrator's position signal) plus a burst that
 /// saturates with the amplitude (burst neurons' firing rate saturates); the width grows with
 /// the amplitude, building up with the burst for small saccades.
@@ -192,7 +194,7 @@ pub struct PulseStep {
     pub agonist_step: f64,
     /// Antagonist drive during its pause, gf.
     pub antagonist_pause: f64,
-    /// Antagonist pause T2 = T1 + 6 ms, s.
+    /// Antagonist pause T2 = T1 + 6 ms, s (human law: T1 + 6 ms · S(a)).
     pub pause_duration: f64,
     /// Antagonist drive after the pause, gf (negative above 27.8 deg without the floor).
     pub antagonist_step: f64,
@@ -200,35 +202,31 @@ pub struct PulseStep {
 
 impl PulseStep {
     /// The pulse–step for `command` (model.md §4.2 and the options of [`SaccadeCommand`]).
-    /// The human law always floors the antagonist step; the cap and an explicit width apply to
-    /// both laws.
+    /// `antagonist_floor` is the seed law's option (the human law's antagonist step is never
+    /// negative); the cap and an explicit width apply to both laws.
     pub fn new(command: &SaccadeCommand) -> PulseStep {
         let a = command.amplitude.abs();
         let n0 = command.primary_drive;
-        let (step_gain, floor) = match command.law {
-            Law::Seed => ((2.35, 0.74), command.antagonist_floor),
-            Law::Human => (
-                (
-                    AGONIST_STEP_SHARE * HUMAN_STEP_GAIN,
-                    (1.0 - AGONIST_STEP_SHARE) * HUMAN_STEP_GAIN,
-                ),
-                true,
-            ),
+        let (agonist_step, antagonist_step) = match command.law {
+            Law::Seed => {
+                let (mut agonist, mut antagonist) = (n0 + 2.35 * a, n0 - 0.74 * a);
+                if command.antagonist_floor && antagonist < 0.0 {
+                    agonist -= antagonist;
+                    antagonist = 0.0;
+                }
+                (agonist, antagonist)
+            }
+            Law::Human => human_step(a, n0),
         };
-        let mut agonist_step = n0 + step_gain.0 * a;
-        let mut antagonist_step = n0 - step_gain.1 * a;
-        if floor && antagonist_step < 0.0 {
-            agonist_step -= antagonist_step;
-            antagonist_step = 0.0;
-        }
-        let (law_height, law_width) = match command.law {
-            Law::Seed => (55.0 + 11.0 * a, (10.0 + a) * 1e-3),
+        let (law_height, law_width, pause_extension) = match command.law {
+            Law::Seed => (55.0 + 11.0 * a, (10.0 + a) * 1e-3, PAUSE_EXTENSION),
             Law::Human => {
                 let h = &command.human;
                 let s = h.saturation(a);
                 (
                     n0 + h.tonic_share * HUMAN_STEP_GAIN * a + h.burst_max * s,
                     h.width_build * s + h.width_slope * a,
+                    PAUSE_EXTENSION * s,
                 )
             }
         };
@@ -250,7 +248,7 @@ impl PulseStep {
             pulse_duration,
             agonist_step,
             antagonist_pause: ANTAGONIST_PAUSE_DRIVE,
-            pause_duration: pulse_duration + PAUSE_EXTENSION,
+            pause_duration: pulse_duration + pause_extension,
             antagonist_step,
         }
     }
@@ -314,6 +312,20 @@ impl PulseStep {
 pub fn plant_time_constants(amplitude: f64) -> PlantTimeConstants {
     let a = amplitude.abs();
     assign_time_constants(amplitude, ((11.7 - 0.2 * a) * 1e-3, AGONIST_DEACTIVATION))
+}
+
+/// The human law's step `(agonist, antagonist)` for `a = |A|` deg from the rest drive `n0`, gf:
+/// the antagonist's rate falls from `n0` with the seed's initial slope 0.2395 · 3.19 gf/deg and
+/// fades smoothly towards 0 (`n0 · exp(−0.2395 · 3.19 · a / n0)`: never negative, no kink),
+/// and the agonist's is `HUMAN_STEP_GAIN · a` above it.
+pub fn human_step(a: f64, n0: f64) -> (f64, f64) {
+    let slope = (1.0 - AGONIST_STEP_SHARE) * HUMAN_STEP_GAIN;
+    let antagonist = if n0 > 0.0 {
+        n0 * (-slope * a / n0).exp()
+    } else {
+        0.0
+    };
+    (antagonist + HUMAN_STEP_GAIN * a, antagonist)
 }
 
 /// The agonist's (activation, deactivation) on the agonist of a saccade of `amplitude` deg, the
@@ -490,19 +502,30 @@ mod tests {
     }
 
     #[test]
-    fn human_step_holds_the_plants_static_gain_and_floors_the_antagonist() {
-        for a in [1.0, 5.0, 10.0, 20.0, 25.0, 40.0, 50.0] {
+    fn human_step_holds_the_plants_static_gain_and_the_antagonist_fades() {
+        let mut previous = 20.6;
+        for a in [1.0, 5.0, 10.0, 20.0, 27.0, 40.0, 50.0] {
             let p = PulseStep::new(&human(a));
             let difference = p.agonist_step - p.antagonist_step;
             assert!((difference - 3.19 * a).abs() < 1e-12, "{a}: {difference}");
-            assert!(p.antagonist_step >= 0.0);
+            assert!(
+                p.antagonist_step > 0.0 && p.antagonist_step < previous,
+                "{a}"
+            );
+            previous = p.antagonist_step;
         }
-        // 20.6 / (0.2395 · 3.19) = 26.96 deg: above it the antagonist step is 0
+        // the seed's slope at small amplitudes: 20.6 - 0.764 a to first order
+        let p = PulseStep::new(&human(0.01));
+        assert!((p.antagonist_step - (20.6 - 0.01 * 3.19 * (1.0 - 2.35 / 3.09))).abs() < 1e-5);
+        // 20.6 exp(-0.76395 · 40 / 20.6) = 4.6734 gf
         let p = PulseStep::new(&human(40.0));
-        assert_eq!(p.antagonist_step, 0.0);
-        assert!((p.agonist_step - 3.19 * 40.0).abs() < 1e-12);
-        let p = PulseStep::new(&human(20.0));
-        assert!((p.agonist_step - (20.6 + 2.35 / 3.09 * 3.19 * 20.0)).abs() < 1e-12);
+        assert!(
+            (p.antagonist_step - 4.6734).abs() < 1e-4,
+            "{}",
+            p.antagonist_step
+        );
+        // no rest drive, no antagonist step (and no division by zero)
+        assert_eq!(human_step(10.0, 0.0), (31.9, 0.0));
     }
 
     #[test]
@@ -515,7 +538,7 @@ mod tests {
             assert!((p.agonist_pulse - height).abs() < 1e-9, "{a}");
             let width = h.width_build * s + h.width_slope * a;
             assert!((p.pulse_duration - width).abs() < 1e-15, "{a}");
-            assert!((p.pause_duration - width - 6e-3).abs() < 1e-15, "{a}");
+            assert!((p.pause_duration - width - 6e-3 * s).abs() < 1e-15, "{a}");
             assert_eq!(p.antagonist_pause, 0.5);
         }
     }
