@@ -41,6 +41,25 @@ pub enum Law {
     Human,
 }
 
+impl Law {
+    /// Every law in the order of the FMU's enumeration items (value 1, 2, ...).
+    pub const ALL: [Law; 2] = [Law::Seed, Law::Human];
+
+    /// The enumeration value of the FMU variable `law` (1 = seed, 2 = human).
+    pub fn value(self) -> i32 {
+        match self {
+            Law::Seed => 1,
+            Law::Human => 2,
+        }
+    }
+
+    /// The law of an enumeration value; the FMI layer passes only 1..=2, anything else is the
+    /// seed's law.
+    pub fn from_value(value: i32) -> Law {
+        if value == 2 { Law::Human } else { Law::Seed }
+    }
+}
+
 /// The static gain of the nominal plant that the human law's step inverts: the step
 /// difference N_ag − N_an (gf) per degree of eye position that holds the eye at the target.
 /// From the plant's statics (model.md §2, table 4.1) with the antagonist step of
@@ -60,50 +79,61 @@ pub const HUMAN_AGONIST_ACTIVATION: f64 = 12e-3;
 /// The coefficients of the human law, fitted through the FMUs to the human main sequence
 /// (docs/human-saccades.md; refit them with `oculomotor-fmu fit --main-sequence FILE.csv`).
 ///
-/// With `a = |A|` and the burst's saturation `S(a) = 1 − exp(−a / burst_saturation)`:
+/// With `a = |A|`, the burst's saturation `S(a) = 1 − exp(−a / burst_saturation)` and the
+/// width's build-up `W(a) = 1 − exp(−a / width_build_saturation)`:
 ///
 /// | quantity | law | unit |
 /// |---|---|---|
+/// | agonist pulse height | N0 + burst_max · S(a) | gf |
+/// | agonist pulse width T1 | width_build · W(a) + width_slope · a + width_curvature · a² | s |
+/// | antagonist pause | 0.5 gf for T1 + 6 ms · S(a) | |
 /// | antagonist step | N0 · exp(−0.2395 · 3.19 · a / N0) ([`human_step`]) | gf |
 /// | agonist step | antagonist step + 3.19 · a | gf |
-/// | agonist pulse height | N0 + tonic_share · 3.19 · a + burst_max · S(a) | gf |
-/// | agonist pulse width T1 | width_build · S(a) + width_slope · a | s |
-/// | antagonist pause | 0.5 gf for T1 + 6 ms · S(a) | |
 ///
-/// The antagonist's pause outlasts the pulse by the seed's 6 ms only once the burst has
-/// saturated: a full 6 ms after a 2 ms pulse would by itself throw a 1 deg saccade 30 % beyond
-/// its target. The pulse is a tonic part proportional to the position signal 3.19·a gf that the step
-/// holds (motoneurons add the burst to the integrator's position signal) plus a burst that
-/// saturates with the amplitude (burst neurons' firing rate saturates); the width grows with
-/// the amplitude, building up with the burst for small saccades.
+/// The pulse height saturates with the amplitude as the burst neurons' firing rate does; the
+/// width grows with the amplitude: it builds up over the first degrees (a pulse must last about
+/// an activation time constant to move the eye at all), then grows linearly, and faster for
+/// the largest saccades, whose saturated pulse must push for longer against the orbit's
+/// growing elastic load. The antagonist's pause outlasts the pulse by the seed's 6 ms only as
+/// the burst saturates: a full 6 ms after a 2 ms pulse would by itself throw a 1 deg saccade
+/// 30 % beyond its target. The step holds the eye on target ([`HUMAN_STEP_GAIN`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HumanCoefficients {
-    /// Saturated height of the burst on top of the pulse's tonic part, gf.
+    /// Height of the pulse above the rest drive once the burst has saturated, gf.
     pub burst_max: f64,
-    /// Amplitude over which the burst saturates (1 − 1/e of `burst_max`), deg.
+    /// Amplitude over which the burst saturates (to 1 − 1/e of `burst_max`), deg.
     pub burst_saturation: f64,
-    /// Share of the position signal `HUMAN_STEP_GAIN · a` carried by the pulse, 1.
-    pub tonic_share: f64,
-    /// Part of the pulse width that builds up with the burst, s.
+    /// Part of the pulse width that builds up over the first degrees, s.
     pub width_build: f64,
+    /// Amplitude over which that part builds up (to 1 − 1/e), deg.
+    pub width_build_saturation: f64,
     /// Growth of the pulse width with the amplitude, s/deg.
     pub width_slope: f64,
+    /// Quadratic growth of the pulse width with the amplitude, s/deg².
+    pub width_curvature: f64,
 }
 
 impl HumanCoefficients {
     /// The shipped coefficients: the fit of docs/human-saccades.md to the human data of
     /// `human_main_sequence.csv` shipped with the Python package.
     pub const FITTED: HumanCoefficients = HumanCoefficients {
-        burst_max: 64.062,
-        burst_saturation: 7.1357,
-        tonic_share: 1.2852,
-        width_build: 15.230e-3,
-        width_slope: 1.9887e-3,
+        burst_max: 303.14,
+        burst_saturation: 34.008,
+        width_build: 24.11e-3,
+        width_build_saturation: 3.7682,
+        width_slope: 0.92191e-3,
+        width_curvature: 21.43e-6,
     };
 
     /// The burst's saturation `S(a)` at `a = |A|` deg, in 0..1.
     pub fn saturation(&self, a: f64) -> f64 {
         -(-a / self.burst_saturation).exp_m1()
+    }
+
+    /// The agonist pulse width T1 at `a = |A|` deg, s.
+    pub fn width(&self, a: f64) -> f64 {
+        let build = -(-a / self.width_build_saturation).exp_m1();
+        self.width_build * build + (self.width_slope + self.width_curvature * a) * a
     }
 }
 
@@ -223,11 +253,7 @@ impl PulseStep {
             Law::Human => {
                 let h = &command.human;
                 let s = h.saturation(a);
-                (
-                    n0 + h.tonic_share * HUMAN_STEP_GAIN * a + h.burst_max * s,
-                    h.width_build * s + h.width_slope * a,
-                    PAUSE_EXTENSION * s,
-                )
+                (n0 + h.burst_max * s, h.width(a), PAUSE_EXTENSION * s)
             }
         };
         let agonist_pulse = if command.pulse_max > 0.0 {
@@ -534,9 +560,10 @@ mod tests {
         for a in [2.0, 10.0, 30.0] {
             let p = PulseStep::new(&human(a));
             let s = 1.0 - (-a / h.burst_saturation).exp();
-            let height = 20.6 + h.tonic_share * 3.19 * a + h.burst_max * s;
+            let height = 20.6 + h.burst_max * s;
             assert!((p.agonist_pulse - height).abs() < 1e-9, "{a}");
-            let width = h.width_build * s + h.width_slope * a;
+            let build = 1.0 - (-a / h.width_build_saturation).exp();
+            let width = h.width_build * build + h.width_slope * a + h.width_curvature * a * a;
             assert!((p.pulse_duration - width).abs() < 1e-15, "{a}");
             assert!((p.pause_duration - width - 6e-3 * s).abs() < 1e-15, "{a}");
             assert_eq!(p.antagonist_pause, 0.5);
