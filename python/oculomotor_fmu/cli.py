@@ -11,13 +11,13 @@ import argparse
 import sys
 from pathlib import Path
 
-from . import figures, saccade, sweep
+from . import figures, fit, saccade, sweep
 from .errors import CommandError
 from .fmus import DEFAULT_FMU_DIR, MissingFmuError
 from .parameters import ParameterError
 
 #: The subcommands, in the order of --help.
-COMMANDS = (saccade, figures, sweep)
+COMMANDS = (saccade, figures, sweep, fit)
 
 
 def parser() -> argparse.ArgumentParser:

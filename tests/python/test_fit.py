@@ -1,0 +1,140 @@
+"""`oculomotor-fmu fit --main-sequence FILE.csv` (python/oculomotor_fmu/fit.py) through the
+packaged FMUs: the shipped data reproduce the shipped coefficients, a synthetic main sequence
+made from known coefficients gives them back, the start-values file it writes is accepted by
+the generator, and bad files are refused with a clear message."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from conftest import FMU_DIR
+
+
+def run_cli(*args) -> int:
+    from oculomotor_fmu.cli import main
+    return main([*args, "--fmu-dir", str(FMU_DIR)])
+
+
+def coefficients_of(path: Path) -> dict[str, str]:
+    return dict(line.split("=", 1) for line in path.read_text().splitlines()
+                if line and not line.startswith("#"))
+
+
+@pytest.fixture(scope="module")
+def shipped_fit(tmp_path_factory, fmus):
+    """The fit of the shipped data, as a user runs it (start: the FMU's coefficients)."""
+    out = tmp_path_factory.mktemp("fit")
+    status = run_cli("fit", "--main-sequence", "shipped", "--out", str(out / "c.txt"),
+                     "--plot", str(out / "fit.png"))
+    return status, out
+
+
+def test_shipped_data_reproduce_the_shipped_coefficients(shipped_fit, fmus, capsys):
+    from fmpy import read_model_description
+    status, out = shipped_fit
+    assert status == 0
+    written = coefficients_of(out / "c.txt")
+    assert written.pop("law") == "human"
+    starts = {v.name: float(v.start)
+              for v in read_model_description(str(fmus.generator)).modelVariables
+              if v.name.startswith("human_")}
+    assert sorted(written) == sorted(starts)
+    for name, value in written.items():
+        assert float(value) == pytest.approx(starts[name], rel=0.01), name
+
+
+def test_fit_draws_the_fitted_main_sequence(shipped_fit):
+    _, out = shipped_fit
+    data = (out / "fit.png").read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10_000
+
+
+def test_the_start_values_file_is_accepted_by_the_generator(shipped_fit, capsys):
+    """As the file's header says: each line as --set of `oculomotor-fmu saccade`, and as
+    fmpy's start values."""
+    from fmpy import simulate_fmu
+    _, out = shipped_fit
+    lines = [line for line in (out / "c.txt").read_text().splitlines()
+             if not line.startswith("#")]
+    args = [x for line in lines for x in ("--set", line)]
+    assert run_cli("saccade", "--amplitude", "10", *args, "--out-dir", str(out)) == 0
+    values = {k: float(v) for k, v in coefficients_of(out / "c.txt").items() if k != "law"}
+    result = simulate_fmu(str(FMU_DIR / "saccade_generator.fmu"),
+                          start_values={**values, "law": 2, "amplitude": 10.0},  # 2 = human
+                          stop_time=0.1, output=["pulse_height"])
+    # the human pulse of 10 deg (the seed's would be 55 + 11 * 10 = 165 gf)
+    burst = values["human_burst_max"] * (1 - np.exp(-10.0 / values["human_burst_saturation"]))
+    assert result["pulse_height"][0] == pytest.approx(20.6 + burst, rel=1e-12)
+
+
+def write_csv(path: Path, header: str, rows) -> Path:
+    path.write_text(header + "\n" + "\n".join(",".join(map(str, r)) for r in rows) + "\n")
+    return path
+
+
+def test_synthetic_main_sequence_gives_back_its_coefficients(fmus, tmp_path):
+    """Data made through the FMUs from known coefficients (the shipped ones, which land on
+    target), fitted from a start 10 % off: the coefficients come back within 5 %."""
+    from oculomotor_fmu import fit, human
+    from oculomotor_fmu.master import CoupledSaccade
+
+    master = CoupledSaccade(fmus)
+    try:
+        known = human.shipped_coefficients(fmus.generator)
+        amplitudes = [5, 10, 20, 30, 40, 50]
+        rows = human.main_sequence(master, amplitudes, law="human", **known)
+        path = write_csv(tmp_path / "synthetic.csv",
+                         "amplitude,peak_velocity,peak_velocity_sd,duration_ms,duration_sd",
+                         [(r["amplitude"], r["peak_velocity"], 0.02 * r["peak_velocity"],
+                           r["duration_ms"], 0.02 * r["duration_ms"]) for r in rows])
+        data = human.read_main_sequence(path)
+        off = (0.9, 1.1, 1.1, 0.9, 1.1, 0.9)
+        start = {name: known[name] * f for name, f in zip(human.NAMES, off)}
+        result = fit.fit(master, data, start)
+    finally:
+        master.close()
+    print(f"\nrefit of synthetic data: {result.evaluations} evaluations, "
+          f"{result.seconds:.1f} s, cost {result.cost:.3g}")
+    for name in human.NAMES:
+        print(f"  {name}: known {known[name]:.6g}, start {start[name]:.6g}, "
+              f"fitted {result.coefficients[name]:.6g}")
+        assert result.coefficients[name] == pytest.approx(known[name], rel=0.05), name
+    assert np.max(np.abs(result.residuals)) < 1.0
+
+
+@pytest.mark.parametrize("header, rows, message", [
+    ("amplitude,duration_ms", [(5, 40)] * 6, "missing column(s) peak_velocity"),
+    ("amplitude,peak_velocity,peak_velocity_sd", [(5, 213, 29), (15, "fast", 50)] + [(20, 1, 1)] * 4,
+     "peak_velocity = 'fast' is not a number"),
+    ("amplitude,peak_velocity", [(5, 213), (15, 352), (20, 393), (30, 455), (40, 502)],
+     "5 data point(s) (peak velocities and durations) for 6 coefficients"),
+    ("amplitude,peak_velocity,speed", [(5, 213, 1)] * 6, "unknown column(s) speed"),
+    ("amplitude,peak_velocity", [(0, 213)] + [(10, 300)] * 5, "outside (0, 50] deg"),
+    ("amplitude,peak_velocity,peak_velocity_sd", [(5, 213, 0)] * 6, "must be positive"),
+    ("amplitude,peak_velocity,duration_sd", [(5, 213, 3)] * 6, "needs a duration_ms column"),
+])
+def test_bad_files_are_refused_clearly(tmp_path, capsys, header, rows, message):
+    path = write_csv(tmp_path / "bad.csv", header, rows)
+    assert run_cli("fit", "--main-sequence", str(path), "--out", str(tmp_path / "c.txt"),
+                   "--plot", str(tmp_path / "p.png")) == 2
+    err = capsys.readouterr().err
+    assert "oculomotor-fmu fit: error:" in err and message in err and str(path) in err, err
+    assert not (tmp_path / "c.txt").exists()
+
+
+def test_three_amplitudes_with_durations_are_enough_points(tmp_path, capsys):
+    """Points are values: 3 amplitudes with peak velocity and duration give 6 (the check
+    passes and the fit runs; --max-evaluations 1 keeps it short)."""
+    path = write_csv(tmp_path / "three.csv", "amplitude,peak_velocity,duration_ms",
+                     [(5, 213, 38), (20, 393, 80), (40, 502, 130)])
+    assert run_cli("fit", "--main-sequence", str(path), "--out", str(tmp_path / "c.txt"),
+                   "--plot", str(tmp_path / "p.png"), "--max-evaluations", "1") == 0
+    assert "fitted 6 coefficients to 3 amplitudes" in capsys.readouterr().out
+
+
+def test_missing_file_is_refused(tmp_path, capsys):
+    assert run_cli("fit", "--main-sequence", str(tmp_path / "none.csv")) == 2
+    assert "cannot be read" in capsys.readouterr().err
