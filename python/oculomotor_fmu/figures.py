@@ -8,6 +8,10 @@ Every saccade is the generator FMU driving the eye FMU (the in-process master
   OUT_DIR/fig7_oscillation.png     B_m = 0 and B = 0.006 against the nominal plant
   OUT_DIR/main_sequence.png        peak velocity and duration against amplitude, 1..40 deg,
                                    seed law and 250 gf cap, human data of docs/model.md 6.1
+  OUT_DIR/human_main_sequence.png  peak velocity and duration, 1..50 deg, seed and human laws
+                                   against the human means +- SD (oculomotor_fmu.human)
+  OUT_DIR/human_skewness.png       skewness against amplitude, both laws
+  OUT_DIR/human_velocity_profiles.png  5, 10, 20, 40 deg saccades of the human law
   OUT_DIR/figures.json             the numbers behind the figures (tests/python/test_figures.py)
 
 and prints the numbers and how long the main-sequence sweep took.
@@ -22,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import human
 from .fmus import FmuFiles
 from .master import CoupledSaccade
 from .metrics import saccade_metrics
@@ -244,9 +249,12 @@ def make_figures(fmus: FmuFiles, out_dir: Path, step: float = 1e-4) -> dict:
     master = CoupledSaccade(fmus)
     try:
         numbers, traces = compute(master, step)
+        numbers["human_law"], human_traces = human.compute_figures(master, step)
     finally:
         master.close()
     numbers["files"] = [str(p) for p in plot(numbers, traces, Path(out_dir))]
+    numbers["files"] += [str(p) for p in human.plot_figures(numbers["human_law"], human_traces,
+                                                             Path(out_dir))]
     (Path(out_dir) / "figures.json").write_text(json.dumps(numbers, indent=1))
     return numbers
 
@@ -282,5 +290,10 @@ def run(args) -> int:
                   f"{cap['duration_ms']:5.1f}   (human duration {lo:.0f}-{hi:.0f} ms)")
     print(f"main-sequence sweep: {ms['saccades']} coupled saccades in {ms['wall_time_s']:.2f} s "
           f"wall time, one process (step {numbers['step_size_s']:g} s, 0.3 s each)")
+    print("Human law (amplitude: peak velocity deg/s, duration ms, skewness, landing deg):")
+    for row in numbers["human_law"]["human"]:
+        if row["amplitude"] in (1, 2, 5, 10, 15, 20, 30, 40, 50):
+            print(f"  {row['amplitude']:>2g}: {row['peak_velocity']:6.1f}, "
+                  f"{row['duration_ms']:5.1f}, {row['skewness']:.3f}, {row['landing']:.3f}")
     return 0
 

@@ -28,7 +28,8 @@ def test_every_png_is_written(numbers):
     from pathlib import Path
     names = sorted(Path(p).name for p in numbers["files"])
     assert names == ["fig5_pulse_width.png", "fig6_phase_portraits.png", "fig7_oscillation.png",
-                     "main_sequence.png"]
+                     "human_main_sequence.png", "human_skewness.png",
+                     "human_velocity_profiles.png", "main_sequence.png"]
     for p in numbers["files"]:
         data = Path(p).read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10_000, p
@@ -110,3 +111,15 @@ def test_durations_within_the_human_range(numbers, amplitude):
     for law in ("seed", "cap250"):
         d = rows(numbers, law)[amplitude]["duration_ms"]
         assert low <= d <= high, (law, amplitude, d, low, high)
+
+
+# Human law (issue 10; every claim is also tested on its own in test_human_law.py) -----------
+
+def test_human_figure_shows_the_human_law_saturating_where_the_seed_does_not(numbers):
+    law = {law: {row["amplitude"]: row for row in numbers["human_law"][law]}
+           for law in ("human", "seed")}
+    for a, (mean, sd, _) in figures.HUMAN_PEAK_VELOCITY.items():
+        assert abs(law["human"][a]["peak_velocity"] - mean) <= sd, a
+    assert law["seed"][40]["peak_velocity"] - law["human"][40]["peak_velocity"] > 200
+    assert law["human"][5]["skewness"] > 0.4 > 0.25 > law["human"][40]["skewness"]
+    assert len(numbers["human_law"]["human"]) == len(numbers["human_law"]["seed"]) == 50
