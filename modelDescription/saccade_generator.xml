@@ -92,7 +92,7 @@
     </ScalarVariable>
     <!-- index 11 -->
     <ScalarVariable name="human_burst_saturation" valueReference="111" description="Human law: amplitude scale of the burst&apos;s saturation S (also of the antagonist pause&apos;s extension 6 ms S)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Angle" unit="deg" start="34.008" min="0.0"/>
+      <Real declaredType="Angle" unit="deg" start="34.008" min="5e-324"/>
     </ScalarVariable>
     <!-- index 12 -->
     <ScalarVariable name="human_width_build" valueReference="112" description="Human law: part of the pulse width that builds up over the first degrees; T1 = human_width_build (1 - exp(-|A| / human_width_build_saturation)) + human_width_slope |A| + human_width_curvature A^2" causality="parameter" variability="fixed" initial="exact">
@@ -100,7 +100,7 @@
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="human_width_build_saturation" valueReference="113" description="Human law: amplitude scale over which human_width_build builds up" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Angle" unit="deg" start="3.7682" min="0.0"/>
+      <Real declaredType="Angle" unit="deg" start="3.7682" min="5e-324"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="human_width_slope" valueReference="114" description="Human law: linear growth of the pulse width with the amplitude" causality="parameter" variability="fixed" initial="exact">

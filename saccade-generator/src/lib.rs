@@ -16,7 +16,7 @@ pub mod variables;
 use fmi2::state::{StateReader, StateWriter};
 use fmi2::{Interface, Log, ModelInfo, Outcome, Phase};
 
-use pulse_step::{PlantTimeConstants, PulseStep, SaccadeCommand};
+use pulse_step::{HumanCoefficients, Law, PlantTimeConstants, PulseStep, SaccadeCommand};
 
 /// Why the generator refused its parameters.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -116,8 +116,9 @@ impl fmi2::Model for Generator {
         Ok(Outcome::Ok)
     }
 
-    /// Version 1: the six parameters of [`SaccadeCommand`] in its order.
-    const STATE_VERSION: u32 = 1;
+    /// Version 2: the parameters of [`SaccadeCommand`] in its order, the law's enumeration value
+    /// and the human law's six coefficients in [`HumanCoefficients`]' order.
+    const STATE_VERSION: u32 = 2;
 
     fn save(&self, out: &mut StateWriter) {
         let Generator { command } = self;
@@ -128,16 +129,48 @@ impl fmi2::Model for Generator {
             pulse_max,
             antagonist_floor,
             primary_drive,
+            law,
+            human,
         } = command;
+        let HumanCoefficients {
+            burst_max,
+            burst_saturation,
+            width_build,
+            width_build_saturation,
+            width_slope,
+            width_curvature,
+        } = human;
         out.f64s(&[*amplitude, *onset, *pulse_width, *pulse_max]);
         out.bool(*antagonist_floor);
         out.f64(*primary_drive);
+        out.i32(law.value());
+        out.f64s(&[
+            *burst_max,
+            *burst_saturation,
+            *width_build,
+            *width_build_saturation,
+            *width_slope,
+            *width_curvature,
+        ]);
     }
 
     fn load(input: &mut StateReader<'_>) -> Result<Self, String> {
         let [amplitude, onset, pulse_width, pulse_max] = input.f64s()?;
         let antagonist_floor = input.bool()?;
         let primary_drive = input.f64()?;
+        let law_value = input.i32()?;
+        let law = Law::ALL
+            .into_iter()
+            .find(|law| law.value() == law_value)
+            .ok_or_else(|| format!("law = {law_value} is not an item of the enumeration"))?;
+        let [
+            burst_max,
+            burst_saturation,
+            width_build,
+            width_build_saturation,
+            width_slope,
+            width_curvature,
+        ] = input.f64s()?;
         Ok(Generator {
             command: SaccadeCommand {
                 amplitude,
@@ -146,6 +179,15 @@ impl fmi2::Model for Generator {
                 pulse_max,
                 antagonist_floor,
                 primary_drive,
+                law,
+                human: HumanCoefficients {
+                    burst_max,
+                    burst_saturation,
+                    width_build,
+                    width_build_saturation,
+                    width_slope,
+                    width_curvature,
+                },
             },
         })
     }
