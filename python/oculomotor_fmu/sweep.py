@@ -10,11 +10,12 @@ eye.fmu, the generator's time constants copied onto the plant), one row per run 
 NAME is any parameter of either FMU, as its modelDescription.xml declares it (Real, Integer,
 Boolean true/false, Enumeration by item name), written eye.NAME or generator.NAME where both
 FMUs have it (N0). Names and values are checked against the declarations before anything runs.
-The workers need dask, fmpy and numpy but no checkout and no FMU files: the FMUs' bytes and
-this package's code travel with the tasks. A run that an FMU refuses (a value out of its
-range, a combination refused at initialization) or discards (a step leaving |theta| <
-theta_max) is a row with its `error`; the sweep goes on. Results do not depend on where they
-ran: a local and a cluster run write identical files.
+The workers need dask, fmpy and numpy but no checkout and no FMU files: the FMUs' bytes
+travel with the tasks and this package's code is uploaded to the cluster's workers. A run
+that an FMU refuses (a value out of its range, a combination refused at initialization) or
+discards (a step taking |theta| beyond theta_max) is a row with its `error`; the sweep goes
+on. Results do not depend on where they ran: a local and a cluster run write identical
+files.
 
 Columns: amplitude (deg), one per --set parameter (as written), peak_velocity (deg/s, signed),
 duration_ms (5 % of peak velocity), final_theta (deg, at the end of the run), t_peak_ms,
@@ -30,12 +31,13 @@ import itertools
 import math
 import os
 import sys
+import threading
 from dataclasses import dataclass
 from pathlib import Path
 
 from .errors import CommandError
 from .fmus import FmuFiles, default_stop_time
-from .master import CoupledSaccade, FmuError
+from .master import CoupledSaccade, FmuError, check_with_fmus
 from .metrics import saccade_metrics
 from .parameters import Parameter, ParameterError, ParameterSpace, parse_assignment
 
@@ -106,14 +108,16 @@ def parse_grid(space: ParameterSpace, amplitudes: str, assignments: list[str]) -
 # The task (runs on the workers)
 # ----------------------------------------------------------------------------------------
 
-_MASTERS: dict[str, CoupledSaccade] = {}
+# One master per worker thread (an FMU instance takes one call at a time), by FMU digest.
+_THREAD = threading.local()
 
 
 def _master(key: str, fmu_bytes: tuple[bytes, bytes]) -> CoupledSaccade:
-    """The worker process's coupled master for these FMU bytes, made on first use: the FMUs
+    """This worker thread's coupled master for these FMU bytes, made on first use: the FMUs
     are written and unpacked into the Dask worker's local directory (removed by Dask with
     the worker), or a temporary directory outside a worker."""
-    if key not in _MASTERS:
+    masters = _THREAD.__dict__.setdefault("masters", {})
+    if key not in masters:
         import tempfile
         try:
             from distributed import get_worker
@@ -124,8 +128,8 @@ def _master(key: str, fmu_bytes: tuple[bytes, bytes]) -> CoupledSaccade:
         files = FmuFiles(directory)
         files.eye.write_bytes(fmu_bytes[0])
         files.generator.write_bytes(fmu_bytes[1])
-        _MASTERS[key] = CoupledSaccade(files, unzip_dir=directory)
-    return _MASTERS[key]
+        masters[key] = CoupledSaccade(files, unzip_dir=directory)
+    return masters[key]
 
 
 def simulate_run(run: dict, fmu_bytes: tuple[bytes, bytes], key: str, stop_time: float,
@@ -160,43 +164,62 @@ def connect(scheduler: str | None, workers: int | None,
 
     if scheduler:
         try:
-            return Client(scheduler, timeout=timeout)
+            client = Client(scheduler, timeout=timeout)
         except Exception as e:     # OSError, TimeoutError, ValueError for a bad address
             raise CommandError(f"cannot reach the Dask scheduler at {scheduler} within "
                                f"{timeout:g} s ({type(e).__name__}: {e}); nothing was run") \
                 from None
+        try:
+            client.wait_for_workers(1, timeout=timeout)
+        except TimeoutError:
+            client.close()
+            raise CommandError(f"the Dask cluster at {scheduler} has no workers (waited "
+                               f"{timeout:g} s); nothing was run") from None
+        return client
     cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
                            processes=True, dashboard_address=None,
                            silence_logs=logging.ERROR)
     return Client(cluster)
 
 
-def ship_code_with_tasks() -> None:
-    """Pickle this package's functions and classes by value, so that workers without the
-    package (no checkout, no install) can run the tasks."""
-    import cloudpickle
+def ship_package(client) -> None:
+    """Sends this package's code to every worker of the cluster (Dask's upload_file: a zip
+    on the workers' import path, also for workers that join later), so that workers need no
+    checkout and no install of it, only dask, fmpy and numpy."""
+    import tempfile
+    import zipfile
 
     import oculomotor_fmu
 
-    cloudpickle.register_pickle_by_value(oculomotor_fmu)
+    package = Path(oculomotor_fmu.__file__).parent
+    with tempfile.TemporaryDirectory(prefix="oculomotor-fmu-upload-") as tmp:
+        archive = Path(tmp) / "oculomotor_fmu.zip"
+        with zipfile.ZipFile(archive, "w") as z:
+            for source in sorted(package.glob("*.py")):
+                z.write(source, f"oculomotor_fmu/{source.name}")
+        client.upload_file(str(archive), load=True)
 
 
 def run_sweep(fmus: FmuFiles, grid: Grid, stop_time: float, step: float,
               scheduler: str | None = None, workers: int | None = None,
               progress: bool = True, timeout: float = DEFAULT_CONNECT_TIMEOUT) -> list[dict]:
     """Runs every run of the grid on Dask; the rows in grid order."""
+    from dask.base import tokenize
     from distributed import as_completed
 
     runs = grid.runs()
     fmu_bytes = (fmus.eye.read_bytes(), fmus.generator.read_bytes())
     key = hashlib.sha256(fmu_bytes[0] + b"\0" + fmu_bytes[1]).hexdigest()
-    ship_code_with_tasks()
     client = connect(scheduler, workers, timeout)
     try:
+        if scheduler:
+            ship_package(client)
         [shared] = client.scatter([fmu_bytes], broadcast=True)
+        # task keys from the run's content: equal runs share a result, different sweeps on
+        # one cluster never mix theirs
         futures = [client.submit(simulate_run, run, shared, key, stop_time, step,
-                                 key=f"saccade-{key[:12]}-{stop_time!r}-{step!r}-{i}")
-                   for i, run in enumerate(runs)]
+                                 key=f"saccade-{tokenize(run, key, stop_time, step)}")
+                   for run in runs]
         from tqdm import tqdm
         with tqdm(total=len(futures), desc="sweep", unit="saccade", file=sys.stderr,
                   disable=not progress) as bar:
@@ -273,10 +296,13 @@ def run(args) -> int:
             import pyarrow  # noqa: F401
         except ImportError:
             raise CommandError("Parquet output needs pyarrow (pip install pyarrow)") from None
+    if args.workers is not None and args.workers < 1:
+        raise CommandError("--workers must be at least 1")
     if args.scheduler and args.workers is not None:
         raise CommandError("--workers is for the local cluster; the cluster at --scheduler "
                            "has its own workers")
     grid = parse_grid(ParameterSpace.of(fmus), args.amplitudes, args.set)
+    check_with_fmus(fmus, [(axis.parameter, v) for axis in grid.axes for v in axis.values])
     stop_time = args.stop_time if args.stop_time is not None else default_stop_time(fmus.eye)
     if not (args.step > 0 and stop_time > 0):
         raise CommandError("--step and --stop-time must be positive")
