@@ -366,6 +366,10 @@ macro_rules! contract_suite {
         const PARAMETERS: &[(&str, $crate::Value)] = $parameters;
 
         #[test]
+        fn contract_instantiate_refuses_bad_arguments() {
+            $crate::suite::instantiate_refuses_bad_arguments(fmu());
+        }
+        #[test]
         fn contract_declared_bounds_are_accepted() {
             $crate::suite::declared_bounds_are_accepted(fmu());
         }

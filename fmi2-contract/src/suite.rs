@@ -141,6 +141,84 @@ pub fn declared_bounds_are_accepted(fmu: &Fmu) {
     }
 }
 
+/// fmi2Instantiate refuses (NULL, with a logged reason where there is a logger) a wrong or
+/// missing GUID, a NULL or empty instance name, a NULL callback struct, an unknown fmuType and
+/// Model Exchange when the FMU declares none; a NULL logger is allowed (a silent instance).
+pub fn instantiate_refuses_bad_arguments(fmu: &Fmu) {
+    let d = &fmu.description;
+    let mut wrong_guid = d.guid.clone();
+    wrong_guid.insert(1, '0');
+    let cs = fmi2Type_fmi2CoSimulation;
+    let mut cases: Vec<(&str, Option<&str>, fmi2Type, Option<&str>, &str)> = vec![
+        (
+            "wrong GUID",
+            Some("i"),
+            cs,
+            Some(&wrong_guid),
+            "does not match",
+        ),
+        ("empty GUID", Some("i"), cs, Some(""), "does not match"),
+        ("NULL GUID", Some("i"), cs, None, "fmuGUID is NULL"),
+        ("NULL name", None, cs, Some(&d.guid), "instanceName"),
+        ("empty name", Some(""), cs, Some(&d.guid), "instanceName"),
+        ("fmuType 7", Some("i"), 7, Some(&d.guid), "fmuType 7"),
+    ];
+    if !d.model_exchange {
+        cases.push((
+            "Model Exchange",
+            Some("i"),
+            fmi2Type_fmi2ModelExchange,
+            Some(&d.guid),
+            "fmuType 0",
+        ));
+    }
+    for (what, name, fmu_type, guid, needle) in cases {
+        let log = Box::<crate::LogBook>::default();
+        let functions = crate::log::callbacks(&log);
+        let name = name.map(|n| std::ffi::CString::new(n).unwrap());
+        let guid = guid.map(|g| std::ffi::CString::new(g).unwrap());
+        // SAFETY: every pointer is NULL or valid for the call.
+        let c = unsafe {
+            (fmu.lib.instantiate)(
+                name.as_ref().map_or(ptr::null(), |n| n.as_ptr()),
+                fmu_type,
+                guid.as_ref().map_or(ptr::null(), |g| g.as_ptr()),
+                ptr::null(),
+                &functions,
+                0,
+                0,
+            )
+        };
+        assert!(c.is_null(), "{what}: an instance was created");
+        log.assert_logged(ERROR, &["fmi2Instantiate", needle]);
+    }
+    let guid = std::ffi::CString::new(d.guid.as_str()).unwrap();
+    // SAFETY: NULL callback struct: refused without a logger to report through.
+    let c = unsafe {
+        (fmu.lib.instantiate)(
+            c"i".as_ptr(),
+            cs,
+            guid.as_ptr(),
+            ptr::null(),
+            ptr::null(),
+            0,
+            0,
+        )
+    };
+    assert!(
+        c.is_null(),
+        "NULL callback functions: an instance was created"
+    );
+    let mut silent = fmu.instantiate("silent", cs, &d.guid, false);
+    assert!(!silent.c.is_null(), "a NULL logger is allowed");
+    assert_eq!(silent.enter_init(), OK);
+    assert_eq!(
+        silent.do_step(0.0, 1e-3),
+        ERROR,
+        "a refused call without a logger"
+    );
+}
+
 /// Two pages, the second inaccessible: a pointer to the last `len` bytes of the first page is a
 /// "handle" whose every byte beyond `len` faults when read.
 struct GuardedBytes {
