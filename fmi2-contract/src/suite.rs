@@ -149,7 +149,9 @@ pub fn instantiate_refuses_bad_arguments(fmu: &Fmu) {
     let mut wrong_guid = d.guid.clone();
     wrong_guid.insert(1, '0');
     let cs = fmi2Type_fmi2CoSimulation;
-    let mut cases: Vec<(&str, Option<&str>, fmi2Type, Option<&str>, &str)> = vec![
+    /// What is wrong, instance name, fmuType, GUID, what the logged reason says.
+    type Case<'a> = (&'a str, Option<&'a str>, fmi2Type, Option<&'a str>, &'a str);
+    let mut cases: Vec<Case<'_>> = vec![
         (
             "wrong GUID",
             Some("i"),
