@@ -10,7 +10,7 @@ use crate::{Plant, SolverSettings};
 /// GUID of this build of the interface; change it whenever the variable table changes.
 pub const GUID: &str = "{8f0c5d2e-4a7b-4e1f-9c36-2b5e7d1a0f45}";
 
-use fmi2::schema::{DEGREE as DEG, GRAM_FORCE as GF, units};
+use fmi2::schema::{DEGREE as DEG, GRAM_FORCE as GF, types, units};
 
 /// UnitDefinitions. Lengths of the muscle–tendon paths are in degree-equivalents (model.md §1),
 /// so they share the unit deg.
@@ -33,10 +33,10 @@ pub static UNITS: [Unit; 14] = [
 
 /// TypeDefinitions: one type per recurring quantity.
 pub static TYPES: [SimpleType; 17] = [
-    SimpleType::new("Angle", "Angle", "deg"),
-    SimpleType::new("AngularVelocity", "AngularVelocity", "deg/s"),
-    SimpleType::new("Force", "Force", "gf"),
-    SimpleType::new("Time", "Time", "s"),
+    types::ANGLE,
+    types::ANGULAR_VELOCITY,
+    types::FORCE,
+    types::TIME,
     SimpleType::new("Inertia", "MomentOfInertia", "gf.s2/deg"),
     SimpleType::new("Damping", "RotationalDampingConstant", "gf.s/deg"),
     SimpleType::new("Stiffness", "RotationalSpringConstant", "gf/deg"),
@@ -47,7 +47,7 @@ pub static TYPES: [SimpleType; 17] = [
         "gf2/deg2",
     ),
     SimpleType::new("PerAngle", "PerAngle", "1/deg"),
-    SimpleType::new("Dimensionless", "Dimensionless", "1"),
+    types::DIMENSIONLESS,
     SimpleType::new("InverseAngularVelocity", "InverseAngularVelocity", "s/deg"),
     SimpleType::new("NodeDisplacement", "Angle", "deg"),
     SimpleType::new("NodeVelocity", "AngularVelocity", "deg/s"),

@@ -810,6 +810,23 @@ impl SimpleType {
     }
 }
 
+/// The SimpleTypes every FMU of this workspace shares (same names, quantities and units
+/// everywhere, so that connected variables agree).
+pub mod types {
+    use super::SimpleType;
+    /// Angle, deg.
+    pub const ANGLE: SimpleType = SimpleType::new("Angle", "Angle", "deg");
+    /// Angular velocity, deg/s.
+    pub const ANGULAR_VELOCITY: SimpleType =
+        SimpleType::new("AngularVelocity", "AngularVelocity", "deg/s");
+    /// Force, gf.
+    pub const FORCE: SimpleType = SimpleType::new("Force", "Force", "gf");
+    /// Time, s.
+    pub const TIME: SimpleType = SimpleType::new("Time", "Time", "s");
+    /// Dimensionless.
+    pub const DIMENSIONLESS: SimpleType = SimpleType::new("Dimensionless", "Dimensionless", "1");
+}
+
 /// DefaultExperiment of modelDescription.xml.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DefaultExperiment {

@@ -10,7 +10,7 @@ use crate::pulse_step::{Law, SaccadeCommand};
 /// GUID of this build of the interface; change it whenever the variable table changes.
 pub const GUID: &str = "{3c9e4b71-52d8-4f0a-b6e2-9a1d7c5f0e41}";
 
-use fmi2::schema::units;
+use fmi2::schema::{types, units};
 
 /// UnitDefinitions (the same names and factors as the plant's).
 pub static UNITS: [Unit; 5] = [
@@ -51,9 +51,9 @@ pub const LAW: SimpleType = SimpleType::enumeration(
 
 /// TypeDefinitions.
 pub static TYPES: [SimpleType; 6] = [
-    SimpleType::new("Angle", "Angle", "deg"),
-    SimpleType::new("Force", "Force", "gf"),
-    SimpleType::new("Time", "Time", "s"),
+    types::ANGLE,
+    types::FORCE,
+    types::TIME,
     SimpleType::new("TimePerAngle", "TimePerAngle", "s/deg"),
     SimpleType::new("TimePerAngleSquared", "TimePerAngleSquared", "s/deg2"),
     LAW,
