@@ -80,3 +80,23 @@ impl Log for Logger {
         self.log(Status::Ok, LogCategory::Events, message);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn debug_logging_categories() {
+        let mut logger = Logger::new(Some(Box::new(|_, _, _| {})), false);
+        assert!(!logger.enabled(LogCategory::Events));
+        assert!(logger.enabled(LogCategory::StatusError));
+        logger.set_debug_logging(true, &[]).unwrap();
+        assert!(logger.enabled(LogCategory::Events));
+        logger
+            .set_debug_logging(false, &["logStatusError"])
+            .unwrap();
+        assert!(!logger.enabled(LogCategory::StatusError));
+        assert!(logger.enabled(LogCategory::Events));
+        assert!(logger.set_debug_logging(true, &["logNothing"]).is_err());
+    }
+}
