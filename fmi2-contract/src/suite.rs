@@ -70,7 +70,8 @@ pub fn run(instance: &mut Instance<'_>, k0: u32, mut t: f64, n: u32) -> (f64, Ve
 }
 
 /// Every value inside a variable's declared [min, max] is accepted by its setter before
-/// initialization, and the next value outside is refused (the XML and the binary agree).
+/// initialization, and the next value outside is refused (the XML and the binary agree); NaN and
+/// infinities are refused with a message naming the variable and its rule.
 pub fn declared_bounds_are_accepted(fmu: &Fmu) {
     let d = &fmu.description;
     for v in d.variables.iter().filter(|v| v.settable()) {
@@ -137,6 +138,17 @@ pub fn declared_bounds_are_accepted(fmu: &Fmu) {
                 "{} = 2 is no fmi2Boolean",
                 v.name
             );
+            let rule = "fmi2True (1) or fmi2False (0)";
+            i.log.assert_logged(ERROR, &[&v.name, "rejected", rule]);
+        }
+        if v.kind == VariableType::Real {
+            // Never a NaN or an infinity, and the refusal names the variable and the rule.
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                let mut i = fmu.instance("bounds", fmi2Type_fmi2CoSimulation);
+                assert_eq!(i.set_real(vr, bad), ERROR, "{} = {bad}", v.name);
+                let needle = format!("{} = {bad} rejected", v.name);
+                i.log.assert_logged(ERROR, &[&needle, "finite"]);
+            }
         }
     }
 }
