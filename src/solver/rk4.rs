@@ -1,45 +1,11 @@
-//! Classical fixed-step RK4 over one communication step (`docs/model.md` §8).
+//! Classical fixed-step RK4 over one communication step (`docs/model.md` §8): a fixed cost per
+//! step, the FMU's default.
 //!
 //! The step is split into `n = ceil(step / max_substep)` equal substeps so that the communication
 //! point is hit exactly; the drives are held constant over the whole step (zero-order hold).
 
-use nalgebra::SVector;
-
-use crate::model::{self, Drives, Parameters, PlantState, STATE_COUNT};
-
-/// The state vector z1..z10 as the solver sees it.
-type StateVector = SVector<f64, STATE_COUNT>;
-
-/// Why a communication step could not be integrated. The state before the step is the caller's
-/// to keep: [`integrate`] never modifies its input.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum StepFailure {
-    /// Some state became NaN or infinite (typically: the substep is above the RK4 stability
-    /// limit, §7).
-    #[error(
-        "the state became non-finite during the step from t = {start_time} s (substep {substep} s); \
-         reduce rk4_substep (stability limit ≈ 2.785·M/(Bm + 0.003·a), docs/model.md §7)"
-    )]
-    NonFinite {
-        /// Communication point at which the step started, s.
-        start_time: f64,
-        /// RK4 substep used, s.
-        substep: f64,
-    },
-    /// The eye angle left ±theta_max: not a physiological state.
-    #[error(
-        "eye angle {theta} deg at t = {time} s is beyond theta_max = {theta_max} deg; \
-         the step is rejected"
-    )]
-    AngleLimit {
-        /// Eye angle reached, deg.
-        theta: f64,
-        /// Time at the end of the step, s.
-        time: f64,
-        /// The limit in force, deg.
-        theta_max: f64,
-    },
-}
+use super::{StateVector, StepFailure, rate};
+use crate::model::{Drives, Parameters, PlantState};
 
 /// Number of equal substeps no longer than `max_substep` that exactly fill `step`.
 ///
@@ -49,11 +15,6 @@ pub fn substep_count(step: f64, max_substep: f64) -> u64 {
     let ratio = step / max_substep;
     // `as` saturates for huge ratios; at least one substep.
     ((ratio * (1.0 - 1e-9)).ceil() as u64).max(1)
-}
-
-fn rate(parameters: &Parameters, drives: &Drives, z: &StateVector) -> StateVector {
-    let state = PlantState::from_array((*z).into());
-    StateVector::from(model::derivative(parameters, &state, drives).to_array())
 }
 
 /// One classical RK4 step of length `h` from `z`.

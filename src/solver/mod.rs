@@ -1,0 +1,92 @@
+//! Integrators of the plant over one communication step, drives held constant (zero-order hold).
+//!
+//! - [`rk4`]: classical fixed-step RK4 in equal substeps (`docs/model.md` §8): a fixed cost per
+//!   communication step, the FMU's default, the choice for real time.
+//! - [`rosenbrock`]: the L-stable, error-controlled Rosenbrock method RODAS4 with the analytic
+//!   Jacobian and a linear solve that uses the Jacobian's structure ([`linear`]): far cheaper at
+//!   the same accuracy and almost free at rest, but its cost per step varies; the choice for
+//!   batch work.
+//!
+//! Both are pure functions of the state, the parameters, the drives and (Rosenbrock) the step
+//! size carried over from the previous communication step; they never modify their input, so a
+//! failed step leaves the caller's state intact. `docs/solver.md` compares them with figures.
+
+pub mod linear;
+pub mod rk4;
+pub mod rosenbrock;
+
+use nalgebra::SVector;
+
+pub use rk4::{integrate, substep_count};
+
+use crate::model::{self, Drives, Parameters, PlantState, STATE_COUNT};
+
+/// The state vector z1..z10 as the RK4 solver sees it.
+type StateVector = SVector<f64, STATE_COUNT>;
+
+/// The right-hand side S1–S10 on a state vector.
+fn rate(parameters: &Parameters, drives: &Drives, z: &StateVector) -> StateVector {
+    let state = PlantState::from_array((*z).into());
+    StateVector::from(model::derivative(parameters, &state, drives).to_array())
+}
+
+/// Which integrator advances the plant over a communication step (FMU parameter `solver`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Integrator {
+    /// Fixed-step RK4 ([`rk4`]), the default: today's behaviour, fixed cost per step.
+    #[default]
+    Rk4,
+    /// Error-controlled RODAS4 ([`rosenbrock`]).
+    Rosenbrock,
+}
+
+/// Why a communication step could not be integrated. The state before the step is the caller's
+/// to keep: the integrators never modify their input.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StepFailure {
+    /// Some state became NaN or infinite (typically: the substep is above the RK4 stability
+    /// limit, §7).
+    #[error(
+        "the state became non-finite during the step from t = {start_time} s (substep {substep} s); \
+         reduce rk4_substep (stability limit ≈ 2.785·M/(Bm + 0.003·a), docs/model.md §7)"
+    )]
+    NonFinite {
+        /// Communication point at which the step started, s.
+        start_time: f64,
+        /// RK4 substep used, s.
+        substep: f64,
+    },
+    /// The eye angle left ±theta_max: not a physiological state.
+    #[error(
+        "eye angle {theta} deg at t = {time} s is beyond theta_max = {theta_max} deg; \
+         the step is rejected"
+    )]
+    AngleLimit {
+        /// Eye angle reached, deg.
+        theta: f64,
+        /// Time at the end of the step, s.
+        time: f64,
+        /// The limit in force, deg.
+        theta_max: f64,
+    },
+    /// The error-controlled solver could not reach the communication point within its bounded
+    /// amount of work (its step size collapsed: a non-finite or wildly varying right-hand side,
+    /// or a tolerance the arithmetic cannot meet).
+    #[error(
+        "the rosenbrock solver gave up at t = {reached} s, {attempts} step attempts after the \
+         communication point t = {start_time} s (limit {limit}, last step size {step_size:e} s); \
+         loosen the tolerance, shorten the communication step or choose solver = rk4"
+    )]
+    WorkLimit {
+        /// Communication point at which the step started, s.
+        start_time: f64,
+        /// Time the solver had reached when it gave up, s.
+        reached: f64,
+        /// Step attempts made (accepted and rejected).
+        attempts: u32,
+        /// The bound on attempts per communication step.
+        limit: u32,
+        /// The step size it was about to try, s.
+        step_size: f64,
+    },
+}
