@@ -119,6 +119,124 @@ pub const RODAS4: Tableau<6> = {
     }
 };
 
+/// Rodas5P's coefficients (Steinebach 2023, as in OrdinaryDiffEq.jl): order 5(4), eight stages,
+/// L-stable, stiffly accurate; stages 7 and 8 take the previous stage's argument plus its `k`.
+/// Kept for the side-by-side comparison of the benchmark (`benches/solver_cost.rs`).
+pub const RODAS5P: Tableau<8> = {
+    let a6 = [
+        -7.502846399306121,
+        2.561846144803919,
+        -11.627539656261098,
+        -0.18268767659942256,
+        0.030198172008377946,
+    ];
+    Tableau {
+        gamma: 0.21193756319429014,
+        a: [
+            [0.0; 8],
+            [3.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [
+                2.849394379747939,
+                0.45842242204463923,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+            [
+                -6.954028509809101,
+                2.489845061869568,
+                -10.358996098473584,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+            [
+                2.8029986275628964,
+                0.5072464736228206,
+                -0.3988312541770524,
+                -0.04721187230404641,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+            [a6[0], a6[1], a6[2], a6[3], a6[4], 0.0, 0.0, 0.0],
+            [a6[0], a6[1], a6[2], a6[3], a6[4], 1.0, 0.0, 0.0],
+            [a6[0], a6[1], a6[2], a6[3], a6[4], 1.0, 1.0, 0.0],
+        ],
+        c: [
+            [0.0; 8],
+            [-14.155112264123755, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [
+                -17.97296035885952,
+                -2.859693295451294,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+            [
+                147.12150275711716,
+                -1.41221402718213,
+                71.68940251302358,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+            [
+                165.43517024871676,
+                -0.4592823456491126,
+                42.90938336958603,
+                -5.961986721573306,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+            [
+                24.854864614690072,
+                -3.0009227002832186,
+                47.4931110020768,
+                5.5814197821558125,
+                -0.6610691825249471,
+                0.0,
+                0.0,
+                0.0,
+            ],
+            [
+                30.91273214028599,
+                -3.1208243349937974,
+                77.79954646070892,
+                34.28646028294783,
+                -19.097331116725623,
+                -28.087943162872662,
+                0.0,
+                0.0,
+            ],
+            [
+                37.80277123390563,
+                -3.2571969029072276,
+                112.26918849496327,
+                66.9347231244047,
+                -40.06618937091002,
+                -54.66780262877968,
+                -9.48861652309627,
+                0.0,
+            ],
+        ],
+        error_order: 4,
+    }
+};
+
 /// Settings of the error-controlled solver.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Settings {
@@ -531,51 +649,79 @@ mod tests {
             .fold(0.0, f64::max)
     }
 
-    #[test]
-    fn fixed_steps_converge_with_order_four() {
-        // During the pulse (smooth, no kink crossed), n fixed RODAS4 steps over 4 ms.
-        let parameters = Parameters::ADOPTED;
+    /// Error of θ after `duration` s of the 10 deg pulse from rest in `n` fixed steps of
+    /// `tableau`, against a fine RK4 run, on `parameters`.
+    fn fixed_step_errors<const S: usize>(
+        tableau: &Tableau<S>,
+        parameters: Parameters,
+        duration: f64,
+        counts: &[u32],
+    ) -> Vec<f64> {
         let drives = pulse_step(10.0, 0.0);
         let equations = Equations {
             parameters: &parameters,
             drives: &drives,
         };
-        let start = parameters.primary_equilibrium().to_array();
-        let fixed = |n: u32| {
-            let h = 4e-3 / f64::from(n);
-            let mut y = start;
-            for _ in 0..n {
-                let w = IterationMatrix::new(&equations.jacobian(&y), h * RODAS4.gamma);
-                y = rosenbrock_step(&RODAS4, &equations, &w, &y, &equations.rate(&y), h).0;
-            }
-            y[0]
-        };
-        let reference = rk4::integrate(
-            &parameters,
-            &parameters.primary_equilibrium(),
-            &drives,
-            0.0,
-            4e-3,
-            5e-7,
-            90.0,
-        )
-        .unwrap()
-        .theta;
-        let errors: Vec<f64> = [10, 20, 40, 80]
+        // Start 1 ms into the pulse: at rest the node velocities sit on F_v's kink, where the
+        // one-sided Jacobian is not the one the antagonist follows, which costs order.
+        let rest = parameters.primary_equilibrium();
+        let start = rk4::integrate(&parameters, &rest, &drives, 0.0, 1e-3, 5e-7, 90.0).unwrap();
+        let reference = rk4::integrate(&parameters, &start, &drives, 0.0, duration, 5e-7, 90.0)
+            .unwrap()
+            .theta;
+        counts
             .iter()
-            .map(|n| (fixed(*n) - reference).abs())
-            .collect();
-        // From h·|λ| ≈ 3 down to 0.4 for the stiffest node mode the observed order rises from
-        // about 3.4 to 4.8 (the stiff-to-non-stiff transition); over the whole range it is 4.
+            .map(|n| {
+                let h = duration / f64::from(*n);
+                let mut y = start.to_array();
+                for _ in 0..*n {
+                    let w = IterationMatrix::new(&equations.jacobian(&y), h * tableau.gamma);
+                    y = rosenbrock_step(tableau, &equations, &w, &y, &equations.rate(&y), h).0;
+                }
+                (y[0] - reference).abs()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn fixed_steps_on_the_stiff_plant_converge_at_least_with_order_four() {
+        // h·|λ| from 3 down to 0.7 for the stiffest node mode: the error falls faster than h⁴
+        // there (observed ≈ 4.9 and 6.8), as the stiff components are damped exactly.
+        let errors = fixed_step_errors(&RODAS4, Parameters::ADOPTED, 4e-3, &[10, 20, 40]);
         for pair in errors.windows(2) {
             let order = (pair[0] / pair[1]).log2();
-            assert!(order > 3.2, "order {order}, errors {errors:?}");
+            assert!(order > 3.8, "order {order}, errors {errors:?}");
         }
-        let overall = (errors[0] / errors[3]).log2() / 3.0;
-        assert!(
-            (3.8..4.5).contains(&overall),
-            "order {overall}, errors {errors:?}"
-        );
+    }
+
+    #[test]
+    fn classical_orders_show_on_a_non_stiff_plant() {
+        // With 100× the node mass the node modes are slow (≈ −80 1/s): the classical orders 4
+        // and 5 show cleanly over 10 ms of the pulse.
+        let soft = Parameters {
+            node_mass: 1e-3,
+            ..Parameters::ADOPTED
+        };
+        for (name, errors, order) in [
+            (
+                "RODAS4",
+                fixed_step_errors(&RODAS4, soft, 1e-2, &[8, 16, 32]),
+                4.0,
+            ),
+            (
+                "Rodas5P",
+                fixed_step_errors(&RODAS5P, soft, 1e-2, &[8, 16, 32]),
+                5.0,
+            ),
+        ] {
+            for pair in errors.windows(2) {
+                let observed = (pair[0] / pair[1]).log2();
+                assert!(
+                    (observed - order).abs() < 0.5,
+                    "{name}: order {observed}, errors {errors:?}"
+                );
+            }
+        }
     }
 
     #[test]
