@@ -1,0 +1,294 @@
+//! rk4 against rosenbrock, side by side in one run: cost per simulated second, max θ error
+//! against the independent reference, the slowest 1 ms communication step, and the cost of a
+//! step at rest; plus the default rk4 against a straight-line RK4 loop.
+//!
+//! Workload: `tests/data/solver_reference.csv`, scenario `issue` (rest, then the seed's
+//! pulse-steps to +10, −20, +30, +40 deg; 2 s at 1 ms communication steps; reference: SciPy
+//! Radau at rtol 1e-12). Variants run interleaved in every round and each figure is the minimum
+//! over the rounds (per step for the slowest step), so load from other processes on a shared
+//! machine only inflates rounds that are then discarded.
+//!
+//! `cargo bench --bench solver_cost` (no FMU needed).
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use eye::model::{self, Drives, Parameters, PlantState, STATE_COUNT};
+use eye::solver::rosenbrock::{self, CarriedStep, RODAS4, RODAS5P, Settings, Tableau};
+use eye::solver::{self, StepFailure};
+
+const STEP: f64 = 1e-3;
+const ROUNDS: usize = 9;
+const REST_STEPS: usize = 2_000;
+
+struct Workload {
+    drives: Vec<Drives>,
+    theta: Vec<f64>,
+}
+
+fn workload() -> Workload {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/solver_reference.csv"
+    );
+    let text = std::fs::read_to_string(path).expect("tests/data/solver_reference.csv");
+    let mut w = Workload {
+        drives: Vec::new(),
+        theta: Vec::new(),
+    };
+    for line in text.lines().filter(|l| l.starts_with("issue,")) {
+        let f: Vec<f64> = line
+            .split(',')
+            .skip(2)
+            .map(|x| x.parse().unwrap())
+            .collect();
+        w.drives.push(Drives {
+            muscle1: f[0],
+            muscle2: f[1],
+        });
+        w.theta.push(f[2]);
+    }
+    w
+}
+
+/// A communication-step integrator under test, with whatever state it carries.
+trait Stepper {
+    fn advance(&mut self, state: &PlantState, drives: &Drives, t: f64) -> PlantState;
+    /// Internal steps (accepted, rejected) so far.
+    fn work(&self) -> (u64, u64) {
+        (0, 0)
+    }
+}
+
+/// The FMU's default path: eye's RK4 at the default substep.
+struct Rk4;
+impl Stepper for Rk4 {
+    fn advance(&mut self, state: &PlantState, drives: &Drives, t: f64) -> PlantState {
+        let substep = eye::SolverSettings::DEFAULT.rk4_substep;
+        solver::integrate(&Parameters::ADOPTED, state, drives, t, STEP, substep, 90.0).unwrap()
+    }
+}
+
+/// RK4 written out as one loop on plain arrays, the yardstick for the layered rk4.
+struct StraightLineRk4;
+impl Stepper for StraightLineRk4 {
+    fn advance(&mut self, state: &PlantState, drives: &Drives, _t: f64) -> PlantState {
+        let p = Parameters::ADOPTED;
+        let f = |z: &[f64; STATE_COUNT]| {
+            model::derivative(&p, &PlantState::from_array(*z), drives).to_array()
+        };
+        let n = 100;
+        let h = STEP / n as f64;
+        let mut z = state.to_array();
+        for _ in 0..n {
+            let k1 = f(&z);
+            let k2 = f(&std::array::from_fn(|i| z[i] + 0.5 * h * k1[i]));
+            let k3 = f(&std::array::from_fn(|i| z[i] + 0.5 * h * k2[i]));
+            let k4 = f(&std::array::from_fn(|i| z[i] + h * k3[i]));
+            for i in 0..STATE_COUNT {
+                z[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+            }
+        }
+        PlantState::from_array(z)
+    }
+}
+
+struct Rosenbrock<const S: usize> {
+    tableau: &'static Tableau<S>,
+    settings: Settings,
+    carry: Option<CarriedStep>,
+    accepted: u64,
+    rejected: u64,
+}
+
+impl<const S: usize> Rosenbrock<S> {
+    fn new(tableau: &'static Tableau<S>, tolerance: f64) -> Self {
+        Rosenbrock {
+            tableau,
+            settings: Settings {
+                tolerance,
+                nominals: eye::variables::CONTINUOUS_STATES.map(|s| s.nominal),
+                max_attempts: rosenbrock::MAX_ATTEMPTS,
+                theta_max: 90.0,
+            },
+            carry: None,
+            accepted: 0,
+            rejected: 0,
+        }
+    }
+}
+
+impl<const S: usize> Stepper for Rosenbrock<S> {
+    fn advance(&mut self, state: &PlantState, drives: &Drives, t: f64) -> PlantState {
+        let advanced: Result<_, StepFailure> = rosenbrock::integrate_with(
+            self.tableau,
+            &Parameters::ADOPTED,
+            state,
+            drives,
+            &self.settings,
+            self.carry,
+            t,
+            STEP,
+        );
+        let advanced = advanced.unwrap();
+        self.carry = advanced.carry;
+        self.accepted += u64::from(advanced.statistics.accepted);
+        self.rejected += u64::from(advanced.statistics.rejected);
+        advanced.state
+    }
+    fn work(&self) -> (u64, u64) {
+        (self.accepted, self.rejected)
+    }
+}
+
+struct Variant {
+    name: &'static str,
+    make: Box<dyn Fn() -> Box<dyn Stepper>>,
+    /// Per round: total seconds.
+    totals: Vec<f64>,
+    /// Per step: minimum seconds over the rounds.
+    step_minima: Vec<f64>,
+    /// Per round: seconds per rest step.
+    rest: Vec<f64>,
+    max_error: f64,
+    work: (u64, u64),
+}
+
+fn run(variant: &mut Variant, w: &Workload) {
+    let mut stepper = (variant.make)();
+    let mut state = Parameters::ADOPTED.primary_equilibrium();
+    let mut total = 0.0;
+    let mut max_error: f64 = 0.0;
+    for k in 0..w.drives.len() - 1 {
+        let start = Instant::now();
+        state = stepper.advance(black_box(&state), &w.drives[k], k as f64 * STEP);
+        let elapsed = start.elapsed().as_secs_f64();
+        total += elapsed;
+        variant.step_minima[k] = variant.step_minima[k].min(elapsed);
+        max_error = max_error.max((state.theta - w.theta[k + 1]).abs());
+    }
+    variant.totals.push(total);
+    variant.max_error = max_error;
+    variant.work = stepper.work();
+    // At rest: the primary position under the primary drives.
+    let mut stepper = (variant.make)();
+    let rest = Parameters::ADOPTED.primary_equilibrium();
+    let drives = Drives::primary(&Parameters::ADOPTED);
+    let start = Instant::now();
+    let mut state = rest;
+    for k in 0..REST_STEPS {
+        state = stepper.advance(black_box(&state), &drives, k as f64 * STEP);
+    }
+    variant
+        .rest
+        .push(start.elapsed().as_secs_f64() / REST_STEPS as f64);
+    assert_eq!(state, rest);
+}
+
+fn minimum(v: &[f64]) -> f64 {
+    v.iter().copied().fold(f64::INFINITY, f64::min)
+}
+
+fn main() {
+    if std::env::args().any(|a| a == "--list") {
+        return; // `cargo test --benches` asks for the list of benchmarks.
+    }
+    let w = workload();
+    let steps = w.drives.len() - 1;
+    let duration = steps as f64 * STEP;
+    let variant = |name: &'static str, make: Box<dyn Fn() -> Box<dyn Stepper>>| Variant {
+        name,
+        make,
+        totals: Vec::new(),
+        step_minima: vec![f64::INFINITY; steps],
+        rest: Vec::new(),
+        max_error: 0.0,
+        work: (0, 0),
+    };
+    let mut variants = vec![
+        variant("rk4 (default, 10 us)", Box::new(|| Box::new(Rk4))),
+        variant("straight-line RK4", Box::new(|| Box::new(StraightLineRk4))),
+        variant(
+            "rosenbrock tol 1e-4",
+            Box::new(|| Box::new(Rosenbrock::new(&RODAS4, 1e-4))),
+        ),
+        variant(
+            "rosenbrock tol 1e-6",
+            Box::new(|| Box::new(Rosenbrock::new(&RODAS4, 1e-6))),
+        ),
+        variant(
+            "rosenbrock tol 1e-8",
+            Box::new(|| Box::new(Rosenbrock::new(&RODAS4, 1e-8))),
+        ),
+        variant(
+            "Rodas5P tol 1e-6",
+            Box::new(|| Box::new(Rosenbrock::new(&RODAS5P, 1e-6))),
+        ),
+        variant(
+            "Rodas5P tol 1e-8",
+            Box::new(|| Box::new(Rosenbrock::new(&RODAS5P, 1e-8))),
+        ),
+    ];
+    // Warm-up round, not counted.
+    for v in variants.iter_mut() {
+        run(v, &w);
+        v.totals.clear();
+        v.rest.clear();
+        v.step_minima.fill(f64::INFINITY);
+    }
+    for _ in 0..ROUNDS {
+        for v in variants.iter_mut() {
+            run(v, &w);
+        }
+    }
+    let rk4_cost = minimum(&variants[0].totals) / duration;
+    let rk4_slowest = variants[0].step_minima.iter().copied().fold(0.0, f64::max);
+    let rk4_rest = minimum(&variants[0].rest);
+    println!(
+        "eye plant, workload `issue` of tests/data/solver_reference.csv ({duration} s, {steps} steps \
+         of 1 ms), minima of {ROUNDS} interleaved rounds"
+    );
+    println!(
+        "{:<22} {:>11} {:>8} {:>14} {:>12} {:>8} {:>10} {:>8} {:>15}",
+        "variant",
+        "us/sim s",
+        "vs rk4",
+        "max |dtheta|",
+        "slowest us",
+        "vs rk4",
+        "rest us",
+        "vs rk4",
+        "steps (rej.)"
+    );
+    for v in &variants {
+        let cost = minimum(&v.totals) / duration;
+        let slowest = v.step_minima.iter().copied().fold(0.0, f64::max);
+        let rest = minimum(&v.rest);
+        let work = if v.work.0 > 0 {
+            format!("{} ({})", v.work.0, v.work.1)
+        } else {
+            "-".to_owned()
+        };
+        println!(
+            "{:<22} {:>11.1} {:>8.3} {:>14.2e} {:>12.2} {:>8.3} {:>10.4} {:>8.4} {:>15}",
+            v.name,
+            cost * 1e6,
+            cost / rk4_cost,
+            v.max_error,
+            slowest * 1e6,
+            slowest / rk4_slowest,
+            rest * 1e6,
+            rest / rk4_rest,
+            work
+        );
+    }
+    let straight = minimum(&variants[1].totals) / duration;
+    println!(
+        "rk4 (default) / straight-line RK4 cost: {:.3} (target <= 1.2)",
+        rk4_cost / straight
+    );
+    println!(
+        "rk4 / rosenbrock tol 1e-6 cost: {:.1}x (target >= 10x at <= 1e-6 deg)",
+        rk4_cost / (minimum(&variants[3].totals) / duration)
+    );
+}
