@@ -4,9 +4,10 @@
 //!
 //! Workload: `tests/data/solver_reference.csv`, scenario `issue` (rest, then the seed's
 //! pulse-steps to +10, −20, +30, +40 deg; 2 s at 1 ms communication steps; reference: SciPy
-//! Radau at rtol 1e-12). Variants run interleaved in every round and each figure is the minimum
-//! over the rounds (per step for the slowest step), so load from other processes on a shared
-//! machine only inflates rounds that are then discarded.
+//! Radau at rtol 1e-12). Variants run interleaved in every round; every communication step's
+//! time is the minimum over the rounds, the cost of the workload their sum and the slowest step
+//! their maximum, so load from other processes on a shared machine only inflates samples that
+//! are then discarded.
 //!
 //! `cargo bench --bench solver_cost` (no FMU needed).
 
@@ -144,8 +145,6 @@ impl<const S: usize> Stepper for Rosenbrock<S> {
 struct Variant {
     name: &'static str,
     make: Box<dyn Fn() -> Box<dyn Stepper>>,
-    /// Per round: total seconds.
-    totals: Vec<f64>,
     /// Per step: minimum seconds over the rounds.
     step_minima: Vec<f64>,
     /// Per round: seconds per rest step.
@@ -157,17 +156,14 @@ struct Variant {
 fn run(variant: &mut Variant, w: &Workload) {
     let mut stepper = (variant.make)();
     let mut state = Parameters::ADOPTED.primary_equilibrium();
-    let mut total = 0.0;
     let mut max_error: f64 = 0.0;
     for k in 0..w.drives.len() - 1 {
         let start = Instant::now();
         state = stepper.advance(black_box(&state), &w.drives[k], k as f64 * STEP);
         let elapsed = start.elapsed().as_secs_f64();
-        total += elapsed;
         variant.step_minima[k] = variant.step_minima[k].min(elapsed);
         max_error = max_error.max((state.theta - w.theta[k + 1]).abs());
     }
-    variant.totals.push(total);
     variant.max_error = max_error;
     variant.work = stepper.work();
     // At rest: the primary position under the primary drives.
@@ -185,6 +181,63 @@ fn run(variant: &mut Variant, w: &Workload) {
     assert_eq!(state, rest);
 }
 
+/// Seconds for one factorisation and six solves of `I − hγJ` (one RODAS4 step's linear algebra),
+/// structured and dense LU, at a state in the middle of a 40 deg saccade: minima of rounds.
+fn linear_algebra_cost() -> (f64, f64) {
+    use eye::solver::linear::IterationMatrix;
+    use nalgebra::{SMatrix, SVector};
+    let p = Parameters::ADOPTED;
+    let state = PlantState {
+        theta: 20.0,
+        theta_dot: 700.0,
+        node1: 27.0,
+        node1_dot: 650.0,
+        node2: 14.0,
+        node2_dot: 720.0,
+        tendon_force1: 60.0,
+        tendon_force2: 5.0,
+        activation1: 400.0,
+        activation2: 2.0,
+    };
+    let drives = Drives {
+        muscle1: 495.0,
+        muscle2: 0.5,
+    };
+    let (j, _) = model::jacobian::jacobian(&p, &state, &drives);
+    let g = 1e-4 * RODAS4.gamma;
+    let b = [1.0; STATE_COUNT];
+    const REPEATS: usize = 20_000;
+    let (mut structured, mut dense) = (f64::INFINITY, f64::INFINITY);
+    for _ in 0..ROUNDS {
+        let start = Instant::now();
+        for _ in 0..REPEATS {
+            let w = IterationMatrix::new(black_box(&j), black_box(g));
+            let mut x = b;
+            for _ in 0..6 {
+                x = w.solve(black_box(&x));
+            }
+            black_box(x);
+        }
+        structured = structured.min(start.elapsed().as_secs_f64() / REPEATS as f64);
+        let start = Instant::now();
+        for _ in 0..REPEATS {
+            let jm = black_box(&j);
+            let g = black_box(g);
+            let w = SMatrix::<f64, STATE_COUNT, STATE_COUNT>::from_fn(|r, c| {
+                f64::from(u8::from(r == c)) - g * jm[r][c]
+            })
+            .lu();
+            let mut x = SVector::from(b);
+            for _ in 0..6 {
+                x = w.solve(black_box(&x)).unwrap();
+            }
+            black_box(x);
+        }
+        dense = dense.min(start.elapsed().as_secs_f64() / REPEATS as f64);
+    }
+    (structured, dense)
+}
+
 fn minimum(v: &[f64]) -> f64 {
     v.iter().copied().fold(f64::INFINITY, f64::min)
 }
@@ -199,7 +252,6 @@ fn main() {
     let variant = |name: &'static str, make: Box<dyn Fn() -> Box<dyn Stepper>>| Variant {
         name,
         make,
-        totals: Vec::new(),
         step_minima: vec![f64::INFINITY; steps],
         rest: Vec::new(),
         max_error: 0.0,
@@ -232,7 +284,6 @@ fn main() {
     // Warm-up round, not counted.
     for v in variants.iter_mut() {
         run(v, &w);
-        v.totals.clear();
         v.rest.clear();
         v.step_minima.fill(f64::INFINITY);
     }
@@ -241,7 +292,8 @@ fn main() {
             run(v, &w);
         }
     }
-    let rk4_cost = minimum(&variants[0].totals) / duration;
+    let cost = |v: &Variant| v.step_minima.iter().sum::<f64>() / duration;
+    let rk4_cost = cost(&variants[0]);
     let rk4_slowest = variants[0].step_minima.iter().copied().fold(0.0, f64::max);
     let rk4_rest = minimum(&variants[0].rest);
     println!(
@@ -261,7 +313,7 @@ fn main() {
         "steps (rej.)"
     );
     for v in &variants {
-        let cost = minimum(&v.totals) / duration;
+        let cost = cost(v);
         let slowest = v.step_minima.iter().copied().fold(0.0, f64::max);
         let rest = minimum(&v.rest);
         let work = if v.work.0 > 0 {
@@ -282,13 +334,21 @@ fn main() {
             work
         );
     }
-    let straight = minimum(&variants[1].totals) / duration;
+    let straight = cost(&variants[1]);
     println!(
         "rk4 (default) / straight-line RK4 cost: {:.3} (target <= 1.2)",
         rk4_cost / straight
     );
     println!(
         "rk4 / rosenbrock tol 1e-6 cost: {:.1}x (target >= 10x at <= 1e-6 deg)",
-        rk4_cost / (minimum(&variants[3].totals) / duration)
+        rk4_cost / cost(&variants[3])
+    );
+    let (structured, dense) = linear_algebra_cost();
+    println!(
+        "one step's linear algebra (factorise + 6 solves): structured {:.0} ns, dense LU {:.0} ns, \
+         dense / structured {:.1}",
+        structured * 1e9,
+        dense * 1e9,
+        dense / structured
     );
 }

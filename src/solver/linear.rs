@@ -49,7 +49,7 @@ pub const PATTERN: [(usize, usize); 21] = [
 #[derive(Debug, Clone)]
 pub enum IterationMatrix {
     /// The structured elimination (the normal case).
-    Structured(Box<Structured>),
+    Structured(Structured),
     /// Dense LU, for parameter sets where the structured pivots are not safe.
     Dense(Box<nalgebra::LU<f64, nalgebra::Const<STATE_COUNT>, nalgebra::Const<STATE_COUNT>>>),
 }
@@ -58,8 +58,23 @@ pub enum IterationMatrix {
 #[derive(Debug, Clone)]
 pub struct Structured {
     g: f64,
-    /// The Jacobian entries the back substitution needs.
-    j: StateJacobian,
+    /// The Jacobian entries the elimination and back substitution need (0-based indices).
+    j01: f64,
+    j10: f64,
+    j16: f64,
+    j17: f64,
+    j23: f64,
+    j32: f64,
+    j36: f64,
+    j38: f64,
+    j45: f64,
+    j54: f64,
+    j57: f64,
+    j59: f64,
+    j61: f64,
+    j63: f64,
+    j71: f64,
+    j75: f64,
     activation1_factor: f64,
     activation2_factor: f64,
     /// Couplings of the globe row to the node velocities, and back.
@@ -100,9 +115,24 @@ impl IterationMatrix {
             });
             return IterationMatrix::Dense(Box::new(dense.lu()));
         }
-        IterationMatrix::Structured(Box::new(Structured {
+        IterationMatrix::Structured(Structured {
             g,
-            j: *j,
+            j01: j[0][1],
+            j10: j[1][0],
+            j16: j[1][6],
+            j17: j[1][7],
+            j23: j[2][3],
+            j32: j[3][2],
+            j36: j[3][6],
+            j38: j[3][8],
+            j45: j[4][5],
+            j54: j[5][4],
+            j57: j[5][7],
+            j59: j[5][9],
+            j61: j[6][1],
+            j63: j[6][3],
+            j71: j[7][1],
+            j75: j[7][5],
             activation1_factor: 1.0 / activation1,
             activation2_factor: 1.0 / activation2,
             globe_to_node1: m13,
@@ -112,7 +142,7 @@ impl IterationMatrix {
             inverse_node1_pivot: 1.0 / m33,
             inverse_node2_pivot: 1.0 / m55,
             inverse_schur: 1.0 / schur,
-        }))
+        })
     }
 
     /// Solves `(I − g·J) x = b`. A singular dense fallback yields non-finite values, which the
@@ -135,12 +165,12 @@ impl IterationMatrix {
 impl Structured {
     #[inline]
     fn solve(&self, b: &[f64; STATE_COUNT]) -> [f64; STATE_COUNT] {
-        let (g, j) = (self.g, &self.j);
+        let g = self.g;
         let x8 = b[8] * self.activation1_factor;
         let x9 = b[9] * self.activation2_factor;
-        let r1 = b[1] + g * (j[1][0] * b[0] + j[1][6] * b[6] + j[1][7] * b[7]);
-        let r3 = b[3] + g * (j[3][2] * b[2] + j[3][6] * b[6] + j[3][8] * x8);
-        let r5 = b[5] + g * (j[5][4] * b[4] + j[5][7] * b[7] + j[5][9] * x9);
+        let r1 = b[1] + g * (self.j10 * b[0] + self.j16 * b[6] + self.j17 * b[7]);
+        let r3 = b[3] + g * (self.j32 * b[2] + self.j36 * b[6] + self.j38 * x8);
+        let r5 = b[5] + g * (self.j54 * b[4] + self.j57 * b[7] + self.j59 * x9);
         let x1 = (r1
             - self.globe_to_node1 * self.inverse_node1_pivot * r3
             - self.globe_to_node2 * self.inverse_node2_pivot * r5)
@@ -148,14 +178,14 @@ impl Structured {
         let x3 = (r3 - self.node1_to_globe * x1) * self.inverse_node1_pivot;
         let x5 = (r5 - self.node2_to_globe * x1) * self.inverse_node2_pivot;
         [
-            b[0] + g * j[0][1] * x1,
+            b[0] + g * self.j01 * x1,
             x1,
-            b[2] + g * j[2][3] * x3,
+            b[2] + g * self.j23 * x3,
             x3,
-            b[4] + g * j[4][5] * x5,
+            b[4] + g * self.j45 * x5,
             x5,
-            b[6] + g * (j[6][1] * x1 + j[6][3] * x3),
-            b[7] + g * (j[7][1] * x1 + j[7][5] * x5),
+            b[6] + g * (self.j61 * x1 + self.j63 * x3),
+            b[7] + g * (self.j71 * x1 + self.j75 * x5),
             x8,
             x9,
         ]
