@@ -1,7 +1,8 @@
 //! `eye`: the horizontal eye plant of `docs/model.md` as an FMI 2.0 co-simulation FMU.
 //!
 //! - [`model`]: the physics (pure, safe Rust; no FMI).
-//! - [`solver`]: fixed-step RK4 over one communication step.
+//! - [`solver`]: the integrators over one communication step, fixed-step RK4 (the default) and
+//!   the error-controlled Rosenbrock method RODAS4 (`docs/solver.md`).
 //! - [`variables`]: the FMU's variable table, the single source of truth for the interface.
 //! - This file wires the plant into the shared FMI layer ([`fmi2`]) and exports the fmi2* symbols.
 
@@ -12,23 +13,36 @@ pub mod variables;
 use fmi2::{Log, ModelInfo, Outcome};
 
 use model::{Drives, Parameters, PlantState, STATE_COUNT};
-use solver::StepFailure;
+use solver::rosenbrock::{self, CarriedStep};
+use solver::{Integrator, StepFailure};
 
 /// Settings of the integrator and of the step-failure check.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolverSettings {
+    /// Which integrator advances the plant (FMU `solver`).
+    pub integrator: Integrator,
     /// Largest RK4 substep, s (model.md §8).
     pub rk4_substep: f64,
+    /// Relative tolerance of the rosenbrock solver (FMU `tolerance`), per state against
+    /// max(nominal, |z|).
+    pub tolerance: f64,
     /// |θ| above this ends a step with failure, deg (table 4.1).
     pub theta_max: f64,
 }
 
 impl SolverSettings {
-    /// Defaults: 10 µs substep (5× below the 40 deg stability limit), 90 deg limit.
+    /// Defaults: RK4 with a 10 µs substep (5× below the 40 deg stability limit), tolerance 1e-6
+    /// for rosenbrock, 90 deg limit.
     pub const DEFAULT: SolverSettings = SolverSettings {
+        integrator: Integrator::Rk4,
         rk4_substep: 1e-5,
+        tolerance: 1e-6,
         theta_max: 90.0,
     };
+
+    /// The smallest tolerance the rosenbrock solver accepts (the `tolerance` parameter's lower
+    /// bound); a tighter one from fmi2SetupExperiment is raised to it.
+    pub const MIN_TOLERANCE: f64 = 1e-12;
 }
 
 /// Why the plant refused to initialize or to step.
@@ -55,6 +69,10 @@ pub struct Plant {
     pub state: PlantState,
     /// Whether the first negative tendon force has been reported (model.md §2: warn once).
     negative_tendon_reported: bool,
+    /// The tolerance of fmi2SetupExperiment, when the master defined one.
+    experiment_tolerance: Option<f64>,
+    /// The rosenbrock solver's step size carried to the next communication step.
+    carried_step: Option<CarriedStep>,
 }
 
 impl Plant {
@@ -89,17 +107,50 @@ impl Plant {
         Outcome::Warning
     }
 
+    /// The tolerance the rosenbrock solver uses: the stricter of the `tolerance` parameter and
+    /// fmi2SetupExperiment's, never below [`SolverSettings::MIN_TOLERANCE`].
+    pub fn effective_tolerance(&self) -> f64 {
+        let tolerance = match self.experiment_tolerance {
+            Some(experiment) => self.solver.tolerance.min(experiment),
+            None => self.solver.tolerance,
+        };
+        tolerance.max(SolverSettings::MIN_TOLERANCE)
+    }
+
     /// Integrates one communication step in place (the FMI layer calls this on a copy).
     pub fn advance(&mut self, time: f64, step: f64) -> Result<(), StepFailure> {
-        self.state = solver::integrate(
-            &self.parameters,
-            &self.state,
-            &self.drives,
-            time,
-            step,
-            self.solver.rk4_substep,
-            self.solver.theta_max,
-        )?;
+        match self.solver.integrator {
+            Integrator::Rk4 => {
+                self.state = solver::integrate(
+                    &self.parameters,
+                    &self.state,
+                    &self.drives,
+                    time,
+                    step,
+                    self.solver.rk4_substep,
+                    self.solver.theta_max,
+                )?;
+            }
+            Integrator::Rosenbrock => {
+                let settings = rosenbrock::Settings {
+                    tolerance: self.effective_tolerance(),
+                    nominals: variables::CONTINUOUS_STATES.map(|s| s.nominal),
+                    max_attempts: rosenbrock::MAX_ATTEMPTS,
+                    theta_max: self.solver.theta_max,
+                };
+                let advanced = rosenbrock::integrate(
+                    &self.parameters,
+                    &self.state,
+                    &self.drives,
+                    &settings,
+                    self.carried_step,
+                    time,
+                    step,
+                )?;
+                self.state = advanced.state;
+                self.carried_step = advanced.carry;
+            }
+        }
         Ok(())
     }
 }
@@ -119,7 +170,13 @@ impl fmi2::Model for Plant {
             drives: Drives::primary(&parameters),
             state: parameters.primary_equilibrium(),
             negative_tendon_reported: false,
+            experiment_tolerance: None,
+            carried_step: None,
         }
+    }
+
+    fn set_tolerance(&mut self, tolerance: Option<f64>) {
+        self.experiment_tolerance = tolerance;
     }
 
     fn update_initial_values(&mut self) {
@@ -131,9 +188,39 @@ impl fmi2::Model for Plant {
         if !self.state.is_finite() {
             return Err(PlantError::NonFiniteEquilibrium(self.state));
         }
+        self.carried_step = None;
         log.event(&format!(
             "initial state: primary-position equilibrium, tendon tension T0 = {} gf",
             self.state.tendon_force1
+        ));
+        if self.solver.integrator == Integrator::Rosenbrock {
+            let tolerance = self.effective_tolerance();
+            let experiment = match self.experiment_tolerance {
+                Some(t) => format!("fmi2SetupExperiment's tolerance {t:e}"),
+                None => "no fmi2SetupExperiment tolerance".to_owned(),
+            };
+            log.event(&format!(
+                "solver rosenbrock (RODAS4), tolerance {tolerance:e}: the stricter of the \
+                 parameter tolerance = {:e} and {experiment}",
+                self.solver.tolerance
+            ));
+            if self
+                .experiment_tolerance
+                .is_some_and(|t| t < SolverSettings::MIN_TOLERANCE)
+            {
+                log.warning(&format!(
+                    "fmi2SetupExperiment's tolerance is below {:e}, which double precision \
+                     cannot meet; using {:e}",
+                    SolverSettings::MIN_TOLERANCE,
+                    SolverSettings::MIN_TOLERANCE
+                ));
+                return Ok(Outcome::Warning);
+            }
+            return Ok(Outcome::Ok);
+        }
+        log.event(&format!(
+            "solver rk4, substep <= {:e} s",
+            self.solver.rk4_substep
         ));
         let limit = self.rest_stability_limit();
         if self.solver.rk4_substep > limit {
@@ -226,7 +313,9 @@ impl fmi2::Model for Plant {
         Ok(())
     }
 
-    /// Every settable variable (table order), then the 10 states and the warn-once flag.
+    /// Every settable variable (table order), then the 10 states, the warn-once flag,
+    /// fmi2SetupExperiment's tolerance (NaN for none) and the rosenbrock solver's carried step
+    /// (size, NaN for none, and the two drives it was found under).
     fn save(&self, out: &mut Vec<f64>) {
         for variable in variables::VARIABLES.iter().filter(|v| v.settable()) {
             out.push(fmi2::value_bits(variable.read(self, 0.0)));
@@ -237,6 +326,15 @@ impl fmi2::Model for Plant {
         } else {
             0.0
         });
+        out.push(self.experiment_tolerance.unwrap_or(f64::NAN));
+        match self.carried_step {
+            Some(carry) => out.extend_from_slice(&[
+                carry.step_size,
+                carry.drives.muscle1,
+                carry.drives.muscle2,
+            ]),
+            None => out.extend_from_slice(&[f64::NAN; 3]),
+        }
     }
 
     fn load(&mut self, values: &[f64]) -> Result<(), String> {
@@ -257,6 +355,28 @@ impl fmi2::Model for Plant {
             0.0 => false,
             1.0 => true,
             other => return Err(format!("warn-once flag {other}")),
+        };
+        self.experiment_tolerance = match next()? {
+            t if t.is_nan() => None,
+            t if t.is_finite() && t > 0.0 => Some(t),
+            other => return Err(format!("experiment tolerance {other}")),
+        };
+        let (step_size, muscle1, muscle2) = (next()?, next()?, next()?);
+        self.carried_step = if step_size.is_nan() {
+            None
+        } else if step_size.is_finite()
+            && step_size > 0.0
+            && muscle1.is_finite()
+            && muscle2.is_finite()
+        {
+            Some(CarriedStep {
+                step_size,
+                drives: Drives { muscle1, muscle2 },
+            })
+        } else {
+            return Err(format!(
+                "carried step {step_size} s under drives {muscle1}, {muscle2}"
+            ));
         };
         Ok(())
     }

@@ -2,13 +2,17 @@
 //! causality, unit, start value, admissible range, and how it maps onto [`Plant`]) is declared.
 //! Getters, setters, start values, range checks and modelDescription.xml all derive from it.
 
-use fmi2::{Bound, ContinuousState, DefaultExperiment, ModelInfo, SimpleType, Unit, Variable};
+use fmi2::{
+    Bound, ContinuousState, DefaultExperiment, EnumerationItem, ModelInfo, SimpleType, Unit,
+    Variable,
+};
 
 use crate::model::Parameters;
+use crate::solver::Integrator;
 use crate::{Plant, SolverSettings};
 
 /// GUID of this build of the interface; change it whenever the variable table changes.
-pub const GUID: &str = "{8f0c5d2e-4a7b-4e1f-9c36-2b5e7d1a0f45}";
+pub const GUID: &str = "{5fc65e86-0f1e-4e90-8eca-9db38e74cd95}";
 
 use fmi2::schema::{DEGREE as DEG, GRAM_FORCE as GF, units};
 
@@ -32,7 +36,7 @@ pub static UNITS: [Unit; 14] = [
 ];
 
 /// TypeDefinitions: one type per recurring quantity.
-pub static TYPES: [SimpleType; 17] = [
+pub static TYPES: [SimpleType; 18] = [
     SimpleType::new("Angle", "Angle", "deg"),
     SimpleType::new("AngularVelocity", "AngularVelocity", "deg/s"),
     SimpleType::new("Force", "Force", "gf"),
@@ -54,13 +58,27 @@ pub static TYPES: [SimpleType; 17] = [
     SimpleType::new("AngularAcceleration", "AngularAcceleration", "deg/s2"),
     SimpleType::new("NodeAcceleration", "AngularAcceleration", "deg/s2"),
     SimpleType::new("ForceRate", "ForceRate", "gf/s"),
+    SOLVER,
 ];
+
+/// The integrators of the parameter `solver` (enumeration type `Solver`, `docs/solver.md`); item
+/// numbers are [`Integrator::value`].
+pub const SOLVER: SimpleType = SimpleType::enumeration(
+    "Solver",
+    &[
+        EnumerationItem::new("rk4", "classical fixed-step RK4, a fixed cost per step"),
+        EnumerationItem::new(
+            "rosenbrock",
+            "error-controlled L-stable Rosenbrock method RODAS4 with the analytic Jacobian",
+        ),
+    ],
+);
 
 use fmi2::Variability::{Fixed, Tunable};
 use fmi2::declare::{calculated_parameter, input, local, output, parameter};
 
 /// Number of variables.
-pub const VARIABLE_COUNT: usize = 44;
+pub const VARIABLE_COUNT: usize = 46;
 
 /// Start value of the drive inputs: the primary-position drive N0, gf.
 const N0: f64 = Parameters::ADOPTED.primary_drive;
@@ -340,6 +358,32 @@ pub static VARIABLES: [Variable<Plant>; VARIABLE_COUNT] = [
         |p: &Plant| p.solver.rk4_substep,
         |p, v| p.solver.rk4_substep = v,
     ),
+    parameter(
+        "solver",
+        121,
+        Fixed,
+        "Integrator: rk4 (fixed-step, fixed cost per step) or rosenbrock (error-controlled RODAS4)",
+    )
+    .enumeration(
+        &SOLVER,
+        S.integrator.value(),
+        |p: &Plant| p.solver.integrator.value(),
+        |p, v| p.solver.integrator = Integrator::from_value(v),
+    ),
+    parameter(
+        "tolerance",
+        122,
+        Fixed,
+        "Relative tolerance of rosenbrock, per state against max(nominal, |z|); the stricter of \
+         this and fmi2SetupExperiment's tolerance applies",
+    )
+    .real(
+        "Dimensionless",
+        S.tolerance,
+        Bound::Range(SolverSettings::MIN_TOLERANCE, 1e-2),
+        |p: &Plant| p.solver.tolerance,
+        |p, v| p.solver.tolerance = v,
+    ),
 ];
 
 /// The drive inputs in the order of [`crate::model::Drives`] (the columns of the Jacobian's B),
@@ -408,7 +452,7 @@ pub static INFO: ModelInfo<Plant> = ModelInfo {
     guid: GUID,
     description: "Nonlinear horizontal eye plant (Martin & Schovanec 1998, corrected): two Hill-type \
                   recti with tendons and activation dynamics, globe with inertia, damping and \
-                  stiffness; 10 states, fixed-step RK4",
+                  stiffness; 10 states, fixed-step RK4 or error-controlled RODAS4",
     version: env!("CARGO_PKG_VERSION"),
     license: "MIT OR Apache-2.0",
     units: &UNITS,
@@ -455,6 +499,8 @@ mod tests {
             "tau2_deact",
             "theta_max",
             "rk4_substep",
+            "solver",
+            "tolerance",
             "N1",
             "N2",
             "theta",

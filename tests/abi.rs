@@ -388,7 +388,7 @@ fn null_component_is_refused_everywhere() {
 fn unknown_value_references_are_refused_and_change_nothing() {
     let mut inst = Instance::initialized("unknown-vr", 1.0, &[]);
     let before = inst.snapshot();
-    for bad in [0, 7, 12, 31, 99, 121, 999, u32::MAX] {
+    for bad in [0, 7, 12, 31, 99, 123, 999, u32::MAX] {
         let (status, _) = inst.get_real(&[vr::THETA, bad]);
         assert_eq!(status, ERROR, "GetReal vr {bad}");
         inst.log.assert_logged(

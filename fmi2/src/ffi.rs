@@ -370,7 +370,11 @@ pub unsafe fn setup_experiment<M: Model>(
                 )
             },
             |instance| {
-                instance.setup_experiment(start_time, (stop_time_defined != 0).then_some(stop_time))
+                instance.setup_experiment(
+                    (tolerance_defined != 0).then_some(tolerance),
+                    start_time,
+                    (stop_time_defined != 0).then_some(stop_time),
+                )
             },
         )
     }

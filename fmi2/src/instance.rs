@@ -516,10 +516,23 @@ impl<M: Model> Instance<M> {
         self.logger.set_debug_logging(on, categories)
     }
 
-    /// fmi2SetupExperiment. The tolerance is accepted and ignored (fixed-step RK4).
-    pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> CallResult {
+    /// fmi2SetupExperiment. A defined tolerance goes to the model ([`Model::set_tolerance`]).
+    pub fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start_time: f64,
+        stop_time: Option<f64>,
+    ) -> CallResult {
         const F: &str = "fmi2SetupExperiment";
         self.require(F, allowed::SETUP_EXPERIMENT)?;
+        if let Some(tolerance) = tolerance
+            && !(tolerance.is_finite() && tolerance > 0.0)
+        {
+            return Err(Fmi2Error::InvalidArgument {
+                function: F,
+                reason: format!("tolerance = {tolerance} must be finite and positive"),
+            });
+        }
         if !start_time.is_finite() {
             return Err(Fmi2Error::InvalidArgument {
                 function: F,
@@ -537,6 +550,7 @@ impl<M: Model> Instance<M> {
         self.core.time = start_time;
         self.core.stop_time = stop_time;
         self.core.model.set_start_time(start_time);
+        self.core.model.set_tolerance(tolerance);
         Ok(Status::Ok)
     }
 

@@ -53,6 +53,10 @@ pub trait Model: Clone + Send + 'static {
     /// models whose outputs depend on time before the first step.
     fn set_start_time(&mut self, _start_time: f64) {}
 
+    /// The relative tolerance of fmi2SetupExperiment (`None` unless toleranceDefined), for models
+    /// with an error-controlled internal solver; already checked to be finite and positive.
+    fn set_tolerance(&mut self, _tolerance: Option<f64>) {}
+
     /// Recomputes the values that initialization calculates (the initial state, outputs) from the
     /// parameters in force. Called on entering initialization mode and after every value set
     /// before initialization ends, so that fmi2GetReal in initialization mode is consistent.

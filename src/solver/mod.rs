@@ -40,6 +40,24 @@ pub enum Integrator {
     Rosenbrock,
 }
 
+impl Integrator {
+    /// The FMU's Enumeration value: 1 = `rk4`, 2 = `rosenbrock` (the items of type `Solver`).
+    pub const fn value(self) -> i32 {
+        match self {
+            Integrator::Rk4 => 1,
+            Integrator::Rosenbrock => 2,
+        }
+    }
+
+    /// Inverse of [`Integrator::value`]; the FMI layer admits only 1 and 2, anything else is rk4.
+    pub const fn from_value(value: i32) -> Self {
+        match value {
+            2 => Integrator::Rosenbrock,
+            _ => Integrator::Rk4,
+        }
+    }
+}
+
 /// Why a communication step could not be integrated. The state before the step is the caller's
 /// to keep: the integrators never modify their input.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -612,10 +612,11 @@ pub fn real_start(variable: &fmi2::Variable<eye::Plant>) -> Option<f64> {
     }
 }
 
-/// Every value reference of the variable table (modelDescription.xml), in document order.
+/// Every Real variable's value reference in the variable table, in document order.
 pub fn all_value_references() -> Vec<u32> {
     eye::variables::VARIABLES
         .iter()
+        .filter(|v| v.scalar_type == fmi2::ScalarType::Real)
         .map(|v| v.value_reference)
         .collect()
 }
