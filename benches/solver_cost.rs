@@ -1,4 +1,5 @@
-//! rk4 against rosenbrock, side by side in one run: cost per simulated second, max θ error
+//! rk4 against rosenbrock (both through the plant's `advance`, the FMU's path), side by side in
+//! one run: cost per simulated second, max θ error
 //! against the independent reference, the slowest 1 ms communication step, and the cost of a
 //! step at rest; plus the default rk4 against a straight-line RK4 loop.
 //!
@@ -14,9 +15,10 @@
 use std::hint::black_box;
 use std::time::Instant;
 
+use eye::Plant;
 use eye::model::{self, Drives, Parameters, PlantState, STATE_COUNT};
 use eye::solver::rosenbrock::{self, CarriedStep, RODAS4, RODAS5P, Settings, Tableau};
-use eye::solver::{self, StepFailure};
+use eye::solver::{Integrator, StepFailure};
 
 const STEP: f64 = 1e-3;
 const ROUNDS: usize = 9;
@@ -61,12 +63,25 @@ trait Stepper {
     }
 }
 
-/// The FMU's default path: eye's RK4 at the default substep.
-struct Rk4;
-impl Stepper for Rk4 {
+/// The FMU's own path (the plant's `advance`, what fmi2DoStep calls on its copy of the model,
+/// minus the C ABI that `benches/step_cost.rs` measures): `solver` and `tolerance` as given.
+struct FmuPath(Plant);
+
+impl FmuPath {
+    fn new(integrator: Integrator, tolerance: f64) -> Self {
+        let mut plant = <Plant as fmi2::Model>::new();
+        plant.solver.integrator = integrator;
+        plant.solver.tolerance = tolerance;
+        FmuPath(plant)
+    }
+}
+
+impl Stepper for FmuPath {
     fn advance(&mut self, state: &PlantState, drives: &Drives, t: f64) -> PlantState {
-        let substep = eye::SolverSettings::DEFAULT.rk4_substep;
-        solver::integrate(&Parameters::ADOPTED, state, drives, t, STEP, substep, 90.0).unwrap()
+        self.0.state = *state;
+        self.0.drives = *drives;
+        self.0.advance(t, STEP).unwrap();
+        self.0.state
     }
 }
 
@@ -258,19 +273,22 @@ fn main() {
         work: (0, 0),
     };
     let mut variants = vec![
-        variant("rk4 (default, 10 us)", Box::new(|| Box::new(Rk4))),
+        variant(
+            "rk4 (default, 10 us)",
+            Box::new(|| Box::new(FmuPath::new(Integrator::Rk4, 1e-6))),
+        ),
         variant("straight-line RK4", Box::new(|| Box::new(StraightLineRk4))),
         variant(
             "rosenbrock tol 1e-4",
-            Box::new(|| Box::new(Rosenbrock::new(&RODAS4, 1e-4))),
+            Box::new(|| Box::new(FmuPath::new(Integrator::Rosenbrock, 1e-4))),
         ),
         variant(
             "rosenbrock tol 1e-6",
-            Box::new(|| Box::new(Rosenbrock::new(&RODAS4, 1e-6))),
+            Box::new(|| Box::new(FmuPath::new(Integrator::Rosenbrock, 1e-6))),
         ),
         variant(
             "rosenbrock tol 1e-8",
-            Box::new(|| Box::new(Rosenbrock::new(&RODAS4, 1e-8))),
+            Box::new(|| Box::new(FmuPath::new(Integrator::Rosenbrock, 1e-8))),
         ),
         variant(
             "Rodas5P tol 1e-6",
