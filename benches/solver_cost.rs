@@ -109,6 +109,7 @@ impl Stepper for StraightLineRk4 {
     }
 }
 
+/// The solver module called directly with any tableau (and its step counts).
 struct Rosenbrock<const S: usize> {
     tableau: &'static Tableau<S>,
     settings: Settings,
@@ -289,6 +290,10 @@ fn main() {
         variant(
             "rosenbrock tol 1e-8",
             Box::new(|| Box::new(FmuPath::new(Integrator::Rosenbrock, 1e-8))),
+        ),
+        variant(
+            "RODAS4 direct 1e-6",
+            Box::new(|| Box::new(Rosenbrock::new(&RODAS4, 1e-6))),
         ),
         variant(
             "Rodas5P tol 1e-6",
