@@ -100,7 +100,9 @@ impl IterationMatrix {
         let m33 = 1.0 - g * j[3][3] - g2 * (j[3][2] * j[2][3] + j[3][6] * j[6][3]);
         let m51 = -g2 * j[5][7] * j[7][1];
         let m55 = 1.0 - g * j[5][5] - g2 * (j[5][4] * j[4][5] + j[5][7] * j[7][5]);
-        let schur = m11 - m13 * m31 / m33 - m15 * m51 / m55;
+        // Grouped so that the mirrored plant (nodes 1 and 2 exchanged) computes bit for bit the
+        // same numbers: the two node terms are added first (a + b == b + a exactly).
+        let schur = m11 - (m13 * m31 / m33 + m15 * m51 / m55);
         let activation1 = 1.0 - g * j[8][8];
         let activation2 = 1.0 - g * j[9][9];
         let safe = m33.abs() > m31.abs()
@@ -168,12 +170,13 @@ impl Structured {
         let g = self.g;
         let x8 = b[8] * self.activation1_factor;
         let x9 = b[9] * self.activation2_factor;
-        let r1 = b[1] + g * (self.j10 * b[0] + self.j16 * b[6] + self.j17 * b[7]);
+        // The node-1 and node-2 terms grouped in pairs, for exact mirror symmetry (see `new`).
+        let r1 = b[1] + g * (self.j10 * b[0] + (self.j16 * b[6] + self.j17 * b[7]));
         let r3 = b[3] + g * (self.j32 * b[2] + self.j36 * b[6] + self.j38 * x8);
         let r5 = b[5] + g * (self.j54 * b[4] + self.j57 * b[7] + self.j59 * x9);
         let x1 = (r1
-            - self.globe_to_node1 * self.inverse_node1_pivot * r3
-            - self.globe_to_node2 * self.inverse_node2_pivot * r5)
+            - (self.globe_to_node1 * self.inverse_node1_pivot * r3
+                + self.globe_to_node2 * self.inverse_node2_pivot * r5))
             * self.inverse_schur;
         let x3 = (r3 - self.node1_to_globe * x1) * self.inverse_node1_pivot;
         let x5 = (r5 - self.node2_to_globe * x1) * self.inverse_node2_pivot;

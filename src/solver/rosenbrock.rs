@@ -356,13 +356,22 @@ fn rosenbrock_step<const S: usize>(
 }
 
 /// RMS norm of `error` scaled by `tolerance · max(nominal, |y|, |y_new|)`.
+///
+/// The squares are summed globe first, then the two muscles' states in pairs (z3 with z5, z4
+/// with z6, z7 with z8, z9 with z10), so that a mirrored run, which exchanges the muscles, sees
+/// bit for bit the same norm and takes the same steps.
 fn error_norm(settings: &Settings, error: &State, y: &State, y_new: &State) -> f64 {
-    let mut sum = 0.0;
-    for i in 0..STATE_COUNT {
+    let square = |i: usize| {
         let scale = settings.tolerance * settings.nominals[i].max(y[i].abs()).max(y_new[i].abs());
         let ratio = error[i] / scale;
-        sum += ratio * ratio;
-    }
+        ratio * ratio
+    };
+    let sum = square(0)
+        + square(1)
+        + (square(2) + square(4))
+        + (square(3) + square(5))
+        + (square(6) + square(7))
+        + (square(8) + square(9));
     (sum / STATE_COUNT as f64).sqrt()
 }
 
