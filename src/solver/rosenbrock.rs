@@ -15,11 +15,15 @@
 //! - Bounded work: at most [`Settings::max_attempts`] step attempts per communication step, then
 //!   [`StepFailure::WorkLimit`] (the FMU answers fmi2Discard and keeps its state).
 //!
-//! Why RODAS4: the right-hand side is only Lipschitz at F_v's kink and at the τ switch (§2), so
-//! higher orders buy little; L-stability damps the node modes (−8e3 … −5e4 1/s) at any step size,
-//! and stiff accuracy makes the solution the last stage, so the step can be 100× RK4's. A
-//! third-order method (ROS3P-like) stalls near 1e-6 deg as the tolerance is tightened; RODAS4
-//! keeps improving to 1e-8 and below (`docs/solver.md`).
+//! Why RODAS4: L-stability damps the node modes (−8e3 … −5e4 1/s) at any step size and stiff
+//! accuracy makes the solution the last stage, so the step can be 100× RK4's. The right-hand
+//! side is only Lipschitz at F_v's kink and at the τ switch (§2), so a higher order buys less than
+//! on a smooth problem: measured side by side (`benches/solver_cost.rs`, `docs/solver.md`),
+//! Rodas5P ([`RODAS5P`]) is dearer and less accurate at the default tolerance 1e-6 and only pays
+//! off below 1e-7, while a third-order method stalls near 1e-6 deg (issue 9's ROS3 experiment).
+//!
+//! A change of a tunable parameter between steps keeps the carried step size; the error test
+//! then shrinks it if the new dynamics need it.
 
 use super::StepFailure;
 use super::linear::IterationMatrix;
