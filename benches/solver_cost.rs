@@ -21,8 +21,10 @@ use eye::solver::rosenbrock::{self, CarriedStep, RODAS4, RODAS5P, Settings, Tabl
 use eye::solver::{Integrator, StepFailure};
 
 const STEP: f64 = 1e-3;
-const ROUNDS: usize = 9;
-const REST_STEPS: usize = 2_000;
+const ROUNDS: usize = 15;
+/// Steps at rest per timed batch, and batches per round (the rest cost is the fastest batch).
+const REST_STEPS: usize = 100;
+const REST_BATCHES: usize = 20;
 
 struct Workload {
     drives: Vec<Drives>,
@@ -163,7 +165,7 @@ struct Variant {
     make: Box<dyn Fn() -> Box<dyn Stepper>>,
     /// Per step: minimum seconds over the rounds.
     step_minima: Vec<f64>,
-    /// Per round: seconds per rest step.
+    /// Per batch of every round: seconds per rest step.
     rest: Vec<f64>,
     max_error: f64,
     work: (u64, u64),
@@ -186,19 +188,23 @@ fn run(variant: &mut Variant, w: &Workload) {
     let mut stepper = (variant.make)();
     let rest = Parameters::ADOPTED.primary_equilibrium();
     let drives = Drives::primary(&Parameters::ADOPTED);
-    let start = Instant::now();
     let mut state = rest;
-    for k in 0..REST_STEPS {
-        state = stepper.advance(black_box(&state), &drives, k as f64 * STEP);
+    for batch in 0..REST_BATCHES {
+        let start = Instant::now();
+        for k in 0..REST_STEPS {
+            let t = (batch * REST_STEPS + k) as f64 * STEP;
+            state = stepper.advance(black_box(&state), &drives, t);
+        }
+        variant
+            .rest
+            .push(start.elapsed().as_secs_f64() / REST_STEPS as f64);
     }
-    variant
-        .rest
-        .push(start.elapsed().as_secs_f64() / REST_STEPS as f64);
     assert_eq!(state, rest);
 }
 
 /// Seconds for one factorisation and six solves of `I − hγJ` (one RODAS4 step's linear algebra),
-/// structured and dense LU, at a state in the middle of a 40 deg saccade: minima of rounds.
+/// structured and dense LU, at a state in the middle of a 40 deg saccade: minima of 150
+/// alternating batches.
 fn linear_algebra_cost() -> (f64, f64) {
     use eye::solver::linear::IterationMatrix;
     use nalgebra::{SMatrix, SVector};
@@ -222,9 +228,9 @@ fn linear_algebra_cost() -> (f64, f64) {
     let (j, _) = model::jacobian::jacobian(&p, &state, &drives);
     let g = 1e-4 * RODAS4.gamma;
     let b = [1.0; STATE_COUNT];
-    const REPEATS: usize = 20_000;
+    const REPEATS: usize = 2_000;
     let (mut structured, mut dense) = (f64::INFINITY, f64::INFINITY);
-    for _ in 0..ROUNDS {
+    for _ in 0..10 * ROUNDS {
         let start = Instant::now();
         for _ in 0..REPEATS {
             let w = IterationMatrix::new(black_box(&j), black_box(g));
@@ -296,11 +302,15 @@ fn main() {
             Box::new(|| Box::new(Rosenbrock::new(&RODAS4, 1e-6))),
         ),
         variant(
-            "Rodas5P tol 1e-6",
+            "RODAS4 direct 1e-8",
+            Box::new(|| Box::new(Rosenbrock::new(&RODAS4, 1e-8))),
+        ),
+        variant(
+            "Rodas5P direct 1e-6",
             Box::new(|| Box::new(Rosenbrock::new(&RODAS5P, 1e-6))),
         ),
         variant(
-            "Rodas5P tol 1e-8",
+            "Rodas5P direct 1e-8",
             Box::new(|| Box::new(Rosenbrock::new(&RODAS5P, 1e-8))),
         ),
     ];

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="eye" guid="{5fc65e86-0f1e-4e90-8eca-9db38e74cd95}" description="Nonlinear horizontal eye plant (Martin &amp; Schovanec 1998, corrected): two Hill-type recti with tendons and activation dynamics, globe with inertia, damping and stiffness; 10 states, fixed-step RK4 or error-controlled RODAS4" version="0.1.0" license="MIT OR Apache-2.0" generationTool="oculomotor-fmu fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="eye" guid="{5fc65e86-0f1e-4e90-8eca-9db38e74cd95}" description="Nonlinear horizontal eye plant (Martin &amp; Schovanec 1998, corrected): two Hill-type recti with tendons and activation dynamics, globe with inertia, damping and stiffness; 10 states, fixed-step RK4 or an error-controlled Rosenbrock method" version="0.1.0" license="MIT OR Apache-2.0" generationTool="oculomotor-fmu fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="eye" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="eye" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -101,7 +101,7 @@
     <SimpleType name="Solver">
       <Enumeration>
         <Item name="rk4" value="1" description="classical fixed-step RK4, a fixed cost per step"/>
-        <Item name="rosenbrock" value="2" description="error-controlled L-stable Rosenbrock method RODAS4 with the analytic Jacobian"/>
+        <Item name="rosenbrock" value="2" description="error-controlled L-stable Rosenbrock method with the analytic Jacobian (RODAS4; Rodas5P below tolerance 1e-7)"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -291,7 +291,7 @@
       <Real declaredType="Time" unit="s" start="1e-5" min="1e-8" max="0.01"/>
     </ScalarVariable>
     <!-- index 45 -->
-    <ScalarVariable name="solver" valueReference="121" description="Integrator: rk4 (fixed-step, fixed cost per step) or rosenbrock (error-controlled RODAS4)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="solver" valueReference="121" description="Integrator: rk4 (fixed-step, fixed cost per step) or rosenbrock (error-controlled, stiff)" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="Solver" start="1"/>
     </ScalarVariable>
     <!-- index 46 -->

@@ -2,7 +2,7 @@
 //!
 //! - [`model`]: the physics (pure, safe Rust; no FMI).
 //! - [`solver`]: the integrators over one communication step, fixed-step RK4 (the default) and
-//!   the error-controlled Rosenbrock method RODAS4 (`docs/solver.md`).
+//!   the error-controlled Rosenbrock methods RODAS4 / Rodas5P (`docs/solver.md`).
 //! - [`variables`]: the FMU's variable table, the single source of truth for the interface.
 //! - This file wires the plant into the shared FMI layer ([`fmi2`]) and exports the fmi2* symbols.
 
@@ -199,8 +199,13 @@ impl fmi2::Model for Plant {
                 Some(t) => format!("fmi2SetupExperiment's tolerance {t:e}"),
                 None => "no fmi2SetupExperiment tolerance".to_owned(),
             };
+            let method = if tolerance < rosenbrock::RODAS5P_BELOW {
+                "Rodas5P"
+            } else {
+                "RODAS4"
+            };
             log.event(&format!(
-                "solver rosenbrock (RODAS4), tolerance {tolerance:e}: the stricter of the \
+                "solver rosenbrock ({method}), tolerance {tolerance:e}: the stricter of the \
                  parameter tolerance = {:e} and {experiment}",
                 self.solver.tolerance
             ));

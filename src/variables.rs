@@ -69,7 +69,8 @@ pub const SOLVER: SimpleType = SimpleType::enumeration(
         EnumerationItem::new("rk4", "classical fixed-step RK4, a fixed cost per step"),
         EnumerationItem::new(
             "rosenbrock",
-            "error-controlled L-stable Rosenbrock method RODAS4 with the analytic Jacobian",
+            "error-controlled L-stable Rosenbrock method with the analytic Jacobian (RODAS4; \
+             Rodas5P below tolerance 1e-7)",
         ),
     ],
 );
@@ -362,7 +363,7 @@ pub static VARIABLES: [Variable<Plant>; VARIABLE_COUNT] = [
         "solver",
         121,
         Fixed,
-        "Integrator: rk4 (fixed-step, fixed cost per step) or rosenbrock (error-controlled RODAS4)",
+        "Integrator: rk4 (fixed-step, fixed cost per step) or rosenbrock (error-controlled, stiff)",
     )
     .enumeration(
         &SOLVER,
@@ -452,7 +453,7 @@ pub static INFO: ModelInfo<Plant> = ModelInfo {
     guid: GUID,
     description: "Nonlinear horizontal eye plant (Martin & Schovanec 1998, corrected): two Hill-type \
                   recti with tendons and activation dynamics, globe with inertia, damping and \
-                  stiffness; 10 states, fixed-step RK4 or error-controlled RODAS4",
+                  stiffness; 10 states, fixed-step RK4 or an error-controlled Rosenbrock method",
     version: env!("CARGO_PKG_VERSION"),
     license: "MIT OR Apache-2.0",
     units: &UNITS,

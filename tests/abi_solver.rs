@@ -1,6 +1,6 @@
 //! The `solver` and `tolerance` parameters through the C ABI: rosenbrock against the independent
 //! reference, the tolerance of fmi2SetupExperiment (the stricter wins), the FMU state carrying
-//! the solver's step size, and the bounded work ending in fmi2Discard with the state kept.
+//! the solver's step size, and a failed step ending in fmi2Discard with the state kept.
 
 mod common;
 
@@ -209,20 +209,24 @@ fn a_restored_fmu_state_continues_bit_for_bit() {
 }
 
 #[test]
-fn too_much_work_is_discarded_with_the_state_kept() {
-    // Tolerance 1e-12 and one 0.3 s communication step through a 40 deg saccade needs more
-    // than the 10 000 step attempts a communication step may take.
-    let mut inst = rosenbrock("work-limit", Some(1e-12), None);
+fn a_failed_rosenbrock_step_is_discarded_with_the_state_kept() {
+    // The 40 deg pulse held for a whole 0.3 s communication step drives the eye past
+    // theta_max = 90 deg: the same failure rule as rk4, fmi2Discard and nothing changed. (The
+    // bound on step attempts ends in the same StepFailure path; the solver's unit tests reach
+    // it, since no drive held over one step needs 10 000 attempts even at tolerance 1e-12.)
+    let mut inst = rosenbrock("angle-limit", Some(1e-12), None);
     let (n1, n2) = pulse_step(40.0, 0);
     assert_eq!(inst.set(&[(vr::N1, n1), (vr::N2, n2)]), OK);
     let before = inst.snapshot();
     assert_eq!(inst.do_step(0.0, 0.3), DISCARD, "{}", inst.log.dump());
-    inst.log
-        .assert_logged(DISCARD, &["rosenbrock solver gave up", "10000"]);
+    inst.log.assert_logged(
+        DISCARD,
+        &["beyond theta_max = 90 deg", "state at t = 0 s kept"],
+    );
     assert_bits_eq(&inst.snapshot(), &before, "after the discarded step");
     let (status, last) = inst.real_status(fmi2StatusKind_fmi2LastSuccessfulTime);
     assert_eq!((status, last), (OK, 0.0));
-    // The master retries with a shorter step, which succeeds.
+    // The master retries with a shorter step, which succeeds and continues the saccade.
     assert_eq!(inst.do_step(0.0, H), OK, "{}", inst.log.dump());
     assert!(inst.get1(vr::THETA) != before[0]);
 }

@@ -119,7 +119,8 @@ fn rosenbrock_error_falls_as_the_tolerance_shrinks() {
             .iter()
             .map(|tolerance| rosenbrock_errors(&points, *tolerance).0)
             .collect();
-        // Measured (issue, mirror, random): 8e-6/7e-6/3e-5, 6e-8/9e-8/4e-7, 6e-9/6e-9/5e-9 deg.
+        // Measured (issue, mirror, random): 8e-6/7e-6/3e-5, 6e-8/9e-8/4e-7, and at 1e-8
+        // (Rodas5P) 1.3e-9/1.0e-9/2.1e-9 deg.
         assert!(
             errors[0] > 5.0 * errors[1] && errors[1] > 5.0 * errors[2],
             "{name}: {errors:?}"

@@ -1,6 +1,7 @@
 //! The error-controlled stiff solver: RODAS4 (Hairer & Wanner, *Solving ODEs II*, §IV.7), an
 //! L-stable, stiffly accurate Rosenbrock method of order 4 with an embedded order-3 error
-//! estimate, over one communication step.
+//! estimate, over one communication step; for tolerances below 1e-7 its fifth-order sibling
+//! Rodas5P (Steinebach 2023), which pays off there ([`RODAS5P_BELOW`]).
 //!
 //! - One analytic Jacobian ([`crate::model::jacobian`]) and one structured factorisation of
 //!   `I − hγJ` ([`super::linear`]) per step; six right-hand sides and six solves per step.
@@ -19,8 +20,9 @@
 //! accuracy makes the solution the last stage, so the step can be 100× RK4's. The right-hand
 //! side is only Lipschitz at F_v's kink and at the τ switch (§2), so a higher order buys less than
 //! on a smooth problem: measured side by side (`benches/solver_cost.rs`, `docs/solver.md`),
-//! Rodas5P ([`RODAS5P`]) is dearer and less accurate at the default tolerance 1e-6 and only pays
-//! off below 1e-7, while a third-order method stalls near 1e-6 deg (issue 9's ROS3 experiment).
+//! Rodas5P ([`RODAS5P`]) is dearer and less accurate at the default tolerance 1e-6 and pays off
+//! only below 1e-7, where [`integrate`] switches to it; a third-order method stalls near 1e-6 deg
+//! (issue 9's ROS3 experiment).
 //!
 //! A change of a tunable parameter between steps keeps the carried step size; the error test
 //! then shrinks it if the new dynamics need it.
@@ -125,7 +127,7 @@ pub const RODAS4: Tableau<6> = {
 
 /// Rodas5P's coefficients (Steinebach 2023, as in OrdinaryDiffEq.jl): order 5(4), eight stages,
 /// L-stable, stiffly accurate; stages 7 and 8 take the previous stage's argument plus its `k`.
-/// Kept for the side-by-side comparison of the benchmark (`benches/solver_cost.rs`).
+/// Used for tolerances below [`RODAS5P_BELOW`].
 pub const RODAS5P: Tableau<8> = {
     let a6 = [
         -7.502846399306121,
@@ -424,9 +426,15 @@ const SHRINK_LIMIT: f64 = 0.2;
 const GROWTH_LIMIT: f64 = 6.0;
 const SAFETY: f64 = 0.9;
 
-/// Integrates the plant from `state` over `step` seconds with drives held at `drives`, RODAS4
-/// with error control. Pure: returns the new state, the step size to carry and the work done,
-/// or why it failed (the caller keeps its state).
+/// Below this tolerance [`integrate`] uses Rodas5P instead of RODAS4: measured on the accuracy
+/// scenarios, from 1e-8 down Rodas5P needs about half the steps of RODAS4 for 2-8× smaller
+/// errors, while at 1e-6 it is dearer and up to 9× less accurate (`docs/solver.md`).
+pub const RODAS5P_BELOW: f64 = 1e-7;
+
+/// Integrates the plant from `state` over `step` seconds with drives held at `drives`, with
+/// error control: RODAS4, or Rodas5P for a tolerance below [`RODAS5P_BELOW`]. Pure: returns the
+/// new state, the step size to carry and the work done, or why it failed (the caller keeps its
+/// state).
 ///
 /// `carried` is the previous communication step's [`Advanced::carry`] (or `None` at the start);
 /// it is used when its drives equal `drives`. `start_time` serves only the failure messages.
@@ -439,9 +447,15 @@ pub fn integrate(
     start_time: f64,
     step: f64,
 ) -> Result<Advanced, StepFailure> {
-    integrate_with(
-        &RODAS4, parameters, state, drives, settings, carried, start_time, step,
-    )
+    if settings.tolerance < RODAS5P_BELOW {
+        integrate_with(
+            &RODAS5P, parameters, state, drives, settings, carried, start_time, step,
+        )
+    } else {
+        integrate_with(
+            &RODAS4, parameters, state, drives, settings, carried, start_time, step,
+        )
+    }
 }
 
 /// [`integrate`] with any stiffly accurate Rosenbrock tableau.
