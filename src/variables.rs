@@ -12,7 +12,7 @@ use crate::solver::Integrator;
 use crate::{Plant, SolverSettings};
 
 /// GUID of this build of the interface; change it whenever the variable table changes.
-pub const GUID: &str = "{5fc65e86-0f1e-4e90-8eca-9db38e74cd95}";
+pub const GUID: &str = "{cd8f3622-c00e-49cc-bcea-cbe2c2baeb6d}";
 
 use fmi2::schema::{DEGREE as DEG, GRAM_FORCE as GF, units};
 
