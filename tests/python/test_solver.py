@@ -100,3 +100,20 @@ def test_a_coupled_saccade_with_either_solver(fmus):
         finally:
             master.close()
     assert np.max(np.abs(theta["rk4"] - theta["rosenbrock"])) < 1e-6
+
+
+def test_the_reference_file_is_what_solver_reference_py_computes():
+    """The committed reference is the script's output: drives exactly, and the first 120 ms of
+    every scenario recomputed here (with the script's cross-check method, DOP853) to 1e-9 deg."""
+    import solver_reference
+    import reference as ref
+    for name, (segments, _) in solver_reference.SCENARIOS.items():
+        n1, n2, theta, theta_dot = scenario(name)
+        times = np.round(np.arange(len(n1)) * STEP, 12)
+        expected_n1, expected_n2 = segments.sample(times)
+        np.testing.assert_array_equal(n1, expected_n1)
+        np.testing.assert_array_equal(n2, expected_n2)
+        head = times[:121]
+        z = ref.simulate_reference(head, segments, method="DOP853", rtol=1e-13, atol=1e-13)
+        assert np.max(np.abs(z[:, 0] - theta[:121])) < 1e-9, name
+        assert np.max(np.abs(z[:, 1] - theta_dot[:121])) < 1e-6, name
