@@ -26,7 +26,9 @@
 //! or foreign buffer is refused and changes nothing.
 
 use crate::Model;
-use crate::instance::{Interface, Phase, Status};
+use crate::interface::Interface;
+use crate::phase::Phase;
+use crate::status::Status;
 
 /// Leading bytes of every serialized FMU state.
 pub const MAGIC: [u8; 8] = *b"OCUFMUST";
@@ -312,7 +314,7 @@ impl<M: Model> Snapshot<M> {
         let model = M::load(&mut record).map_err(StateError::Corrupted)?;
         record.finish().map_err(StateError::Corrupted)?;
         model
-            .check_reachable(interface)
+            .check_reachable(interface, phase)
             .map_err(StateError::Corrupted)?;
         for variable in M::info().variables.iter().filter(|v| v.settable()) {
             let value = variable.read(&model, time);

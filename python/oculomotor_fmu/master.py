@@ -12,7 +12,9 @@ runners, by ``coupled_parameters``.
 from __future__ import annotations
 
 import atexit
+import itertools
 import shutil
+import threading
 import weakref
 from pathlib import Path
 from typing import Iterable, Mapping
@@ -32,7 +34,9 @@ STATUS_LABELS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
 # fmpy's native logger proxy (it formats the C varargs) keeps one logger per process, so there
 # is one logger here too, dispatching each message by the instance's componentEnvironment.
 _LOGS: dict[int, list[tuple[int, str]]] = {}
+_ENVIRONMENTS = itertools.count(1)       # next() is atomic: Slaves of several threads
 _LOGGER = None
+_LOGGER_LOCK = threading.Lock()
 
 
 def _log_message(environment, instance_name, status, category, message):
@@ -51,9 +55,10 @@ def _callbacks(log: list) -> object:
     from fmpy.fmi2 import defaultCallbacks, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
 
     global _LOGGER
-    if _LOGGER is None:
-        _LOGGER = fmi2CallbackLoggerTYPE(_log_message)
-    environment = max(_LOGS, default=0) + 1
+    with _LOGGER_LOCK:        # one logger object, alive for the process
+        if _LOGGER is None:
+            _LOGGER = fmi2CallbackLoggerTYPE(_log_message)
+    environment = next(_ENVIRONMENTS)
     _LOGS[environment] = log
     callbacks = fmi2CallbackFunctions()
     callbacks.logger = _LOGGER
@@ -180,6 +185,35 @@ def generator_values(generator_fmu: Path, amplitude: float, names: Iterable[str]
     values = dict(zip(names, generator.get(names)))
     generator.fmu.terminate()
     return values
+
+
+def check_with_fmus(fmus: FmuFiles, values) -> None:
+    """Sets each (Parameter, value) on a fresh instance of its FMU, one at a time, before
+    anything runs: a value that the FMU refuses whatever the other parameters are (e.g. 0 for
+    a parameter that must be > 0, which modelDescription.xml cannot say) is a ParameterError
+    with the FMU's message. Values valid alone but not together are refused at
+    initialization, by the run."""
+    from .parameters import ParameterError
+
+    slaves: dict[str, Slave] = {}
+    refused = []
+    try:
+        for parameter, value in values:
+            if parameter.fmu not in slaves:
+                path = fmus.generator if parameter.fmu == "generator" else fmus.eye
+                slaves[parameter.fmu] = Slave(path, f"check_{parameter.fmu}")
+            slave = slaves[parameter.fmu]
+            slave.log.clear()
+            try:
+                slave.set({parameter.name: value})
+            except Exception:
+                logged = "; ".join(m for s, m in slave.log if s > 0) or "refused"
+                refused.append(f"{parameter.qualified} = {value!r}: {logged}")
+    finally:
+        for slave in slaves.values():
+            slave.close()
+    if refused:
+        raise ParameterError("the FMUs refuse " + "; ".join(refused))
 
 
 def coupled_parameters(fmus: FmuFiles, amplitude: float, **options) -> dict[str, object]:

@@ -14,9 +14,9 @@ pub mod pulse_step;
 pub mod variables;
 
 use fmi2::state::{StateReader, StateWriter};
-use fmi2::{Log, ModelInfo, Outcome};
+use fmi2::{Interface, Log, ModelInfo, Outcome, Phase};
 
-use pulse_step::{PlantTimeConstants, PulseStep, SaccadeCommand};
+use pulse_step::{HumanCoefficients, Law, PlantTimeConstants, PulseStep, SaccadeCommand};
 
 /// Why the generator refused its parameters.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -52,7 +52,7 @@ impl Generator {
 
     /// The plant time constants for the amplitude in force, s.
     pub fn plant_time_constants(&self) -> PlantTimeConstants {
-        pulse_step::plant_time_constants(self.command.amplitude)
+        self.command.plant_time_constants()
     }
 
     /// The drives `(N1, N2)` at `time` (s), gf.
@@ -116,8 +116,9 @@ impl fmi2::Model for Generator {
         Ok(Outcome::Ok)
     }
 
-    /// Version 1: the six parameters of [`SaccadeCommand`] in its order.
-    const STATE_VERSION: u32 = 1;
+    /// Version 2: the parameters of [`SaccadeCommand`] in its order, the law's enumeration value
+    /// and the human law's six coefficients in [`HumanCoefficients`]' order.
+    const STATE_VERSION: u32 = 2;
 
     fn save(&self, out: &mut StateWriter) {
         let Generator { command } = self;
@@ -128,17 +129,49 @@ impl fmi2::Model for Generator {
             pulse_max,
             antagonist_floor,
             primary_drive,
+            law,
+            human,
         } = command;
+        let HumanCoefficients {
+            burst_max,
+            burst_saturation,
+            width_build,
+            width_build_saturation,
+            width_slope,
+            width_curvature,
+        } = human;
         out.f64s(&[*amplitude, *onset, *pulse_width, *pulse_max]);
         out.bool(*antagonist_floor);
         out.f64(*primary_drive);
+        out.i32(law.value());
+        out.f64s(&[
+            *burst_max,
+            *burst_saturation,
+            *width_build,
+            *width_build_saturation,
+            *width_slope,
+            *width_curvature,
+        ]);
     }
 
     fn load(input: &mut StateReader<'_>) -> Result<Self, String> {
         let [amplitude, onset, pulse_width, pulse_max] = input.f64s()?;
         let antagonist_floor = input.bool()?;
         let primary_drive = input.f64()?;
-        let generator = Generator {
+        let law_value = input.i32()?;
+        let law = Law::ALL
+            .into_iter()
+            .find(|law| law.value() == law_value)
+            .ok_or_else(|| format!("law = {law_value} is not an item of the enumeration"))?;
+        let [
+            burst_max,
+            burst_saturation,
+            width_build,
+            width_build_saturation,
+            width_slope,
+            width_curvature,
+        ] = input.f64s()?;
+        Ok(Generator {
             command: SaccadeCommand {
                 amplitude,
                 onset,
@@ -146,10 +179,25 @@ impl fmi2::Model for Generator {
                 pulse_max,
                 antagonist_floor,
                 primary_drive,
+                law,
+                human: HumanCoefficients {
+                    burst_max,
+                    burst_saturation,
+                    width_build,
+                    width_build_saturation,
+                    width_slope,
+                    width_curvature,
+                },
             },
-        };
-        generator.check().map_err(|e| e.to_string())?;
-        Ok(generator)
+        })
+    }
+
+    /// Parameters that initialization refuses are reachable only before it ends.
+    fn check_reachable(&self, _interface: Interface, phase: Phase) -> Result<(), String> {
+        match phase {
+            Phase::Instantiated | Phase::InitializationMode => Ok(()),
+            _ => self.check().map_err(|e| e.to_string()),
+        }
     }
 }
 
