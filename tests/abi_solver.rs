@@ -9,6 +9,7 @@ use std::ptr;
 use common::*;
 
 const OK: fmi2Status = fmi2Status_fmi2OK;
+const WARNING: fmi2Status = fmi2Status_fmi2Warning;
 const DISCARD: fmi2Status = fmi2Status_fmi2Discard;
 const ERROR: fmi2Status = fmi2Status_fmi2Error;
 
@@ -53,7 +54,7 @@ fn rosenbrock(name: &str, tolerance: Option<f64>, experiment: Option<f64>) -> In
     assert_eq!(inst.enter_init(), OK);
     // Only a tolerance below what double precision can meet gets a warning.
     let expected = if experiment.is_some_and(|t| t < 1e-12) {
-        fmi2Status_fmi2Warning
+        WARNING
     } else {
         OK
     };
@@ -123,7 +124,7 @@ fn the_stricter_of_parameter_and_setup_experiment_tolerance_wins() {
     // A tolerance double precision cannot meet is raised to 1e-12, with a warning.
     let inst = rosenbrock("too-tight", None, Some(1e-20));
     inst.log
-        .assert_logged(fmi2Status_fmi2Warning, &["below 1e-12", "using 1e-12"]);
+        .assert_logged(WARNING, &["below 1e-12", "using 1e-12"]);
     // A non-positive defined tolerance is refused; an undefined one is ignored whatever its value.
     let mut bad = Instance::new("bad-tolerance", false);
     // SAFETY: live instance.
@@ -256,5 +257,62 @@ fn rk4_stays_the_default_and_ignores_the_tolerance() {
         };
         state = eye::solver::integrate(&parameters, &state, &drives, 0.0, H, 1e-5, 90.0).unwrap();
         assert_eq!(state.theta.to_bits(), theta.to_bits(), "step {k}");
+    }
+}
+
+#[test]
+fn physics_abuse_with_rosenbrock_gives_ok_warning_or_discard_with_the_state_kept() {
+    // tests/abi.rs's abuse cases for rk4, here with solver = rosenbrock: absurd drives, drives
+    // alternating every step, tiny and huge steps.
+    type Drive = fn(u32) -> (f64, f64);
+    let cases: [(&str, Drive, f64, u32); 6] = [
+        ("drive 1e6 gf", |_| (1e6, 20.6), 1e-3, 30),
+        ("drive 1e12 gf", |_| (1e12, 1e12), 1e-3, 30),
+        (
+            "drives alternating 0/300 gf every step",
+            |k| {
+                if k % 2 == 0 {
+                    (0.0, 300.0)
+                } else {
+                    (300.0, 0.0)
+                }
+            },
+            1e-3,
+            300,
+        ),
+        ("steps of 1e-9 s", |k| pulse_step(10.0, k), 1e-9, 300),
+        ("one step of 10 s", |_| (165.0, 20.6), 10.0, 1),
+        ("negative drives", |_| (-1e6, -1e6), 1e-3, 30),
+    ];
+    let outputs = [vr::THETA, vr::THETA_DOT, vr::F_T1, vr::F_T2, vr::A1, vr::A2];
+    for (name, drive, h, steps) in cases {
+        let mut inst = rosenbrock(name, None, None);
+        let mut t = 0.0;
+        let mut counts = [0u32; 3];
+        for k in 0..steps {
+            let (n1, n2) = drive(k);
+            assert_eq!(inst.set(&[(vr::N1, n1), (vr::N2, n2)]), OK, "{name}");
+            let before = inst.snapshot();
+            let status = inst.do_step(t, h);
+            match status {
+                OK | WARNING => {
+                    t += h;
+                    let (status, values) = inst.get_real(&outputs);
+                    assert_eq!(status, OK, "{name}, step {k}: {}", inst.log.dump());
+                    assert!(values.iter().all(|v| v.is_finite()), "{name}: {values:?}");
+                }
+                DISCARD => {
+                    assert_bits_eq(&inst.snapshot(), &before, name);
+                    let (_, last) = inst.real_status(fmi2StatusKind_fmi2LastSuccessfulTime);
+                    assert_eq!(last, t, "{name}: the time stays at the step's start");
+                }
+                other => panic!(
+                    "{name}, step {k}: status {other}; log:\n{}",
+                    inst.log.dump()
+                ),
+            }
+            counts[status as usize] += 1;
+        }
+        println!("{name}: {counts:?} (OK, Warning, Discard)");
     }
 }
