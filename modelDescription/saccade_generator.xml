@@ -88,27 +88,27 @@
     </ScalarVariable>
     <!-- index 10 -->
     <ScalarVariable name="human_burst_max" valueReference="110" description="Human law: pulse height above N0 once the burst has saturated; pulse = N0 + human_burst_max S, S = 1 - exp(-|A| / human_burst_saturation)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Force" unit="gf" start="303.14" min="0.0"/>
+      <Real declaredType="Force" unit="gf" start="371.38" min="0.0"/>
     </ScalarVariable>
     <!-- index 11 -->
     <ScalarVariable name="human_burst_saturation" valueReference="111" description="Human law: amplitude scale of the burst&apos;s saturation S (also of the antagonist pause&apos;s extension 6 ms S)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Angle" unit="deg" start="34.008" min="0.0"/>
+      <Real declaredType="Angle" unit="deg" start="48.193" min="0.0"/>
     </ScalarVariable>
     <!-- index 12 -->
     <ScalarVariable name="human_width_build" valueReference="112" description="Human law: part of the pulse width that builds up over the first degrees; T1 = human_width_build (1 - exp(-|A| / human_width_build_saturation)) + human_width_slope |A| + human_width_curvature A^2" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Time" unit="s" start="0.02411" min="0.0"/>
+      <Real declaredType="Time" unit="s" start="0.020073" min="0.0"/>
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="human_width_build_saturation" valueReference="113" description="Human law: amplitude scale over which human_width_build builds up" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Angle" unit="deg" start="3.7682" min="0.0"/>
+      <Real declaredType="Angle" unit="deg" start="3.0685" min="0.0"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="human_width_slope" valueReference="114" description="Human law: linear growth of the pulse width with the amplitude" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="TimePerAngle" unit="s/deg" start="0.00092191" min="0.0"/>
+      <Real declaredType="TimePerAngle" unit="s/deg" start="0.0015533" min="0.0"/>
     </ScalarVariable>
     <!-- index 15 -->
     <ScalarVariable name="human_width_curvature" valueReference="115" description="Human law: quadratic growth of the pulse width with the amplitude" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="TimePerAngleSquared" unit="s/deg2" start="2.143e-5" min="0.0"/>
+      <Real declaredType="TimePerAngleSquared" unit="s/deg2" start="8.3157e-6" min="0.0"/>
     </ScalarVariable>
     <!-- index 16 -->
     <ScalarVariable name="tau1_act" valueReference="200" description="Plant time constant for this saccade: bind to the plant&apos;s tau1_act (agonist: seed law (11.7 - 0.2|A|) ms, human law 12 ms, if muscle 1 is the agonist; else 1.9 ms)" causality="calculatedParameter" variability="fixed" initial="calculated">

@@ -38,7 +38,7 @@ NAME = "fit"
 HELP = "refit the human law's coefficients to a measured main sequence (CSV)"
 
 #: Where the landing error enters the fit (deg), and its scale (fraction of the amplitude).
-LANDING_AMPLITUDES = (2.0, 3.0, 5.0, 10.0, 15.0, 20.0, 30.0, 40.0, 50.0)
+LANDING_AMPLITUDES = (1.0, 2.0, 3.0, 5.0, 10.0, 15.0, 20.0, 30.0, 40.0, 50.0)
 LANDING_TOLERANCE = 0.02
 #: The SD assumed, as a fraction of the mean, when a file has no SD column.
 DEFAULT_RELATIVE_SD = 0.10
@@ -56,7 +56,7 @@ class FitResult:
     residuals: np.ndarray
     table: list[dict]            # per data amplitude: model and data
     landing: list[dict]          # per landing amplitude
-    evaluations: int
+    evaluations: int             # main-sequence evaluations, the Jacobian's included
     seconds: float
     message: str
 
@@ -132,14 +132,14 @@ def fit(master: CoupledSaccade, data: human.MainSequenceData, start: dict[str, f
     started = time.perf_counter()
     residuals_of = lambda x: evaluate(master, data, as_dict(x), step,  # noqa: E731
                                       landing_amplitudes)[0]
-    solution = least_squares(residuals_of, x0,
-                             x_scale=scale, bounds=(low, high), diff_step=DIFF_STEP,
-                             xtol=TOLERANCE, ftol=TOLERANCE, gtol=TOLERANCE,
-                             max_nfev=max_evaluations)
+    solution = least_squares(residuals_of, x0, x_scale=scale, bounds=(low, high),
+                             diff_step=DIFF_STEP, xtol=TOLERANCE, ftol=TOLERANCE,
+                             gtol=TOLERANCE, max_nfev=max_evaluations)
+    evaluations = int(solution.nfev) + len(x0) * int(solution.njev or 0)
     coefficients = as_dict(solution.x)
     residuals, table, landing = evaluate(master, data, coefficients, step, landing_amplitudes)
     return FitResult(coefficients=coefficients, start=as_dict(x0), residuals=residuals,
-                     table=table, landing=landing, evaluations=int(solution.nfev),
+                     table=table, landing=landing, evaluations=evaluations,
                      seconds=time.perf_counter() - started, message=str(solution.message))
 
 

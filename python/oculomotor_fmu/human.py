@@ -56,12 +56,47 @@ def shipped_coefficients(generator_fmu: Path) -> dict[str, float]:
     return {name: float(starts[name]) for name in NAMES}
 
 
+def simulate(master: CoupledSaccade, amplitude: float, stop_time: float = STOP_TIME,
+             step: float = STEP, **options) -> np.ndarray:
+    """One coupled saccade through the master's generator and eye instances, communication
+    points every ``step`` s plus the pulse's own switch times (read from the generator's
+    calculated parameters): the pulse and the pause then last exactly as long as the law says,
+    not as long as the next communication point, so main-sequence numbers change smoothly
+    with the coefficients (what the fit needs) and do not depend on the grid. ``options`` are
+    generator parameters (onset default ONSET). A record array: time and the eye's outputs."""
+    from .master import FmuError
+
+    generator, eye = master.generator, master.eye
+    drives, inputs = generator.refs(["N1", "N2"]), eye.refs(["N1", "N2"])
+    outputs = eye.refs(master.outputs)
+    try:
+        generator.start({"amplitude": float(amplitude), "onset": ONSET, **options})
+        taus = dict(zip(master.time_constants, generator.get(master.time_constants)))
+        onset, pulse, pause = generator.get(["onset", "pulse_duration", "pause_duration"])
+        eye.start(taus)
+        n = int(round(stop_time / step))
+        switches = [t for t in (onset, onset + pulse, onset + pause) if 0.0 < t < stop_time]
+        grid = np.union1d(np.arange(n + 1) * step, switches)
+        rows = np.empty((len(grid), 1 + len(outputs)))
+        rows[0] = [grid[0], *eye.fmu.getReal(outputs)]
+        for k in range(1, len(grid)):
+            t, h = grid[k - 1], grid[k] - grid[k - 1]
+            eye.fmu.setReal(inputs, generator.fmu.getReal(drives))
+            generator.fmu.doStep(t, h)
+            eye.fmu.doStep(t, h)
+            rows[k] = [grid[k], *eye.fmu.getReal(outputs)]
+        generator.fmu.terminate()
+        eye.fmu.terminate()
+    except Exception as e:
+        raise FmuError("; ".join([str(e), *generator.logged(), *eye.logged()])) from e
+    return np.rec.fromarrays(rows.T, names=["time", *master.outputs])
+
+
 def run_human(master: CoupledSaccade, amplitude: float, coefficients: dict | None = None,
               stop_time: float = STOP_TIME, step: float = STEP):
     """One coupled saccade with the human law (``coefficients``: generator parameters by name,
-    default the FMU's); a record array as ``CoupledSaccade.run`` returns."""
-    return master.run(float(amplitude), stop_time=stop_time, step_size=step, law=HUMAN_LAW,
-                      onset=ONSET, **(coefficients or {}))
+    default the FMU's), as ``simulate`` runs it."""
+    return simulate(master, amplitude, stop_time, step, law=HUMAN_LAW, **(coefficients or {}))
 
 
 def landing(r, metrics: dict) -> float:
@@ -83,11 +118,8 @@ def main_sequence(master: CoupledSaccade, amplitudes, step: float = STEP,
                   stop_time: float = STOP_TIME, **options) -> list[dict]:
     """``measure`` of one saccade per amplitude, with the generator parameters ``options``
     (e.g. ``law=HUMAN_LAW`` and coefficients); each row also holds its ``amplitude``."""
-    rows = []
-    for a in amplitudes:
-        r = master.run(float(a), stop_time=stop_time, step_size=step, onset=ONSET, **options)
-        rows.append({"amplitude": float(a), **measure(r)})
-    return rows
+    return [{"amplitude": float(a), **measure(simulate(master, a, stop_time, step, **options))}
+            for a in amplitudes]
 
 
 def linear_fit(x, y) -> tuple[float, float, float]:

@@ -117,12 +117,12 @@ impl HumanCoefficients {
     /// The shipped coefficients: the fit of docs/human-saccades.md to the human data of
     /// `human_main_sequence.csv` shipped with the Python package.
     pub const FITTED: HumanCoefficients = HumanCoefficients {
-        burst_max: 303.14,
-        burst_saturation: 34.008,
-        width_build: 24.11e-3,
-        width_build_saturation: 3.7682,
-        width_slope: 0.92191e-3,
-        width_curvature: 21.43e-6,
+        burst_max: 371.38,
+        burst_saturation: 48.193,
+        width_build: 20.073e-3,
+        width_build_saturation: 3.0685,
+        width_slope: 1.5533e-3,
+        width_curvature: 8.3157e-6,
     };
 
     /// The burst's saturation `S(a)` at `a = |A|` deg, in 0..1.

@@ -76,10 +76,12 @@ def write_csv(path: Path, header: str, rows) -> Path:
 
 
 def test_synthetic_main_sequence_gives_back_its_coefficients(fmus, tmp_path):
-    """Data made through the FMUs from known coefficients (the shipped ones, which land on
-    target), fitted from a start 10 % off: the coefficients come back within 5 %."""
+    """Data made through the FMUs from known coefficients (the shipped ones), fitted from a
+    start 10 % off: every coefficient comes back within 5 %, the fit is as good as the known
+    coefficients, and the law itself, its pulse height and width at every amplitude (read
+    from the generator FMU), within 1 % and 0.5 ms."""
     from oculomotor_fmu import fit, human
-    from oculomotor_fmu.master import CoupledSaccade
+    from oculomotor_fmu.master import CoupledSaccade, generator_values
 
     master = CoupledSaccade(fmus)
     try:
@@ -94,15 +96,23 @@ def test_synthetic_main_sequence_gives_back_its_coefficients(fmus, tmp_path):
         off = (0.9, 1.1, 1.1, 0.9, 1.1, 0.9)
         start = {name: known[name] * f for name, f in zip(human.NAMES, off)}
         result = fit.fit(master, data, start)
+        cost_of_known = 0.5 * np.sum(fit.evaluate(master, data, known)[0] ** 2)
     finally:
         master.close()
-    print(f"\nrefit of synthetic data: {result.evaluations} evaluations, "
-          f"{result.seconds:.1f} s, cost {result.cost:.3g}")
+    print(f"\nrefit of synthetic data: {result.evaluations} evaluations, {result.seconds:.1f} s, "
+          f"cost {result.cost:.3g} (known coefficients: {cost_of_known:.3g})")
     for name in human.NAMES:
         print(f"  {name}: known {known[name]:.6g}, start {start[name]:.6g}, "
               f"fitted {result.coefficients[name]:.6g}")
+    for name in human.NAMES:
         assert result.coefficients[name] == pytest.approx(known[name], rel=0.05), name
-    assert np.max(np.abs(result.residuals)) < 1.0
+    assert result.cost < cost_of_known + 0.1
+    pulse = ["pulse_height", "pulse_duration"]
+    for a in (1, 2, 5, 10, 20, 30, 40, 50):
+        want = generator_values(fmus.generator, a, pulse, law="human", **known)
+        got = generator_values(fmus.generator, a, pulse, law="human", **result.coefficients)
+        assert got["pulse_height"] == pytest.approx(want["pulse_height"], rel=0.01), a
+        assert abs(got["pulse_duration"] - want["pulse_duration"]) < 0.5e-3, a
 
 
 @pytest.mark.parametrize("header, rows, message", [

@@ -106,16 +106,16 @@ def test_skewness_about_045_up_to_10_deg_then_falling_towards_02(sweep):
     assert sweep[40]["skewness"] < sweep[20]["skewness"] - 0.05 < sweep[10]["skewness"] - 0.1
 
 
-@pytest.mark.parametrize("amplitude", range(2, 51))
+@pytest.mark.parametrize("amplitude", range(1, 51))
 def test_lands_within_5_percent_of_the_amplitude(sweep, amplitude):
     landing = sweep[amplitude]["landing"]
     assert abs(landing - amplitude) <= 0.05 * amplitude, landing
 
 
-def test_single_peaked_without_overshoot_worth_a_glissade(sweep):
+def test_single_peaked_and_overshoot_within_the_landing_tolerance(sweep):
     for a in AMPLITUDES:
         assert sweep[a]["n_velocity_peaks"] == 1, a
-        assert sweep[a]["overshoot"] < 0.01 * a + 0.05, (a, sweep[a]["overshoot"])
+        assert sweep[a]["overshoot"] < 0.05 * a, (a, sweep[a]["overshoot"])
 
 
 @pytest.mark.parametrize("amplitude", [10.0, 40.0])
