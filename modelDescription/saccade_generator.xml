@@ -48,7 +48,7 @@
     <Category name="logStatusDiscard" description="Discarded steps: numerical blow-up or non-physiological state; the state before the step is kept"/>
     <Category name="logStatusError" description="Errors: bad arguments, illegal calls, rejected values, internal errors"/>
   </LogCategories>
-  <DefaultExperiment startTime="0.0" stopTime="0.3" stepSize="0.001"/>
+  <DefaultExperiment startTime="0.0" stopTime="0.5" stepSize="0.001"/>
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="N1" valueReference="1" description="Neural drive of muscle 1 (agonist of a positive saccade); connect to the plant&apos;s N1" causality="output" variability="continuous" initial="calculated">
@@ -92,7 +92,7 @@
     </ScalarVariable>
     <!-- index 11 -->
     <ScalarVariable name="human_burst_saturation" valueReference="111" description="Human law: amplitude scale of the burst&apos;s saturation S (also of the antagonist pause&apos;s extension 6 ms S)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Angle" unit="deg" start="48.193" min="0.0"/>
+      <Real declaredType="Angle" unit="deg" start="48.193" min="5e-324"/>
     </ScalarVariable>
     <!-- index 12 -->
     <ScalarVariable name="human_width_build" valueReference="112" description="Human law: part of the pulse width that builds up over the first degrees; T1 = human_width_build (1 - exp(-|A| / human_width_build_saturation)) + human_width_slope |A| + human_width_curvature A^2" causality="parameter" variability="fixed" initial="exact">
@@ -100,7 +100,7 @@
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="human_width_build_saturation" valueReference="113" description="Human law: amplitude scale over which human_width_build builds up" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Angle" unit="deg" start="3.0685" min="0.0"/>
+      <Real declaredType="Angle" unit="deg" start="3.0685" min="5e-324"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="human_width_slope" valueReference="114" description="Human law: linear growth of the pulse width with the amplitude" causality="parameter" variability="fixed" initial="exact">

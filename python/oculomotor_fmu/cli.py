@@ -11,13 +11,13 @@ import argparse
 import sys
 from pathlib import Path
 
-from . import figures, fit, saccade, sweep
+from . import figures, fit, saccade, ssp_command, sweep
 from .errors import CommandError
 from .fmus import DEFAULT_FMU_DIR, MissingFmuError
 from .parameters import ParameterError
 
 #: The subcommands, in the order of --help.
-COMMANDS = (saccade, figures, sweep, fit)
+COMMANDS = (saccade, figures, sweep, fit, ssp_command)
 
 
 def parser() -> argparse.ArgumentParser:

@@ -13,9 +13,10 @@
 pub mod pulse_step;
 pub mod variables;
 
-use fmi2::{Log, ModelInfo, Outcome};
+use fmi2::state::{StateReader, StateWriter};
+use fmi2::{Interface, Log, ModelInfo, Outcome, Phase};
 
-use pulse_step::{PlantTimeConstants, PulseStep, SaccadeCommand};
+use pulse_step::{HumanCoefficients, Law, PlantTimeConstants, PulseStep, SaccadeCommand};
 
 /// Why the generator refused its parameters.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -35,13 +36,12 @@ pub enum GeneratorError {
     },
 }
 
-/// The whole generator instance: its parameters, as set, and the current time.
+/// The whole generator instance: its parameters, as set. Its outputs are functions of them and
+/// of the time, which the FMI layer owns and passes to the getters (no copy here).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Generator {
     /// The saccade asked for (amplitude, onset, options).
     pub command: SaccadeCommand,
-    /// Current time, s (the last communication point reached).
-    pub time: f64,
 }
 
 impl Generator {
@@ -55,9 +55,9 @@ impl Generator {
         self.command.plant_time_constants()
     }
 
-    /// The drives `(N1, N2)` at the current time, gf.
-    pub fn drives(&self) -> (f64, f64) {
-        self.pulse_step().drives_at(self.time)
+    /// The drives `(N1, N2)` at `time` (s), gf.
+    pub fn drives(&self, time: f64) -> (f64, f64) {
+        self.pulse_step().drives_at(time)
     }
 
     fn check(&self) -> Result<(), GeneratorError> {
@@ -84,7 +84,6 @@ impl fmi2::Model for Generator {
     fn new() -> Self {
         Generator {
             command: SaccadeCommand::DEFAULT,
-            time: 0.0,
         }
     }
 
@@ -107,14 +106,91 @@ impl fmi2::Model for Generator {
         Ok(Outcome::Ok)
     }
 
-    /// Outputs before the first step are the drives at the start time.
-    fn set_start_time(&mut self, start_time: f64) {
-        self.time = start_time;
+    /// Nothing to integrate: the outputs are the drives at the layer's time.
+    fn do_step(
+        &mut self,
+        _time: f64,
+        _step: f64,
+        _log: &dyn Log,
+    ) -> Result<Outcome, GeneratorError> {
+        Ok(Outcome::Ok)
     }
 
-    fn do_step(&mut self, time: f64, step: f64, _log: &dyn Log) -> Result<Outcome, GeneratorError> {
-        self.time = time + step;
-        Ok(Outcome::Ok)
+    /// Version 2: the parameters of [`SaccadeCommand`] in its order, the law as its
+    /// enumeration value, then the six human coefficients in [`HumanCoefficients`]' order.
+    const STATE_VERSION: u32 = 2;
+
+    fn save(&self, out: &mut StateWriter) {
+        let Generator { command } = self;
+        let SaccadeCommand {
+            amplitude,
+            onset,
+            pulse_width,
+            pulse_max,
+            antagonist_floor,
+            primary_drive,
+            law,
+            human,
+        } = command;
+        out.f64s(&[*amplitude, *onset, *pulse_width, *pulse_max]);
+        out.bool(*antagonist_floor);
+        out.f64(*primary_drive);
+        out.i32(law.value());
+        let HumanCoefficients {
+            burst_max,
+            burst_saturation,
+            width_build,
+            width_build_saturation,
+            width_slope,
+            width_curvature,
+        } = human;
+        out.f64s(&[
+            *burst_max,
+            *burst_saturation,
+            *width_build,
+            *width_build_saturation,
+            *width_slope,
+            *width_curvature,
+        ]);
+    }
+
+    fn load(input: &mut StateReader<'_>) -> Result<Self, String> {
+        let [amplitude, onset, pulse_width, pulse_max] = input.f64s()?;
+        let antagonist_floor = input.bool()?;
+        let primary_drive = input.f64()?;
+        let law = match input.i32()? {
+            value @ (1 | 2) => Law::from_value(value),
+            other => return Err(format!("law = {other} is no item of Law (1 seed, 2 human)")),
+        };
+        let mut coefficient = |what: &str| input.finite(what);
+        let human = HumanCoefficients {
+            burst_max: coefficient("human_burst_max")?,
+            burst_saturation: coefficient("human_burst_saturation")?,
+            width_build: coefficient("human_width_build")?,
+            width_build_saturation: coefficient("human_width_build_saturation")?,
+            width_slope: coefficient("human_width_slope")?,
+            width_curvature: coefficient("human_width_curvature")?,
+        };
+        Ok(Generator {
+            command: SaccadeCommand {
+                amplitude,
+                onset,
+                pulse_width,
+                pulse_max,
+                antagonist_floor,
+                primary_drive,
+                law,
+                human,
+            },
+        })
+    }
+
+    /// Parameters that initialization refuses are reachable only before it ends.
+    fn check_reachable(&self, _interface: Interface, phase: Phase) -> Result<(), String> {
+        match phase {
+            Phase::Instantiated | Phase::InitializationMode => Ok(()),
+            _ => self.check().map_err(|e| e.to_string()),
+        }
     }
 }
 
@@ -161,5 +237,30 @@ mod tests {
             t += 1e-3;
         }
         assert_eq!(drives(&later), [165.0, 0.5]);
+    }
+
+    #[test]
+    fn the_fmu_state_holds_the_law_and_its_coefficients() {
+        use fmi2::Model;
+        let generator = Generator {
+            command: SaccadeCommand {
+                law: Law::Human,
+                human: HumanCoefficients {
+                    burst_max: 123.0,
+                    ..HumanCoefficients::FITTED
+                },
+                ..SaccadeCommand::DEFAULT
+            },
+        };
+        let mut out = StateWriter::default();
+        generator.save(&mut out);
+        let bytes = out.into_bytes();
+        let loaded = Generator::load(&mut StateReader::new(&bytes)).unwrap();
+        assert_eq!(loaded, generator);
+        // a forged law value is refused: the law's i32 follows 4 + 1 + 1 values (41 bytes)
+        let mut forged = bytes.clone();
+        forged[41..45].copy_from_slice(&7i32.to_le_bytes());
+        let error = Generator::load(&mut StateReader::new(&forged)).unwrap_err();
+        assert!(error.contains("law = 7"), "{error}");
     }
 }
