@@ -9,11 +9,11 @@ comments. The package ships the human data the shipped coefficients come from
 
 The six coefficients of the human law (generator parameters human_burst_max,
 human_burst_saturation, human_width_build, human_width_build_saturation, human_width_slope,
-human_width_curvature) are fitted
-by SciPy's least squares over coupled saccades (saccade_generator.fmu driving eye.fmu):
-residuals are the peak velocities and durations minus the data, each divided by its SD (by
-10 % of the mean where a file has no SD column), and the landing error of saccades of 2 to 50
-deg divided by 2 % of the amplitude, so that a refitted law still lands on target. The fit
+human_width_curvature) are fitted by SciPy's least squares over coupled saccades
+(saccade_generator.fmu driving eye.fmu): residuals are the peak velocities and durations minus
+the data, each divided by its SD (by 10 % of the mean where a file has no SD column), and the
+landing error of saccades of 1 to 50 deg divided by 2 % of the amplitude, so that a refitted
+law still lands on target. The fit
 starts from the FMU's coefficients (or ``--start FILE``). It prints the coefficients and the
 residuals, writes the coefficients as a start-values file (NAME=VALUE lines, for
 ``--set`` of `oculomotor-fmu saccade|sweep` or, with '=' as a space, fmpy's
