@@ -9,11 +9,11 @@ comments. The package ships the human data the shipped coefficients come from
 
 The six coefficients of the human law (generator parameters human_burst_max,
 human_burst_saturation, human_width_build, human_width_build_saturation, human_width_slope,
-human_width_curvature) are fitted
-by SciPy's least squares over coupled saccades (saccade_generator.fmu driving eye.fmu):
-residuals are the peak velocities and durations minus the data, each divided by its SD (by
-10 % of the mean where a file has no SD column), and the landing error of saccades of 2 to 50
-deg divided by 2 % of the amplitude, so that a refitted law still lands on target. The fit
+human_width_curvature) are fitted by SciPy's least squares over coupled saccades
+(saccade_generator.fmu driving eye.fmu): residuals are the peak velocities and durations minus
+the data, each divided by its SD (by 10 % of the mean where a file has no SD column), and the
+landing error of saccades of 1 to 50 deg divided by 2 % of the amplitude, so that a refitted
+law still lands on target. The fit
 starts from the FMU's coefficients (or ``--start FILE``). It prints the coefficients and the
 residuals, writes the coefficients as a start-values file (NAME=VALUE lines, for
 ``--set`` of `oculomotor-fmu saccade|sweep` or, with '=' as a space, fmpy's
@@ -38,7 +38,7 @@ NAME = "fit"
 HELP = "refit the human law's coefficients to a measured main sequence (CSV)"
 
 #: Where the landing error enters the fit (deg), and its scale (fraction of the amplitude).
-LANDING_AMPLITUDES = (2.0, 3.0, 5.0, 10.0, 15.0, 20.0, 30.0, 40.0, 50.0)
+LANDING_AMPLITUDES = (1.0, 2.0, 3.0, 5.0, 10.0, 15.0, 20.0, 30.0, 40.0, 50.0)
 LANDING_TOLERANCE = 0.02
 #: The SD assumed, as a fraction of the mean, when a file has no SD column.
 DEFAULT_RELATIVE_SD = 0.10
@@ -56,7 +56,7 @@ class FitResult:
     residuals: np.ndarray
     table: list[dict]            # per data amplitude: model and data
     landing: list[dict]          # per landing amplitude
-    evaluations: int
+    evaluations: int             # main-sequence evaluations, the Jacobian's included
     seconds: float
     message: str
 
@@ -132,14 +132,14 @@ def fit(master: CoupledSaccade, data: human.MainSequenceData, start: dict[str, f
     started = time.perf_counter()
     residuals_of = lambda x: evaluate(master, data, as_dict(x), step,  # noqa: E731
                                       landing_amplitudes)[0]
-    solution = least_squares(residuals_of, x0,
-                             x_scale=scale, bounds=(low, high), diff_step=DIFF_STEP,
-                             xtol=TOLERANCE, ftol=TOLERANCE, gtol=TOLERANCE,
-                             max_nfev=max_evaluations)
+    solution = least_squares(residuals_of, x0, x_scale=scale, bounds=(low, high),
+                             diff_step=DIFF_STEP, xtol=TOLERANCE, ftol=TOLERANCE,
+                             gtol=TOLERANCE, max_nfev=max_evaluations)
+    evaluations = int(solution.nfev) + len(x0) * int(solution.njev or 0)
     coefficients = as_dict(solution.x)
     residuals, table, landing = evaluate(master, data, coefficients, step, landing_amplitudes)
     return FitResult(coefficients=coefficients, start=as_dict(x0), residuals=residuals,
-                     table=table, landing=landing, evaluations=int(solution.nfev),
+                     table=table, landing=landing, evaluations=evaluations,
                      seconds=time.perf_counter() - started, message=str(solution.message))
 
 
