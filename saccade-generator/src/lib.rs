@@ -212,7 +212,7 @@ mod tests {
                 Interface::CoSimulation,
                 Logger::new(None, false),
             );
-            instance.setup_experiment(2.0, None).unwrap();
+            instance.setup_experiment(None, 2.0, None).unwrap();
             instance.set_real(&[101], &[onset]).unwrap();
             instance.enter_initialization_mode().unwrap();
             instance.exit_initialization_mode().unwrap();
