@@ -142,6 +142,11 @@ class ParameterSpace:
         return cls({"generator": read_parameters(fmus.generator, "generator"),
                     "eye": read_parameters(fmus.eye, "eye")})
 
+    def enumerations(self) -> list[Parameter]:
+        """Every Enumeration parameter of both FMUs."""
+        return [p for ps in self.by_element.values() for p in ps.values()
+                if p.type == "Enumeration"]
+
     def resolve(self, name: str) -> Parameter:
         element, dot, bare = name.partition(".")
         if dot and element in self.by_element:

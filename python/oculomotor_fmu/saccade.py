@@ -16,6 +16,7 @@ import argparse
 import tempfile
 from pathlib import Path
 
+from .errors import CommandError
 from .fmus import FmuFiles, default_stop_time, require
 from .master import check_with_fmus, coupled_parameters
 from .metrics import saccade_metrics
@@ -88,6 +89,11 @@ def run(args) -> int:
     import numpy as np
 
     if args.tool == "libcosim":
+        ignored = sorted(p.qualified for p in ParameterSpace.of(fmus).enumerations()
+                         if p.name in (options if p.fmu == "generator" else plant))
+        if ignored:
+            raise CommandError(f"libcosim ignores FMI 2.0 Enumeration variables, so it would "
+                               f"run without {', '.join(ignored)}: use --tool fmpy")
         with tempfile.TemporaryDirectory(prefix="oculomotor-fmu-") as tmp:
             bound = tools.bind_saccade(fmus, Path(tmp) / "saccade.ssp", amplitude, plant,
                                        ssp=ssp, **options)

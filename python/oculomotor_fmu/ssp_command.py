@@ -10,9 +10,11 @@ parameter set) load it as it is.
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 from .fmus import FmuFiles
+from .parameters import ParameterSpace
 from .saccade import add_saccade_arguments, saccade_settings
 
 NAME = "ssp"
@@ -30,6 +32,12 @@ def run(args) -> int:
     fmus = FmuFiles.at(args.fmu_dir, ssp=True)
     amplitude, options, plant = saccade_settings(fmus, args)
     path = bind_saccade(fmus, args.output, amplitude, plant, **options)
+    enumerations = sorted(p.qualified for p in ParameterSpace.of(fmus).enumerations()
+                          if p.name in (options if p.fmu == "generator" else plant))
+    if enumerations:
+        print(f"note: {', '.join(enumerations)} bound as ssv:Integer (the item's value); "
+              "libcosim ignores FMI 2.0 Enumeration variables and runs without them",
+              file=sys.stderr)
     bound = read_system(path).bindings
     print(f"wrote {path}: " + "; ".join(
         f"{element}: " + ", ".join(f"{k} = {v}" for k, v in values.items())

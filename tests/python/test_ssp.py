@@ -304,3 +304,29 @@ def test_a_bound_boolean_reaches_libcosim(fmus, tmp_path):
         master.close()
     assert max_error(r, floored) < 1e-12
     assert max_error(r, seed) > 0.5
+
+
+def test_libcosim_ignores_enumerations_so_the_demo_refuses_them(fmus, tmp_path, capsys):
+    """libcosim (2026) skips FMI 2.0 Enumeration variables: a bound `law = human` does not
+    reach the generator (its saccade is the seed law's, with the human law's time constants).
+    So `saccade --tool libcosim` refuses to set one, and `ssp` says so; fmpy's runner applies
+    it."""
+    path = tmp_path / "human.ssp"
+    assert cli.main(["ssp", "--fmu-dir", str(fmus.directory), "--amplitude", "30", "--set",
+                     "law=human", "--output", str(path)]) == 0
+    assert "libcosim ignores FMI 2.0 Enumeration variables" in capsys.readouterr().err
+    r = tools.simulate_libcosim(path, stop_time=STOP)
+    master = ss.CoupledSaccade(fmus)
+    try:
+        human = master.run(30.0, stop_time=STOP, step_size=1e-3, law="human")
+        seed = master.run(30.0, stop_time=STOP, step_size=1e-3)
+    finally:
+        master.close()
+    assert np.max(r["theta_dot"]) > np.max(human["theta_dot"]) + 100     # law not applied
+    assert max_error(r, seed) > 0.1                                      # nor the seed's taus
+    assert cli.main(["saccade", "--fmu-dir", str(fmus.directory), "--amplitude", "30",
+                     "--set", "law=human", "--tool", "libcosim", "--out-dir",
+                     str(tmp_path / "out")]) == 2
+    assert "use --tool fmpy" in capsys.readouterr().err
+    fmpy_run = tools.simulate_ssp_saccade(fmus, 30.0, stop_time=STOP, law="human")
+    assert max_error(fmpy_run, human) < 1e-6
