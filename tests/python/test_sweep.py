@@ -156,9 +156,14 @@ def dask_cluster(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def cluster_csv(fmus, dask_cluster, tmp_path_factory):
-    out = tmp_path_factory.mktemp("cluster") / "sweep.csv"
-    assert sweep(fmus, out, "--scheduler", dask_cluster) == 0
-    return out
+    """The console script, run from another folder, against the cluster."""
+    folder = tmp_path_factory.mktemp("cluster")
+    r = subprocess.run([str(BIN / "oculomotor-fmu"), "sweep", "--fmu-dir", str(fmus.directory),
+                        *GRID, "--output", "sweep.csv", "--scheduler", dask_cluster],
+                       capture_output=True, text=True, timeout=300, cwd=folder)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "wrote sweep.csv: 8 runs, 3 with an error" in r.stdout, r.stdout
+    return folder / "sweep.csv"
 
 
 def test_one_row_per_combination_with_the_errors(local_csv):
