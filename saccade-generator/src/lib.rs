@@ -116,8 +116,8 @@ impl fmi2::Model for Generator {
         Ok(Outcome::Ok)
     }
 
-    /// Version 2: the parameters of [`SaccadeCommand`] in its order, the law as its
-    /// enumeration value, then the six human coefficients in [`HumanCoefficients`]' order.
+    /// Version 2: the parameters of [`SaccadeCommand`] in its order, the law's enumeration value
+    /// and the human law's six coefficients in [`HumanCoefficients`]' order.
     const STATE_VERSION: u32 = 2;
 
     fn save(&self, out: &mut StateWriter) {
@@ -132,10 +132,6 @@ impl fmi2::Model for Generator {
             law,
             human,
         } = command;
-        out.f64s(&[*amplitude, *onset, *pulse_width, *pulse_max]);
-        out.bool(*antagonist_floor);
-        out.f64(*primary_drive);
-        out.i32(law.value());
         let HumanCoefficients {
             burst_max,
             burst_saturation,
@@ -144,6 +140,10 @@ impl fmi2::Model for Generator {
             width_slope,
             width_curvature,
         } = human;
+        out.f64s(&[*amplitude, *onset, *pulse_width, *pulse_max]);
+        out.bool(*antagonist_floor);
+        out.f64(*primary_drive);
+        out.i32(law.value());
         out.f64s(&[
             *burst_max,
             *burst_saturation,
@@ -158,19 +158,19 @@ impl fmi2::Model for Generator {
         let [amplitude, onset, pulse_width, pulse_max] = input.f64s()?;
         let antagonist_floor = input.bool()?;
         let primary_drive = input.f64()?;
-        let law = match input.i32()? {
-            value @ (1 | 2) => Law::from_value(value),
-            other => return Err(format!("law = {other} is no item of Law (1 seed, 2 human)")),
-        };
-        let mut coefficient = |what: &str| input.finite(what);
-        let human = HumanCoefficients {
-            burst_max: coefficient("human_burst_max")?,
-            burst_saturation: coefficient("human_burst_saturation")?,
-            width_build: coefficient("human_width_build")?,
-            width_build_saturation: coefficient("human_width_build_saturation")?,
-            width_slope: coefficient("human_width_slope")?,
-            width_curvature: coefficient("human_width_curvature")?,
-        };
+        let law_value = input.i32()?;
+        let law = Law::ALL
+            .into_iter()
+            .find(|law| law.value() == law_value)
+            .ok_or_else(|| format!("law = {law_value} is not an item of the enumeration"))?;
+        let [
+            burst_max,
+            burst_saturation,
+            width_build,
+            width_build_saturation,
+            width_slope,
+            width_curvature,
+        ] = input.f64s()?;
         Ok(Generator {
             command: SaccadeCommand {
                 amplitude,
@@ -180,7 +180,14 @@ impl fmi2::Model for Generator {
                 antagonist_floor,
                 primary_drive,
                 law,
-                human,
+                human: HumanCoefficients {
+                    burst_max,
+                    burst_saturation,
+                    width_build,
+                    width_build_saturation,
+                    width_slope,
+                    width_curvature,
+                },
             },
         })
     }
