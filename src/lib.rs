@@ -1,7 +1,8 @@
 //! `eye`: the horizontal eye plant of `docs/model.md` as an FMI 2.0 co-simulation FMU.
 //!
 //! - [`model`]: the physics (pure, safe Rust; no FMI).
-//! - [`solver`]: fixed-step RK4 over one communication step.
+//! - [`solver`]: the integrators over one communication step, fixed-step RK4 (the default) and
+//!   the error-controlled Rosenbrock methods RODAS4 / Rodas5P (`docs/solver.md`).
 //! - [`variables`]: the FMU's variable table, the single source of truth for the interface.
 //! - This file wires the plant into the shared FMI layer ([`fmi2`]) and exports the fmi2* symbols.
 
@@ -14,23 +15,36 @@ use fmi2::{Log, ModelInfo, Outcome};
 use fmi2::state::{StateReader, StateWriter};
 use fmi2::{Interface, Phase};
 use model::{Drives, Parameters, PlantState, STATE_COUNT, TimeConstants};
-use solver::StepFailure;
+use solver::rosenbrock::{self, CarriedStep};
+use solver::{Integrator, StepFailure};
 
 /// Settings of the integrator and of the step-failure check.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolverSettings {
+    /// Which integrator advances the plant (FMU `solver`).
+    pub integrator: Integrator,
     /// Largest RK4 substep, s (model.md §8).
     pub rk4_substep: f64,
+    /// Relative tolerance of the rosenbrock solver (FMU `tolerance`), per state against
+    /// max(nominal, |z|).
+    pub tolerance: f64,
     /// |θ| above this ends a step with failure, deg (table 4.1).
     pub theta_max: f64,
 }
 
 impl SolverSettings {
-    /// Defaults: 10 µs substep (5× below the 40 deg stability limit), 90 deg limit.
+    /// Defaults: RK4 with a 10 µs substep (5× below the 40 deg stability limit), tolerance 1e-6
+    /// for rosenbrock, 90 deg limit.
     pub const DEFAULT: SolverSettings = SolverSettings {
+        integrator: Integrator::Rk4,
         rk4_substep: 1e-5,
+        tolerance: 1e-6,
         theta_max: 90.0,
     };
+
+    /// The smallest tolerance the rosenbrock solver accepts (the `tolerance` parameter's lower
+    /// bound); a tighter one from fmi2SetupExperiment is raised to it.
+    pub const MIN_TOLERANCE: f64 = 1e-12;
 }
 
 /// The most RK4 substeps that one fmi2DoStep takes, so that every call returns promptly (about
@@ -77,6 +91,10 @@ pub struct Plant {
     pub state: PlantState,
     /// Whether the first negative tendon force has been reported (model.md §2: warn once).
     negative_tendon_reported: bool,
+    /// The tolerance of fmi2SetupExperiment, when the master defined one.
+    experiment_tolerance: Option<f64>,
+    /// The rosenbrock solver's step size carried to the next communication step.
+    carried_step: Option<CarriedStep>,
 }
 
 impl Plant {
@@ -111,26 +129,60 @@ impl Plant {
         Outcome::Warning
     }
 
-    /// Integrates one communication step in place (the FMI layer calls this on a copy), refusing
-    /// a step of more than [`MAX_SUBSTEPS_PER_STEP`] substeps.
+    /// The tolerance the rosenbrock solver uses: the stricter of the `tolerance` parameter and
+    /// fmi2SetupExperiment's, never below [`SolverSettings::MIN_TOLERANCE`].
+    pub fn effective_tolerance(&self) -> f64 {
+        let tolerance = match self.experiment_tolerance {
+            Some(experiment) => self.solver.tolerance.min(experiment),
+            None => self.solver.tolerance,
+        };
+        tolerance.max(SolverSettings::MIN_TOLERANCE)
+    }
+
+    /// Integrates one communication step in place (the FMI layer calls this on a copy), with
+    /// the integrator in force: rk4 refuses a step of more than [`MAX_SUBSTEPS_PER_STEP`]
+    /// substeps, rosenbrock bounds its own work ([`rosenbrock::MAX_ATTEMPTS`]).
     pub fn advance(&mut self, time: f64, step: f64) -> Result<(), PlantError> {
-        let substeps = solver::substep_count(step, self.solver.rk4_substep);
-        if substeps > MAX_SUBSTEPS_PER_STEP {
-            return Err(PlantError::TooManySubsteps {
-                step,
-                substeps,
-                substep: self.solver.rk4_substep,
-            });
+        match self.solver.integrator {
+            Integrator::Rk4 => {
+                let substeps = solver::substep_count(step, self.solver.rk4_substep);
+                if substeps > MAX_SUBSTEPS_PER_STEP {
+                    return Err(PlantError::TooManySubsteps {
+                        step,
+                        substeps,
+                        substep: self.solver.rk4_substep,
+                    });
+                }
+                self.state = solver::integrate(
+                    &self.parameters,
+                    &self.state,
+                    &self.drives,
+                    time,
+                    step,
+                    self.solver.rk4_substep,
+                    self.solver.theta_max,
+                )?;
+            }
+            Integrator::Rosenbrock => {
+                let settings = rosenbrock::Settings {
+                    tolerance: self.effective_tolerance(),
+                    nominals: variables::CONTINUOUS_STATES.map(|s| s.nominal),
+                    max_attempts: rosenbrock::MAX_ATTEMPTS,
+                    theta_max: self.solver.theta_max,
+                };
+                let advanced = rosenbrock::integrate(
+                    &self.parameters,
+                    &self.state,
+                    &self.drives,
+                    &settings,
+                    self.carried_step,
+                    time,
+                    step,
+                )?;
+                self.state = advanced.state;
+                self.carried_step = advanced.carry;
+            }
         }
-        self.state = solver::integrate(
-            &self.parameters,
-            &self.state,
-            &self.drives,
-            time,
-            step,
-            self.solver.rk4_substep,
-            self.solver.theta_max,
-        )?;
         Ok(())
     }
 }
@@ -150,7 +202,13 @@ impl fmi2::Model for Plant {
             drives: Drives::primary(&parameters),
             state: parameters.primary_equilibrium(),
             negative_tendon_reported: false,
+            experiment_tolerance: None,
+            carried_step: None,
         }
+    }
+
+    fn set_tolerance(&mut self, tolerance: Option<f64>) {
+        self.experiment_tolerance = tolerance;
     }
 
     fn update_initial_values(&mut self) {
@@ -162,9 +220,44 @@ impl fmi2::Model for Plant {
         if !self.state.is_finite() {
             return Err(PlantError::NonFiniteEquilibrium(self.state));
         }
+        self.carried_step = None;
         log.event(&format!(
             "initial state: primary-position equilibrium, tendon tension T0 = {} gf",
             self.state.tendon_force1
+        ));
+        if self.solver.integrator == Integrator::Rosenbrock {
+            let tolerance = self.effective_tolerance();
+            let experiment = match self.experiment_tolerance {
+                Some(t) => format!("fmi2SetupExperiment's tolerance {t:e}"),
+                None => "no fmi2SetupExperiment tolerance".to_owned(),
+            };
+            let method = if tolerance < rosenbrock::RODAS5P_BELOW {
+                "Rodas5P"
+            } else {
+                "RODAS4"
+            };
+            log.event(&format!(
+                "solver rosenbrock ({method}), tolerance {tolerance:e}: the stricter of the \
+                 parameter tolerance = {:e} and {experiment}",
+                self.solver.tolerance
+            ));
+            if self
+                .experiment_tolerance
+                .is_some_and(|t| t < SolverSettings::MIN_TOLERANCE)
+            {
+                log.warning(&format!(
+                    "fmi2SetupExperiment's tolerance is below {:e}, which double precision \
+                     cannot meet; using {:e}",
+                    SolverSettings::MIN_TOLERANCE,
+                    SolverSettings::MIN_TOLERANCE
+                ));
+                return Ok(Outcome::Warning);
+            }
+            return Ok(Outcome::Ok);
+        }
+        log.event(&format!(
+            "solver rk4, substep <= {:e} s",
+            self.solver.rk4_substep
         ));
         let limit = self.rest_stability_limit();
         if self.solver.rk4_substep > limit {
@@ -216,16 +309,8 @@ impl fmi2::Model for Plant {
         out: &mut [f64],
     ) -> Result<(), String> {
         let (a, b) = model::jacobian::jacobian(&self.parameters, &self.state, &self.drives);
-        let state_index = |vr: u32| {
-            variables::CONTINUOUS_STATES
-                .iter()
-                .position(|s| s.state == vr)
-        };
-        let derivative_index = |vr: u32| {
-            variables::CONTINUOUS_STATES
-                .iter()
-                .position(|s| s.derivative == vr)
-        };
+        let state_index = fmi2::state_index::<Plant>;
+        let derivative_index = fmi2::derivative_index::<Plant>;
         let info = &variables::INFO;
         let input_index = |vr: u32| {
             variables::DRIVE_INPUTS
@@ -257,9 +342,12 @@ impl fmi2::Model for Plant {
         Ok(())
     }
 
-    /// Version 1: the 17 physical parameters and 4 time constants (in [`Parameters`] order),
-    /// rk4_substep, theta_max, the two drives, the 10 states, the warn-once flag.
-    const STATE_VERSION: u32 = 1;
+    /// Version 2: the 17 physical parameters and 4 time constants (in [`Parameters`] order),
+    /// the solver settings (solver as its Enumeration value, rk4_substep, tolerance,
+    /// theta_max), the two drives, the 10 states, the warn-once flag, fmi2SetupExperiment's
+    /// tolerance (NaN: none) and the rosenbrock solver's carried step (its size, NaN: none, and
+    /// the two drives it was found under).
+    const STATE_VERSION: u32 = 2;
 
     /// Before initialization the state is the primary-position equilibrium of the parameters
     /// (possibly not finite, which exit of initialization refuses); after it, every state is
@@ -273,6 +361,11 @@ impl fmi2::Model for Plant {
                     "in {phase} the state must be the primary-position equilibrium of the \
                      parameters, not {:?}",
                     self.state
+                ));
+            }
+            if let Some(carried) = self.carried_step {
+                return Err(format!(
+                    "in {phase} no solver step size is carried yet, not {carried:?}"
                 ));
             }
             return Ok(());
@@ -297,6 +390,8 @@ impl fmi2::Model for Plant {
             drives,
             state,
             negative_tendon_reported,
+            experiment_tolerance,
+            carried_step,
         } = self;
         let Parameters {
             globe_inertia,
@@ -342,14 +437,24 @@ impl fmi2::Model for Plant {
             out.f64s(&[*activation, *deactivation]);
         }
         let SolverSettings {
+            integrator,
             rk4_substep,
+            tolerance,
             theta_max,
         } = solver;
-        out.f64s(&[*rk4_substep, *theta_max]);
+        out.i32(integrator.value());
+        out.f64s(&[*rk4_substep, *tolerance, *theta_max]);
         let Drives { muscle1, muscle2 } = drives;
         out.f64s(&[*muscle1, *muscle2]);
         out.f64s(&state.to_array());
         out.bool(*negative_tendon_reported);
+        out.f64(experiment_tolerance.unwrap_or(f64::NAN));
+        match carried_step {
+            Some(CarriedStep { step_size, drives }) => {
+                out.f64s(&[*step_size, drives.muscle1, drives.muscle2])
+            }
+            None => out.f64s(&[f64::NAN; 3]),
+        }
     }
 
     fn load(input: &mut StateReader<'_>) -> Result<Self, String> {
@@ -390,18 +495,52 @@ impl fmi2::Model for Plant {
             muscle1_time_constants: TimeConstants::new(activation1, deactivation1),
             muscle2_time_constants: TimeConstants::new(activation2, deactivation2),
         };
-        let [rk4_substep, theta_max] = input.f64s()?;
+        let integrator = match input.i32()? {
+            value @ (1 | 2) => Integrator::from_value(value),
+            other => return Err(format!("solver {other}")),
+        };
+        let [rk4_substep, tolerance, theta_max] = input.f64s()?;
         let [muscle1, muscle2] = input.f64s()?;
         let state = PlantState::from_array(input.f64s()?);
+        let negative_tendon_reported = input.bool()?;
+        let experiment_tolerance = match input.f64()? {
+            t if t.is_nan() => None,
+            t if t.is_finite() && t > 0.0 => Some(t),
+            other => return Err(format!("experiment tolerance {other}")),
+        };
+        let [step_size, carried1, carried2] = input.f64s()?;
+        let carried_step = if step_size.is_nan() {
+            None
+        } else if step_size.is_finite()
+            && step_size > 0.0
+            && carried1.is_finite()
+            && carried2.is_finite()
+        {
+            Some(CarriedStep {
+                step_size,
+                drives: Drives {
+                    muscle1: carried1,
+                    muscle2: carried2,
+                },
+            })
+        } else {
+            return Err(format!(
+                "carried step {step_size} s under drives {carried1}, {carried2}"
+            ));
+        };
         Ok(Plant {
             parameters,
             solver: SolverSettings {
+                integrator,
                 rk4_substep,
+                tolerance,
                 theta_max,
             },
             drives: Drives { muscle1, muscle2 },
             state,
-            negative_tendon_reported: input.bool()?,
+            negative_tendon_reported,
+            experiment_tolerance,
+            carried_step,
         })
     }
 }

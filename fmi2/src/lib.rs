@@ -67,6 +67,11 @@ pub trait Model: Clone + Send + 'static {
     /// A model with every variable at its start value (after fmi2Instantiate and fmi2Reset).
     fn new() -> Self;
 
+    /// The relative tolerance of fmi2SetupExperiment (`None` unless toleranceDefined), for models
+    /// with an error-controlled internal solver; already checked to be finite and positive. A
+    /// model that uses it keeps it in its struct (and so in its FMU state).
+    fn set_tolerance(&mut self, _tolerance: Option<f64>) {}
+
     /// Recomputes the values that initialization calculates (the initial state, outputs) from the
     /// parameters in force. Called on entering initialization mode and after every value set
     /// before initialization ends, so that fmi2GetReal in initialization mode is consistent.
@@ -141,6 +146,22 @@ pub trait Model: Clone + Send + 'static {
     fn check_reachable(&self, _interface: Interface, _phase: Phase) -> Result<(), String> {
         Ok(())
     }
+}
+
+/// The index (in [`Model::CONTINUOUS_STATES`]) of the state whose variable has value reference
+/// `vr`.
+pub fn state_index<M: Model>(vr: u32) -> Option<usize> {
+    let name = M::info().variable(vr)?.name;
+    M::CONTINUOUS_STATES.iter().position(|s| s.state == name)
+}
+
+/// The index (in [`Model::CONTINUOUS_STATES`]) of the state whose derivative variable has value
+/// reference `vr`.
+pub fn derivative_index<M: Model>(vr: u32) -> Option<usize> {
+    let name = M::info().variable(vr)?.name;
+    M::CONTINUOUS_STATES
+        .iter()
+        .position(|s| s.derivative == name)
 }
 
 /// The `main` of every FMU crate's model-description binary: prints the FMU's
@@ -269,7 +290,9 @@ pub fn table_problems<M: Model>() -> Vec<String> {
         }
     }
     for state in M::CONTINUOUS_STATES {
-        if info.variable(state.state).is_none() || info.variable(state.derivative).is_none() {
+        if info.variable_named(state.state).is_none()
+            || info.variable_named(state.derivative).is_none()
+        {
             problems.push(format!("continuous state {state:?} not in the table"));
         }
     }
