@@ -616,13 +616,14 @@ fn foreign_buffers_with_a_valid_checksum_are_refused() {
     }
     // Another version of the model's record (resealed).
     let model_version_at = codes + 4 + 16;
-    for version in [0u32, 2, u32::MAX] {
+    let current = <eye::Plant as fmi2::Model>::STATE_VERSION;
+    for version in [0u32, current - 1, current + 1, u32::MAX] {
         let mut c = bytes.clone();
         c[model_version_at..model_version_at + 4].copy_from_slice(&version.to_le_bytes());
         format::reseal(&mut c);
         target.refuse(
             &c,
-            &format!("model state version {version}, this FMU reads version 1"),
+            &format!("model state version {version}, this FMU reads version {current}"),
             "model version",
         );
     }

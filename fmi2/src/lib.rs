@@ -67,6 +67,11 @@ pub trait Model: Clone + Send + 'static {
     /// A model with every variable at its start value (after fmi2Instantiate and fmi2Reset).
     fn new() -> Self;
 
+    /// The relative tolerance of fmi2SetupExperiment (`None` unless toleranceDefined), for models
+    /// with an error-controlled internal solver; already checked to be finite and positive. A
+    /// model that uses it keeps it in its struct (and so in its FMU state).
+    fn set_tolerance(&mut self, _tolerance: Option<f64>) {}
+
     /// Recomputes the values that initialization calculates (the initial state, outputs) from the
     /// parameters in force. Called on entering initialization mode and after every value set
     /// before initialization ends, so that fmi2GetReal in initialization mode is consistent.

@@ -116,8 +116,8 @@ impl fmi2::Model for Generator {
         Ok(Outcome::Ok)
     }
 
-    /// Version 2: the parameters of [`SaccadeCommand`] in its order, the law's enumeration value
-    /// and the human law's six coefficients in [`HumanCoefficients`]' order.
+    /// Version 2: the parameters of [`SaccadeCommand`] in its order, the law as its
+    /// enumeration value, then the six human coefficients in [`HumanCoefficients`]' order.
     const STATE_VERSION: u32 = 2;
 
     fn save(&self, out: &mut StateWriter) {
@@ -132,6 +132,10 @@ impl fmi2::Model for Generator {
             law,
             human,
         } = command;
+        out.f64s(&[*amplitude, *onset, *pulse_width, *pulse_max]);
+        out.bool(*antagonist_floor);
+        out.f64(*primary_drive);
+        out.i32(law.value());
         let HumanCoefficients {
             burst_max,
             burst_saturation,
@@ -140,10 +144,6 @@ impl fmi2::Model for Generator {
             width_slope,
             width_curvature,
         } = human;
-        out.f64s(&[*amplitude, *onset, *pulse_width, *pulse_max]);
-        out.bool(*antagonist_floor);
-        out.f64(*primary_drive);
-        out.i32(law.value());
         out.f64s(&[
             *burst_max,
             *burst_saturation,
@@ -158,19 +158,19 @@ impl fmi2::Model for Generator {
         let [amplitude, onset, pulse_width, pulse_max] = input.f64s()?;
         let antagonist_floor = input.bool()?;
         let primary_drive = input.f64()?;
-        let law_value = input.i32()?;
-        let law = Law::ALL
-            .into_iter()
-            .find(|law| law.value() == law_value)
-            .ok_or_else(|| format!("law = {law_value} is not an item of the enumeration"))?;
-        let [
-            burst_max,
-            burst_saturation,
-            width_build,
-            width_build_saturation,
-            width_slope,
-            width_curvature,
-        ] = input.f64s()?;
+        let law = match input.i32()? {
+            value @ (1 | 2) => Law::from_value(value),
+            other => return Err(format!("law = {other} is no item of Law (1 seed, 2 human)")),
+        };
+        let mut coefficient = |what: &str| input.finite(what);
+        let human = HumanCoefficients {
+            burst_max: coefficient("human_burst_max")?,
+            burst_saturation: coefficient("human_burst_saturation")?,
+            width_build: coefficient("human_width_build")?,
+            width_build_saturation: coefficient("human_width_build_saturation")?,
+            width_slope: coefficient("human_width_slope")?,
+            width_curvature: coefficient("human_width_curvature")?,
+        };
         Ok(Generator {
             command: SaccadeCommand {
                 amplitude,
@@ -180,14 +180,7 @@ impl fmi2::Model for Generator {
                 antagonist_floor,
                 primary_drive,
                 law,
-                human: HumanCoefficients {
-                    burst_max,
-                    burst_saturation,
-                    width_build,
-                    width_build_saturation,
-                    width_slope,
-                    width_curvature,
-                },
+                human,
             },
         })
     }
@@ -219,7 +212,7 @@ mod tests {
                 Interface::CoSimulation,
                 Logger::new(None, false),
             );
-            instance.setup_experiment(2.0, None).unwrap();
+            instance.setup_experiment(None, 2.0, None).unwrap();
             instance.set_real(&[101], &[onset]).unwrap();
             instance.enter_initialization_mode().unwrap();
             instance.exit_initialization_mode().unwrap();
@@ -244,5 +237,30 @@ mod tests {
             t += 1e-3;
         }
         assert_eq!(drives(&later), [165.0, 0.5]);
+    }
+
+    #[test]
+    fn the_fmu_state_holds_the_law_and_its_coefficients() {
+        use fmi2::Model;
+        let generator = Generator {
+            command: SaccadeCommand {
+                law: Law::Human,
+                human: HumanCoefficients {
+                    burst_max: 123.0,
+                    ..HumanCoefficients::FITTED
+                },
+                ..SaccadeCommand::DEFAULT
+            },
+        };
+        let mut out = StateWriter::default();
+        generator.save(&mut out);
+        let bytes = out.into_bytes();
+        let loaded = Generator::load(&mut StateReader::new(&bytes)).unwrap();
+        assert_eq!(loaded, generator);
+        // a forged law value is refused: the law's i32 follows 4 + 1 + 1 values (41 bytes)
+        let mut forged = bytes.clone();
+        forged[41..45].copy_from_slice(&7i32.to_le_bytes());
+        let error = Generator::load(&mut StateReader::new(&forged)).unwrap_err();
+        assert!(error.contains("law = 7"), "{error}");
     }
 }
