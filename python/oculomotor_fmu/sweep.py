@@ -32,6 +32,7 @@ import math
 import os
 import sys
 import threading
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -48,7 +49,7 @@ HELP = "a grid of coupled saccades on Dask (local cluster or --scheduler), one r
 RESULT_COLUMNS = ("peak_velocity", "duration_ms", "final_theta", "t_peak_ms", "skewness",
                   "overshoot", "n_velocity_peaks", "error")
 
-#: Seconds to wait for an explicit --scheduler before giving up.
+#: Seconds, all told, to reach an explicit --scheduler and find a worker there.
 DEFAULT_CONNECT_TIMEOUT = 10.0
 
 
@@ -153,29 +154,68 @@ def simulate_run(run: dict, fmu_bytes: tuple[bytes, bytes], key: str, stop_time:
 # The client
 # ----------------------------------------------------------------------------------------
 
+def _connect_scheduler(scheduler: str, timeout: float):
+    """A client of the cluster at ``scheduler`` that has at least one worker, within
+    ``timeout`` seconds all told. Dask's own timeout bounds only the TCP connect, not its
+    handshake (a server that accepts and never answers, or one that speaks another protocol,
+    holds it for minutes), so the connection runs in a watchdog thread: past the deadline
+    it is abandoned (and closed if it ever completes) and this is a CommandError."""
+    from distributed import Client
+
+    lock = threading.Lock()
+    state = {"stage": "connect", "client": None, "error": None, "abandoned": False}
+
+    def attempt():
+        deadline = time.monotonic() + timeout
+        try:
+            client = Client(scheduler, timeout=timeout)
+        except Exception as e:   # OSError, TimeoutError, ValueError for a bad address
+            state["error"] = e
+            return
+        with lock:
+            state["client"], state["stage"] = client, "workers"
+            abandoned = state["abandoned"]
+        if abandoned:
+            client.close()
+            return
+        try:
+            client.wait_for_workers(1, timeout=max(deadline - time.monotonic(), 0.1))
+            with lock:
+                state["stage"] = "ready"
+        except Exception as e:
+            state["error"] = e
+
+    watchdog = threading.Thread(target=attempt, name="dask-connect", daemon=True)
+    watchdog.start()
+    watchdog.join(timeout)
+    with lock:
+        state["abandoned"] = watchdog.is_alive()
+        stage, client, error = state["stage"], state["client"], state["error"]
+    if stage == "ready" and not watchdog.is_alive():
+        return client
+    if client is not None:
+        client.close(timeout=2)
+    if stage == "connect":
+        why = f"{type(error).__name__}: {error}" if error is not None else \
+            "no Dask handshake: is a Dask scheduler listening there?"
+        raise CommandError(f"cannot reach the Dask scheduler at {scheduler} within "
+                           f"{timeout:g} s ({why}); nothing was run")
+    raise CommandError(f"the Dask cluster at {scheduler} has no workers (waited "
+                       f"{timeout:g} s); nothing was run")
+
+
 def connect(scheduler: str | None, workers: int | None,
             timeout: float = DEFAULT_CONNECT_TIMEOUT):
     """A Dask client: of the cluster at ``scheduler``, or of a new local cluster of
-    ``workers`` single-threaded processes (default: one per core). An unreachable scheduler is
-    a CommandError after at most ``timeout`` seconds, never a silent local run."""
+    ``workers`` single-threaded processes (default: one per core). An unreachable or silent
+    scheduler, or one without workers, is a CommandError after at most ``timeout`` seconds,
+    never a silent local run."""
     import logging
 
     from distributed import Client, LocalCluster
 
     if scheduler:
-        try:
-            client = Client(scheduler, timeout=timeout)
-        except Exception as e:     # OSError, TimeoutError, ValueError for a bad address
-            raise CommandError(f"cannot reach the Dask scheduler at {scheduler} within "
-                               f"{timeout:g} s ({type(e).__name__}: {e}); nothing was run") \
-                from None
-        try:
-            client.wait_for_workers(1, timeout=timeout)
-        except TimeoutError:
-            client.close()
-            raise CommandError(f"the Dask cluster at {scheduler} has no workers (waited "
-                               f"{timeout:g} s); nothing was run") from None
-        return client
+        return _connect_scheduler(scheduler, timeout)
     cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
                            processes=True, dashboard_address=None,
                            silence_logs=logging.ERROR)
@@ -229,7 +269,7 @@ def run_sweep(fmus: FmuFiles, grid: Grid, stop_time: float, step: float,
     finally:
         cluster = client.cluster
         client.close()
-        if cluster is not None and scheduler is None:
+        if cluster is not None and not scheduler:
             cluster.close()
     return [{"amplitude": run["amplitude"], **run["columns"], **result}
             for run, result in zip(runs, results)]
@@ -281,7 +321,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--stop-time", type=float, default=None,
                    help="s (default: the FMUs' DefaultExperiment stopTime)")
     p.add_argument("--timeout", type=float, default=DEFAULT_CONNECT_TIMEOUT,
-                   help=f"seconds to reach --scheduler (default {DEFAULT_CONNECT_TIMEOUT:g})")
+                   help="seconds, all told, to reach --scheduler and find a worker there "
+                        f"(default {DEFAULT_CONNECT_TIMEOUT:g})")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--output", type=Path, required=True, metavar="FILE",
                    help="FILE.csv or FILE.parquet")

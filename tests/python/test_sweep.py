@@ -277,3 +277,67 @@ def test_a_cluster_without_workers_is_an_error(fmus, tmp_path):
         assert not out.exists()
     finally:
         stop_dask(processes)
+
+
+class SilentServer:
+    """A TCP server on 127.0.0.1 that accepts every connection and never writes a byte."""
+
+    def __init__(self):
+        import threading
+        self.socket = socket.create_server(("127.0.0.1", 0))
+        self.port = self.socket.getsockname()[1]
+        self.connections = []
+        threading.Thread(target=self._accept, daemon=True).start()
+
+    def _accept(self):
+        while True:
+            try:
+                connection, _ = self.socket.accept()
+            except OSError:                 # closed
+                return
+            self.connections.append(connection)
+
+    def close(self):
+        self.socket.close()
+        for c in self.connections:
+            c.close()
+
+
+@pytest.mark.parametrize("server", ["silent", "http"])
+def test_a_server_that_never_answers_like_dask_is_an_error_within_the_timeout(
+        fmus, tmp_path, server):
+    """Dask's own timeout bounds only the TCP connect: a server that accepts and stays silent,
+    or `python -m http.server`, held the handshake for minutes. --timeout bounds it all."""
+    processes, silent = [], None
+    try:
+        if server == "silent":
+            silent = SilentServer()
+            port = silent.port
+        else:
+            port = free_port()
+            with open(tmp_path / "http.log", "w") as log:
+                processes.append(subprocess.Popen(
+                    [sys.executable, "-m", "http.server", "--bind", "127.0.0.1", str(port)],
+                    cwd=tmp_path, stdout=log, stderr=subprocess.STDOUT,
+                    start_new_session=True))
+            wait_listening(port)
+        out = tmp_path / "sweep.csv"
+        timeout = 3.0
+        started = time.monotonic()
+        r = subprocess.run([str(BIN / "oculomotor-fmu"), "sweep", "--fmu-dir",
+                            str(fmus.directory), "--amplitudes", "10", "--output", str(out),
+                            "--scheduler", f"tcp://127.0.0.1:{port}", "--timeout", str(timeout)],
+                           capture_output=True, text=True, timeout=120)
+        elapsed = time.monotonic() - started
+        assert r.returncode == 2, r.stdout + r.stderr
+        assert "cannot reach the Dask scheduler" in r.stderr and "nothing was run" in r.stderr, \
+            r.stderr
+        assert "Traceback" not in r.stderr
+        assert not out.exists()
+        # start-up (imports, reading the FMUs) plus the timeout plus a margin for a busy machine
+        assert elapsed < timeout + 8, f"exit after {elapsed:.1f} s"
+        print(f"{server} server: exit {r.returncode} after {elapsed:.1f} s (timeout {timeout:g} s)")
+    finally:
+        if silent is not None:
+            silent.close()
+        stop_dask(processes)
