@@ -154,6 +154,25 @@ def simulate_run(run: dict, fmu_bytes: tuple[bytes, bytes], key: str, stop_time:
 # The client
 # ----------------------------------------------------------------------------------------
 
+def scheduler_address(text: str) -> str:
+    """The --scheduler address, checked: ``[SCHEME://]HOST:PORT`` with a Dask comm scheme
+    (tcp, tls, ws, wss, ucx; tcp when none is written) and a port in 1-65535. A
+    CommandError for an empty or malformed one, which must never mean a local run."""
+    address = text.strip()
+    scheme, sep, location = address.rpartition("://")
+    if not sep:
+        scheme, location = "tcp", address
+    host, colon, port = location.rpartition(":")
+    if host.startswith("[") and host.endswith("]"):
+        host = host[1:-1]                                   # [IPv6]:port
+    if not (scheme in ("tcp", "tls", "ws", "wss", "ucx") and colon and host
+            and port.isdigit() and 1 <= int(port) <= 65535 and "/" not in host):
+        raise CommandError(f"--scheduler {text!r} is not a Dask scheduler address; write "
+                           "tcp://HOST:PORT (e.g. tcp://10.0.0.5:8786), or leave --scheduler "
+                           "out for a local cluster")
+    return address if sep else f"tcp://{address}"
+
+
 def _connect_scheduler(scheduler: str, timeout: float):
     """A client of the cluster at ``scheduler`` that has at least one worker, within
     ``timeout`` seconds all told. Dask's own timeout bounds only the TCP connect, not its
@@ -214,8 +233,8 @@ def connect(scheduler: str | None, workers: int | None,
 
     from distributed import Client, LocalCluster
 
-    if scheduler:
-        return _connect_scheduler(scheduler, timeout)
+    if scheduler is not None:
+        return _connect_scheduler(scheduler_address(scheduler), timeout)
     cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
                            processes=True, dashboard_address=None,
                            silence_logs=logging.ERROR)
@@ -252,7 +271,7 @@ def run_sweep(fmus: FmuFiles, grid: Grid, stop_time: float, step: float,
     key = hashlib.sha256(fmu_bytes[0] + b"\0" + fmu_bytes[1]).hexdigest()
     client = connect(scheduler, workers, timeout)
     try:
-        if scheduler:
+        if scheduler is not None:
             ship_package(client)
         [shared] = client.scatter([fmu_bytes], broadcast=True)
         # task keys from the run's content: equal runs share a result, different sweeps on
@@ -269,7 +288,7 @@ def run_sweep(fmus: FmuFiles, grid: Grid, stop_time: float, step: float,
     finally:
         cluster = client.cluster
         client.close()
-        if cluster is not None and not scheduler:
+        if cluster is not None and scheduler is None:
             cluster.close()
     return [{"amplitude": run["amplitude"], **run["columns"], **result}
             for run, result in zip(runs, results)]
@@ -311,7 +330,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="a swept parameter of either FMU (eye.NAME / generator.NAME where "
                         "both have it); repeatable, every combination runs")
     p.add_argument("--scheduler", metavar="ADDRESS",
-                   help="an existing Dask scheduler, e.g. tcp://host:8786 (default: a local "
+                   help="an existing Dask scheduler, [tcp://]HOST:PORT, e.g. tcp://host:8786 "
+                        "(an empty or malformed one is refused; default: a local "
                         "cluster of processes on this machine)")
     p.add_argument("--workers", type=int, default=None,
                    help="worker processes of the local cluster (default: one per core)")
@@ -339,7 +359,9 @@ def run(args) -> int:
             raise CommandError("Parquet output needs pyarrow (pip install pyarrow)") from None
     if args.workers is not None and args.workers < 1:
         raise CommandError("--workers must be at least 1")
-    if args.scheduler and args.workers is not None:
+    if args.scheduler is not None:
+        args.scheduler = scheduler_address(args.scheduler)
+    if args.scheduler is not None and args.workers is not None:
         raise CommandError("--workers is for the local cluster; the cluster at --scheduler "
                            "has its own workers")
     grid = parse_grid(ParameterSpace.of(fmus), args.amplitudes, args.set)

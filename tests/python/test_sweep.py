@@ -341,3 +341,26 @@ def test_a_server_that_never_answers_like_dask_is_an_error_within_the_timeout(
         if silent is not None:
             silent.close()
         stop_dask(processes)
+
+
+@pytest.mark.parametrize("address", ["", "  ", "tcp://", "tcp://127.0.0.1", "127.0.0.1:notaport",
+                                     "tcp://127.0.0.1:0", "http://127.0.0.1:8786",
+                                     "tcp://127.0.0.1:99999"])
+def test_an_empty_or_malformed_scheduler_address_is_refused(fmus, tmp_path, capsys, address):
+    """Never a silent local run: --scheduler "" used to start a local cluster."""
+    out = tmp_path / "sweep.csv"
+    code = cli.main(["sweep", "--fmu-dir", str(fmus.directory), "--amplitudes", "10",
+                     "--output", str(out), "--scheduler", address])
+    assert code == 2
+    err = capsys.readouterr().err
+    assert "is not a Dask scheduler address" in err and "tcp://HOST:PORT" in err, err
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("address,expected", [
+    ("tcp://10.0.0.5:8786", "tcp://10.0.0.5:8786"), ("10.0.0.5:8786", "tcp://10.0.0.5:8786"),
+    ("tls://scheduler.example:8786", "tls://scheduler.example:8786"),
+    ("tcp://[::1]:8786", "tcp://[::1]:8786")])
+def test_well_formed_scheduler_addresses_are_accepted(address, expected):
+    from oculomotor_fmu.sweep import scheduler_address
+    assert scheduler_address(address) == expected
