@@ -179,9 +179,10 @@ def test_me_euler(fmu_path, saccade_input, cs_result):
 
 def test_me_euler_at_the_default_experiment_step(fmu_path, model_description, saccade_input,
                                                  cs_result):
-    """An explicit fixed-step ME importer that steps at the DefaultExperiment stepSize (FMU
-    Compliance Checker's forward Euler does; fmpy's Euler steps at its output interval, here
-    set to it) runs the whole 10 deg saccade; at 1 ms (the old default) it diverges."""
+    """An explicit fixed-step ME importer that steps at the DefaultExperiment stepSize
+    (fmpy's Euler steps at its output interval, here set to it: fmpy does not read the
+    stepSize for ME) runs the whole 10 deg saccade; at 1 ms (fmpy's default for this run) it
+    diverges."""
     h = float(model_description.defaultExperiment.stepSize)
     assert 1e-3 / h == round(1e-3 / h), h                  # divides the pulse-step's switches
     r = drop_event_duplicates(simulate(fmu_path, fmi_type="ModelExchange", solver="Euler",
@@ -194,6 +195,42 @@ def test_me_euler_at_the_default_experiment_step(fmu_path, model_description, sa
                         output_interval=1e-3, input=saccade_input, stop_time=0.2,
                         output=["theta"])
     assert not np.all(np.abs(diverged["theta"]) < 90.0)
+
+
+
+def seed_input(amplitude, stop):
+    """The seed pulse-step of reference.py as an fmpy input table (each switch two rows)."""
+    seg = ref.pulse_step(amplitude, 0.05)
+    rows = [(0.0, seg.N1[0], seg.N2[0])]
+    for i in range(1, len(seg.t)):
+        rows += [(seg.t[i], seg.N1[i - 1], seg.N2[i - 1]), (seg.t[i], seg.N1[i], seg.N2[i])]
+    rows.append((stop, seg.N1[-1], seg.N2[-1]))
+    return seg, np.array(rows, dtype=[("time", float), ("N1", float), ("N2", float)])
+
+
+@pytest.mark.parametrize("amplitude", [30.0, -30.0, 50.0, -50.0])
+def test_me_euler_default_experiment_step_is_safe_for_large_saccades(fmu_path, model_description,
+                                                                     amplitude):
+    """Forward Euler at the DefaultExperiment stepSize (15.625 us) lands the seed law's 30 and
+    50 deg saccades, either way, where the independent reference does (measured 3.5e-4 deg);
+    at 4x that step (62.5 us) the 50 deg one ends more than 4 deg beyond it, so the documented
+    step is the safe one, not a conservative guess."""
+    h = float(model_description.defaultExperiment.stepSize)
+    stop = 0.3
+    seg, table = seed_input(amplitude, stop)
+    taus = ref.pulse_step_taus(amplitude)
+    t = np.round(np.arange(0, round(stop / DT) + 1) * DT, 12)
+    final = ref.simulate_reference(t, seg, params=ref.make_params(taus))[-1, 0]
+    ends = {}
+    for step in (h, 4 * h):
+        r = simulate(fmu_path, fmi_type="ModelExchange", solver="Euler", step_size=step,
+                     output_interval=step, input=table, stop_time=stop, start_values=taus,
+                     output=["theta"])
+        ends[step] = float(r["theta"][-1])
+    print(f"Euler {amplitude:+g} deg: final {ends} against the reference {final}")
+    assert ends[h] == pytest.approx(final, abs=2e-3)
+    if abs(amplitude) == 50:
+        assert abs(ends[4 * h] - final) > 4.0                    # measured 4.34 deg
 
 
 # --------------------------------------------------------------------------
