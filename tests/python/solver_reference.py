@@ -18,12 +18,12 @@ Run: ``.venv/bin/python tests/python/solver_reference.py`` (about a minute); the
 from __future__ import annotations
 
 import pathlib
-import sys
 
 import numpy as np
 
-sys.path.insert(0, str(pathlib.Path(__file__).parent))
-import reference as ref  # noqa: E402
+# a sibling module: on the import path as the script's own folder when run as a script, and
+# through pytest's rootdir handling when test_solver.py imports this file
+import reference as ref
 
 STEP = 1e-3
 OUT = pathlib.Path(__file__).resolve().parents[1] / "data" / "solver_reference.csv"

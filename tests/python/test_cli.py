@@ -157,3 +157,50 @@ def test_metrics_agree_with_the_reference(amplitude):
     assert 0.2 < ours["skewness"] < 0.6
     assert ours["skewness"] == pytest.approx(
         (ours["t_peak"] - ours["t_start"]) / ours["duration"])
+
+
+def sys_path_edits(path: Path) -> list[str]:
+    """Where a Python file changes sys.path (a call of a sys.path method, an assignment to
+    it, or site.addsitedir)."""
+    import ast
+    tree = ast.parse(path.read_text(), filename=str(path))
+    found = []
+    for node in ast.walk(tree):
+        target = None
+        if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute):
+            target = node.func.value
+            if node.func.attr == "addsitedir":
+                found.append(f"{path}:{node.lineno}")
+                continue
+        elif isinstance(node, (ast.Assign, ast.AugAssign)):
+            targets = node.targets if isinstance(node, ast.Assign) else [node.target]
+            target = next((t for t in targets if isinstance(t, (ast.Attribute, ast.Subscript))),
+                          None)
+            if isinstance(target, ast.Subscript):
+                target = target.value
+        if (isinstance(target, ast.Attribute) and target.attr == "path"
+                and isinstance(target.value, ast.Name) and target.value.id == "sys"):
+            found.append(f"{path}:{node.lineno}")
+    return found
+
+
+def test_no_sys_path_edits_anywhere(repo_root):
+    """The package, the tests and the scripts import each other by installation (the package)
+    or by pytest's rootdir handling / the script's own folder (the test references), never by
+    patching sys.path."""
+    files = [p for folder in ("python", "tests", "scripts") for p in
+             (repo_root / folder).rglob("*.py")]
+    assert any(p.name == "solver_reference.py" for p in files)
+    edits = [edit for p in files for edit in sys_path_edits(p)]
+    assert edits == [], edits
+
+
+def test_the_references_import_nothing_from_the_package(repo_root):
+    import ast
+    for name in ("reference.py", "solver_reference.py"):
+        tree = ast.parse((repo_root / "tests" / "python" / name).read_text())
+        modules = {alias.name for node in ast.walk(tree) if isinstance(node, ast.Import)
+                   for alias in node.names}
+        modules |= {node.module or "" for node in ast.walk(tree)
+                    if isinstance(node, ast.ImportFrom)}
+        assert not any(m.split(".")[0] == "oculomotor_fmu" for m in modules), (name, modules)
