@@ -204,3 +204,19 @@ def test_the_references_import_nothing_from_the_package(repo_root):
         modules |= {node.module or "" for node in ast.walk(tree)
                     if isinstance(node, ast.ImportFrom)}
         assert not any(m.split(".")[0] == "oculomotor_fmu" for m in modules), (name, modules)
+
+
+def test_the_readme_quotes_the_sweep_benchmark_of_docs_python(repo_root):
+    """The README's benchmark table holds the figures of docs/python.md's benchmark run
+    (saccades/s and fixed start-up with 1 and 2 workers), so neither goes stale alone."""
+    import re
+    bench = (repo_root / "docs" / "python.md").read_text().split("## Benchmark", 1)[1]
+    readme = (repo_root / "README.md").read_text()
+    for label, row in (("in-process master", "in-process master, no Dask"),
+                       ("1 worker", "local cluster, 1 worker"),
+                       ("2 workers", "local cluster, 2 workers")):
+        line = next(x for x in bench.splitlines() if label in x and "saccades/s" in x)
+        rate = re.search(r":\s+([\d.]+) saccades/s", line).group(1)
+        startup = re.search(r"fixed start-up ([\d.]+) s", line)
+        expected = f"| {row} | {rate} | " + (f"{startup.group(1)} s |" if startup else "|")
+        assert expected in readme, expected
