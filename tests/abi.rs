@@ -1535,9 +1535,10 @@ fn a_step_stops_at_the_first_non_finite_state() {
     assert!(log.contains("non-finite"), "{log}");
 }
 
-/// The communication point must be the FMU's time up to an absolute tolerance (1 ns), at any
-/// magnitude of time: a relative tolerance (1e-9·|t|) let a step 500 s away from the FMU's time
-/// through at t = 1e12 s (defect 4 of issue 7).
+/// The communication point must be the FMU's time up to 1 ns plus a few ulps of t (4 ε·|t|,
+/// 0.9 ms at 1e12 s), at any magnitude of time: a relative tolerance of 1e-9·|t| let a step 500 s
+/// away from the FMU's time through at t = 1e12 s (defect 4 of issue 7); one 1 ms step away is
+/// refused there too.
 #[test]
 fn the_step_start_check_is_absolute_at_any_time() {
     let mut inst = Instance::new("late", false);

@@ -392,6 +392,10 @@ macro_rules! contract_suite {
             $crate::random::random_call_sequences(fmu(), seed, sequences, 60);
         }
         #[test]
+        fn contract_large_start_times_step_contiguously() {
+            $crate::suite::large_start_times_step_contiguously(fmu(), PARAMETERS);
+        }
+        #[test]
         fn contract_independent_instances_on_threads() {
             $crate::suite::independent_instances_on_threads(fmu(), PARAMETERS);
         }

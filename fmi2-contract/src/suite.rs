@@ -529,6 +529,58 @@ pub fn fmu_state_round_trip(fmu: &Fmu, parameters: &[(&str, Value)]) {
     assert!(state.is_null() && restored.is_null());
 }
 
+/// Hosts that start at a large time (a Unix-epoch start time, 1.7e9 s, or 1e12 s) and compute
+/// each communication point as t0 + n·h, as fmpy does, step 1000 times with the step size
+/// h = 1 ms up to a stopTime of t0 + 1000·h: the FMU's time check allows for the rounding of
+/// an f64 at that magnitude. A step that starts 500 s away from the FMU's time at 1e12 s (issue
+/// 7's defect 4) is still refused and loses nothing.
+pub fn large_start_times_step_contiguously(fmu: &Fmu, parameters: &[(&str, Value)]) {
+    let h = 1e-3;
+    for t0 in [1.7e9, 1e12] {
+        let n = 1000;
+        let mut i = fmu.instance("large start", fmi2Type_fmi2CoSimulation);
+        assert_eq!(
+            i.setup(t0, Some(t0 + f64::from(n) * h)),
+            OK,
+            "{}",
+            i.log.dump()
+        );
+        for (name, value) in parameters {
+            assert_eq!(i.set_value(name, *value), OK, "{}", i.log.dump());
+        }
+        assert_eq!(i.enter_init(), OK, "{}", i.log.dump());
+        assert!(i.exit_init() <= fmi2Status_fmi2Warning, "{}", i.log.dump());
+        for k in 0..n {
+            let t = t0 + f64::from(k) * h;
+            let status = i.do_step(t, h);
+            assert!(
+                status <= fmi2Status_fmi2Warning,
+                "t0 = {t0}: step {k} at {t} s refused: {}",
+                i.log.dump()
+            );
+        }
+        if t0 == 1e12 {
+            let before = i.all_values();
+            let t = t0 + f64::from(n) * h;
+            let mut j = fmu.instance("jump", fmi2Type_fmi2CoSimulation);
+            assert_eq!(j.setup(t0, None), OK);
+            assert_eq!(j.enter_init(), OK);
+            assert!(j.exit_init() <= fmi2Status_fmi2Warning);
+            assert_eq!(
+                j.do_step(t0 + 500.0, h),
+                ERROR,
+                "a step 500 s ahead at 1e12 s"
+            );
+            assert_eq!(
+                i.do_step(t + 500.0, h),
+                ERROR,
+                "a step 500 s ahead at 1e12 s"
+            );
+            assert_eq!(i.all_values(), before, "the refused step lost nothing");
+        }
+    }
+}
+
 /// Independent instances on four threads, each running the suite's drive, produce bit for bit
 /// the trajectory of the same run alone on this thread (no shared state between instances).
 pub fn independent_instances_on_threads(fmu: &Fmu, parameters: &[(&str, Value)]) {

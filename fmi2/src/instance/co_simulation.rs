@@ -21,8 +21,9 @@ impl<M: Model> Instance<M> {
         if !current_time.is_finite() || !times_match(current_time, self.core.time) {
             return Err(invalid(format!(
                 "currentCommunicationPoint = {current_time} s is not the FMU's time {} s \
-                 (steps must be contiguous; tolerance {TIME_TOLERANCE} s)",
-                self.core.time
+                 (steps must be contiguous; tolerance {:e} s)",
+                self.core.time,
+                time_tolerance(current_time, self.core.time)
             )));
         }
         let end = current_time + step;

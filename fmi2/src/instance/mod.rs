@@ -53,13 +53,34 @@ pub struct EventInfo {
     pub next_event_time: Option<f64>,
 }
 
-/// Absolute tolerance on time comparisons (communication point against the FMU's time, stop
-/// time), s: absorbs the round-off of hosts that count time differently (10 × 0.1 s against
-/// 1.0 s) and, unlike a relative tolerance, cannot hide a real mismatch at large times.
-pub const TIME_TOLERANCE: f64 = 1e-9;
+/// The absolute floor of the tolerance on time comparisons (communication point against the
+/// FMU's time, step end against the stop time), s: absorbs the round-off of hosts that count
+/// time differently near 0 (10 × 0.1 s against 1.0 s).
+pub const TIME_TOLERANCE_FLOOR: f64 = 1e-9;
+
+/// The relative part of the time tolerance, in units of [`f64::EPSILON`] × |t|.
+///
+/// Above about 4e6 s an f64 cannot resolve 1 ns, so a fixed tolerance alone would refuse a host
+/// that starts at a Unix-epoch time and computes each communication point as t0 + n·h (fmpy
+/// does). The error does not grow with n: the FMU takes the host's communication point as its
+/// time at each step and only adds h. With t0, h ≥ 0 (so |n·h| ≤ |t|) and half an ulp of t at
+/// most ε·|t|/2, the host's t_n = fl(t0 + fl(n·h)) is within ε·|t| of t0 + n·h, as is t_n+1,
+/// and the FMU's fl(t_n + h) adds ε·|t|/2: they differ by at most 2.5 ε·|t|. Four covers that
+/// and stays below one 1 ms step up to 1.1e12 s (8.9e-4 s at 1e12 s, 7 ulps), so that a step
+/// starting one step or 500 s away from the FMU's time is refused there. A host that instead
+/// accumulates t += h drifts by up to n/2 ulps from t0 + n·h; its steps still pass (each is
+/// checked against the FMU's time, which follows the host's), but its last step may end beyond
+/// a stopTime written as t0 + N·h and be refused.
+pub const TIME_TOLERANCE_ULPS: f64 = 4.0;
+
+/// The tolerance of a comparison of the times `a` and `b`, s: [`TIME_TOLERANCE_FLOOR`] plus
+/// [`TIME_TOLERANCE_ULPS`] × ε × max(|a|, |b|).
+pub fn time_tolerance(a: f64, b: f64) -> f64 {
+    TIME_TOLERANCE_FLOOR + TIME_TOLERANCE_ULPS * f64::EPSILON * a.abs().max(b.abs())
+}
 
 fn times_match(a: f64, b: f64) -> bool {
-    a == b || (a - b).abs() <= TIME_TOLERANCE
+    a == b || (a - b).abs() <= time_tolerance(a, b)
 }
 
 /// One FMU instance.
@@ -133,5 +154,27 @@ fn outcome_status(outcome: Outcome) -> Status {
     match outcome {
         Outcome::Ok => Status::Ok,
         Outcome::Warning => Status::Warning,
+    }
+}
+
+#[cfg(test)]
+mod time_tests {
+    use super::*;
+
+    #[test]
+    fn the_time_tolerance_is_a_nanosecond_near_zero_and_a_few_ulps_at_large_times() {
+        assert!(times_match(1.0, (0..10).map(|_| 0.1).sum()));
+        assert!(!times_match(1.0, 1.0 + 2e-9));
+        // t0 + n·h against (t0 + (n-1)·h) + h, as a host and the FMU compute them.
+        for t0 in [0.0, 1.7e9, -1.7e9, 1e12, 3.0e15] {
+            for n in (1..4_000_000u32).step_by(101) {
+                let host = t0 + f64::from(n) * 1e-3;
+                let fmu = (t0 + f64::from(n - 1) * 1e-3) + 1e-3;
+                assert!(times_match(host, fmu), "t0 = {t0}, n = {n}");
+            }
+        }
+        assert!(!times_match(1e12, 1e12 + 500.0));
+        assert!(!times_match(1e12, 1e12 + 1e-3));
+        assert!(!times_match(1.7e9, 1.7e9 + 1e-5));
     }
 }
