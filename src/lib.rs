@@ -73,6 +73,11 @@ pub enum PlantError {
         /// The largest substep in force, s.
         substep: f64,
     },
+    /// The step ended in a state the physics rules out (a speed beyond
+    /// [`model::SPEED_LIMIT`], a negative activation, a broken tendon invariant):
+    /// [`model::unreachable_state`] says which.
+    #[error("the step would end in an unphysical state: {0}")]
+    Unphysical(String),
     /// The parameters give no finite primary-position equilibrium.
     #[error("the primary-position equilibrium is not finite for these parameters: {0:?}")]
     NonFiniteEquilibrium(PlantState),
@@ -183,7 +188,11 @@ impl Plant {
                 self.carried_step = advanced.carry;
             }
         }
-        Ok(())
+        // The FMI layer keeps the state before the step when this fails.
+        match model::unreachable_state(&self.parameters, &self.state) {
+            Some(reason) => Err(PlantError::Unphysical(reason)),
+            None => Ok(()),
+        }
     }
 }
 
@@ -351,8 +360,9 @@ impl fmi2::Model for Plant {
 
     /// Before initialization the state is the primary-position equilibrium of the parameters
     /// (possibly not finite, which exit of initialization refuses); after it, every state is
-    /// finite, and a co-simulation step that ends with |θ| > theta_max is discarded, so no
-    /// co-simulation state is beyond it (Model Exchange states are the environment's).
+    /// finite, and a co-simulation step that ends with |θ| > theta_max or in a state
+    /// [`model::unreachable_state`] rules out is discarded, so no co-simulation state is either
+    /// (Model Exchange states are the environment's, set by fmi2SetContinuousStates).
     fn check_reachable(&self, interface: Interface, phase: Phase) -> Result<(), String> {
         if matches!(phase, Phase::Instantiated | Phase::InitializationMode) {
             let bits = |s: &PlantState| s.to_array().map(f64::to_bits);
@@ -380,7 +390,12 @@ impl fmi2::Model for Plant {
                  ends there"
             ));
         }
-        Ok(())
+        match model::unreachable_state(&self.parameters, &self.state) {
+            Some(reason) if interface == Interface::CoSimulation => {
+                Err(format!("{reason}: no co-simulation step ends there"))
+            }
+            _ => Ok(()),
+        }
     }
 
     fn save(&self, out: &mut StateWriter) {

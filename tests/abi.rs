@@ -897,8 +897,9 @@ fn numerical_blow_up_is_discarded_with_the_state_kept() {
     assert_eq!(inst.setup(0.0, Some(1.0)), OK);
     // 1 ms is far above the RK4 stability limit (about 0.34 ms at rest, model.md §7). theta_max
     // is lifted so that the state overflows to non-finite values instead of hitting the angle
-    // limit first (that path is tested below); the state grows by about 1e5 per 10 ms and
-    // overflows after some 600 steps.
+    // limit first (that path is tested below); the state grows by about 1e5 per 10 ms, and the
+    // first step whose end is faster than model::SPEED_LIMIT is discarded, long before the
+    // overflow (a_step_stops_at_the_first_non_finite_state tests that within one step).
     assert_eq!(
         inst.set(&[(vr::RK4_SUBSTEP, 1e-3), (vr::THETA_MAX, f64::MAX)]),
         OK
@@ -916,8 +917,8 @@ fn numerical_blow_up_is_discarded_with_the_state_kept() {
         status,
         &[
             &format!("step from t = {t} s by 0.001 s discarded"),
-            "became non-finite",
-            "reduce rk4_substep",
+            "unphysical state",
+            "beyond the speed limit",
         ],
     );
     // The discarded step is not counted as terminated.

@@ -926,6 +926,25 @@ fn crafted_buffers_with_impossible_contents_are_refused() {
         format::reseal(&mut c);
         target.refuse(&c, "theta", &format!("theta = {forged}"));
     }
+    // States the physics rules out (model::unreachable_state): speeds beyond the limit, tendon
+    // forces that break the tendon invariants, negative activations (the review's forgeries).
+    for (vr, name, forged, needle) in [
+        (vr::THETA_DOT, "theta_dot", 1e30, "theta_dot"),
+        (vr::THETA_DOT, "theta_dot", -1e30, "theta_dot"),
+        (vr::S2_DOT, "s2_dot", 1e6, "s2_dot"),
+        (vr::F_T1, "F_t1", 1e30, "tendon 1"),
+        (vr::F_T2, "F_t2", 1e6, "tendon 2"),
+        (vr::F_T1, "F_t1", -1e6, "tendon 1"),
+        (vr::S1, "s1", 1e6, "tendon 1"),
+        (vr::A1, "a1", -1.0, "activation a1"),
+        (vr::A2, "a2", -1e6, "activation a2"),
+    ] {
+        let mut c = bytes.clone();
+        let at = position(source.get1(vr));
+        c[at..at + 8].copy_from_slice(&f64::to_le_bytes(forged));
+        format::reseal(&mut c);
+        target.refuse(&c, needle, &format!("{name} = {forged}"));
+    }
     let mut c = bytes.clone();
     c[codes + 4..codes + 12].copy_from_slice(&f64::NAN.to_le_bytes());
     format::reseal(&mut c);

@@ -350,6 +350,94 @@ pub fn derivative(parameters: &Parameters, state: &PlantState, drives: &Drives) 
     }
 }
 
+/// The largest speed, deg/s (eye) or deg-eq/s (nodes), of a state the FMU accepts: human
+/// saccades peak below 1000 deg/s; a co-simulation step ending faster than this is discarded
+/// (as one ending beyond theta_max is), so no stepped state exceeds it.
+pub const SPEED_LIMIT: f64 = 1.0e5;
+
+/// The slack of the checks of [`unreachable_state`] for the round-off that integration
+/// accumulates, relative to the magnitudes involved (1e-6: far above 10^9 substeps of
+/// round-off at 1e-15 each, far below any physical change).
+pub const REACHABLE_ROUNDOFF: f64 = 1.0e-6;
+
+/// Why `state` cannot have been reached by integrating the plant of `parameters` from its
+/// primary-position equilibrium under any drives (`None` if it can), by what the physics
+/// guarantees of every state component (docs/model.md §2, §5):
+/// - every component is finite;
+/// - the two tendon invariants `z7 − K_t(z3 − z1)` and `z8 − K_t(z1 − z5)` keep their value at
+///   the equilibrium, T0 − K_t·s0 (S7/S8 are exact integrals of S1/S3/S5, and every
+///   Runge–Kutta and Rosenbrock method preserves linear invariants), up to
+///   [`REACHABLE_ROUNDOFF`] of the forces and tendon stretches involved: this ties each tendon
+///   force to the three positions;
+/// - the activations are not negative: S9/S10 relax a towards N⁺ = max(N, 0) ≥ 0 from N0 ≥ 0,
+///   so a stays within the range of N0 and the drives applied, above 0 (there is no upper
+///   bound: any finite drive is accepted, and a follows it);
+/// - the eye and node speeds are at most [`SPEED_LIMIT`] (a step ending faster is discarded).
+pub fn unreachable_state(parameters: &Parameters, state: &PlantState) -> Option<String> {
+    if !state.is_finite() {
+        return Some(format!("non-finite state {state:?}"));
+    }
+    let kt = parameters.tendon_stiffness;
+    let expected = parameters
+        .primary_equilibrium()
+        .tendon_invariants(parameters);
+    let (invariant1, invariant2) = state.tendon_invariants(parameters);
+    let tendons = [
+        (
+            1,
+            invariant1,
+            expected.0,
+            state.tendon_force1,
+            state.node1,
+            state.theta,
+        ),
+        (
+            2,
+            invariant2,
+            expected.1,
+            state.tendon_force2,
+            state.theta,
+            state.node2,
+        ),
+    ];
+    for (muscle, invariant, expected, force, from, to) in tendons {
+        let scale = [
+            1.0,
+            force.abs(),
+            kt * from.abs(),
+            kt * to.abs(),
+            expected.abs(),
+        ]
+        .into_iter()
+        .fold(0.0, f64::max);
+        if (invariant - expected).abs() > REACHABLE_ROUNDOFF * scale {
+            return Some(format!(
+                "tendon {muscle}: force {force} g does not match its stretch (the invariant                  F_t{muscle} - Kt*(stretch) is {invariant} g, and stays {expected} g on every                  trajectory, docs/model.md §2)"
+            ));
+        }
+    }
+    for (muscle, activation) in [(1, state.activation1), (2, state.activation2)] {
+        let floor = -REACHABLE_ROUNDOFF * parameters.primary_drive.max(1.0);
+        if activation < floor {
+            return Some(format!(
+                "activation a{muscle} = {activation} g is negative: it relaxes towards drives                  max(N, 0) >= 0 from N0 (docs/model.md §5)"
+            ));
+        }
+    }
+    for (name, speed) in [
+        ("theta_dot", state.theta_dot),
+        ("s1_dot", state.node1_dot),
+        ("s2_dot", state.node2_dot),
+    ] {
+        if speed.abs() > SPEED_LIMIT {
+            return Some(format!(
+                "{name} = {speed} is beyond the speed limit {SPEED_LIMIT:e} deg/s"
+            ));
+        }
+    }
+    None
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -502,5 +590,49 @@ mod tests {
         let kt = parameters.tendon_stiffness;
         assert_eq!(r.tendon_force1 - kt * (r.node1 - r.theta), 0.0);
         assert_eq!(r.tendon_force2 - kt * (r.theta - r.node2), 0.0);
+    }
+
+    #[test]
+    fn reachable_states_are_those_the_physics_allows() {
+        let p = Parameters::ADOPTED;
+        let rest = p.primary_equilibrium();
+        assert_eq!(unreachable_state(&p, &rest), None);
+        // A 20 deg saccade-like state with the tendons stretched as the invariants require.
+        let (c1, c2) = rest.tendon_invariants(&p);
+        let (theta, node1, node2) = (20.0, 30.0, 14.0);
+        let moving = PlantState {
+            theta,
+            theta_dot: 600.0,
+            node1,
+            node1_dot: 900.0,
+            node2,
+            node2_dot: 700.0,
+            tendon_force1: c1 + p.tendon_stiffness * (node1 - theta),
+            tendon_force2: c2 + p.tendon_stiffness * (theta - node2),
+            activation1: 150.0,
+            activation2: 0.0,
+        };
+        assert_eq!(unreachable_state(&p, &moving), None);
+        type Forgery = (fn(&mut PlantState), &'static str);
+        let forged: [Forgery; 9] = [
+            (|s| s.theta_dot = 1e30, "theta_dot"),
+            (|s| s.theta_dot = -1e30, "theta_dot"),
+            (|s| s.node1_dot = 2e5, "s1_dot"),
+            (|s| s.tendon_force1 = 1e30, "tendon 1"),
+            (|s| s.tendon_force2 = -1e6, "tendon 2"),
+            (|s| s.tendon_force1 += 1e-3, "tendon 1"),
+            (|s| s.theta = 1000.0, "tendon 1"),
+            (|s| s.activation1 = -1.0, "a1"),
+            (|s| s.activation2 = -1e6, "a2"),
+        ];
+        for (forge, named) in forged {
+            let mut s = moving;
+            forge(&mut s);
+            let reason = unreachable_state(&p, &s).expect("refused");
+            assert!(reason.contains(named), "{reason}");
+        }
+        let mut nan = rest;
+        nan.node2 = f64::NAN;
+        assert!(unreachable_state(&p, &nan).unwrap().contains("non-finite"));
     }
 }
