@@ -38,7 +38,7 @@
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="x" valueReference="1" description="The state" causality="output" variability="continuous" initial="calculated">
-      <Real declaredType="Value" unit="1" nominal="1.0"/>
+      <Real declaredType="Value" unit="1" nominal="1.0" min="-100.0" max="100.0"/>
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="der(x)" valueReference="2" description="-k*x + u" causality="local" variability="continuous" initial="calculated">
@@ -46,11 +46,11 @@
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="k" valueReference="3" description="Rate constant" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Rate" unit="1/s" start="2.0" min="5e-324"/>
+      <Real declaredType="Rate" unit="1/s" start="2.0" min="0.1" max="1000.0"/>
     </ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable name="u" valueReference="4" description="Input" causality="input" variability="continuous">
-      <Real declaredType="Value" unit="1" start="0.0"/>
+      <Real declaredType="Value" unit="1" start="0.0" min="-10.0" max="10.0"/>
     </ScalarVariable>
     <!-- index 5 -->
     <ScalarVariable name="frozen" valueReference="5" description="Hold x" causality="input" variability="discrete">

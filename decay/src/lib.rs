@@ -1,7 +1,10 @@
 //! `decay`: the smallest FMU of the workspace, for the tests of the [`fmi2`] layer only.
 //!
 //! One state x with dx/dt = −k·x + u, integrated over a communication step in `substeps` equal
-//! explicit steps of the chosen `method`; an input `frozen` holds x. It has a variable of every
+//! explicit steps of the chosen `method`; an input `frozen` holds x. A substep longer than 1/k is
+//! discarded: up to it both methods shrink x − u/k by a factor in [0, 1] each substep (Euler
+//! 1 − kh, midpoint 1 − kh + (kh)²/2), so x stays between its start 1 and u/k, within the
+//! declared [−100, 100] of x (|u| ≤ 10, k ≥ 0.1), as the exact solution does. It has a variable of every
 //! FMI 2.0 type (Real, Integer, Boolean, Enumeration) and counts its steps, so that the contract
 //! suite exercises every getter and setter and the FMU state of an internal counter.
 
@@ -42,23 +45,45 @@ pub struct Decay {
 
 /// Why a step failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("x became non-finite ({0}); the step is discarded")]
-pub struct Diverged(f64);
+pub enum Diverged {
+    /// x became NaN or infinite.
+    #[error("x became non-finite ({0}); the step is discarded")]
+    NonFinite(f64),
+    /// The substep is beyond the explicit methods' monotone range k·h ≤ 1.
+    #[error(
+        "the substep {substep:e} s (step / substeps) is longer than 1/k = {limit:e} s, beyond \
+         which explicit steps overshoot the decay; the step is discarded: take steps of at most \
+         {longest:e} s or more substeps"
+    )]
+    SubstepTooLong {
+        /// step / substeps, s.
+        substep: f64,
+        /// 1/k, s.
+        limit: f64,
+        /// The longest communication step allowed, s.
+        longest: f64,
+    },
+}
+
+/// The range of x: between its start 1 and u/k, with |u| ≤ 10 and k ≥ 0.1.
+const X_RANGE: Bound = Bound::Range(-100.0, 100.0);
 
 static VARIABLES: [Variable<Decay>; 8] = [
-    output("x", 1, "The state").real("Value", |m: &Decay| m.x),
+    output("x", 1, "The state")
+        .real("Value", |m: &Decay| m.x)
+        .within(X_RANGE),
     local("der(x)", 2, "-k*x + u").real("Rate", |m: &Decay| m.derivative()),
     parameter("k", 3, Fixed, "Rate constant").real(
         "Rate",
         2.0,
-        Bound::Positive,
+        Bound::Range(0.1, 1e3),
         |m: &Decay| m.rate,
         |m, v| m.rate = v,
     ),
     input("u", 4, "Input").real(
         "Value",
         0.0,
-        Bound::Finite,
+        Bound::Range(-10.0, 10.0),
         |m: &Decay| m.input,
         |m, v| m.input = v,
     ),
@@ -141,6 +166,13 @@ impl fmi2::Model for Decay {
     }
     fn do_step(&mut self, _time: f64, step: f64, _log: &dyn Log) -> Result<Outcome, Diverged> {
         let h = step / f64::from(self.substeps);
+        if !self.frozen && self.rate * h > 1.0 {
+            return Err(Diverged::SubstepTooLong {
+                substep: h,
+                limit: 1.0 / self.rate,
+                longest: f64::from(self.substeps) / self.rate,
+            });
+        }
         for _ in 0..self.substeps {
             let k1 = self.derivative();
             self.x += match self.method {
@@ -154,7 +186,7 @@ impl fmi2::Model for Decay {
                 }
             };
             if !self.x.is_finite() {
-                return Err(Diverged(self.x));
+                return Err(Diverged::NonFinite(self.x));
             }
         }
         self.steps = self.steps.saturating_add(1);
@@ -186,6 +218,18 @@ impl fmi2::Model for Decay {
         for integer in [substeps, method, steps] {
             out.i32(*integer);
         }
+    }
+    /// No co-simulation step ends outside the range of x (Model Exchange states are the
+    /// environment's).
+    fn check_reachable(
+        &self,
+        interface: fmi2::Interface,
+        _phase: fmi2::Phase,
+    ) -> Result<(), String> {
+        if interface == fmi2::Interface::CoSimulation && !X_RANGE.admits(self.x) {
+            return Err(format!("x = {} is outside {}", self.x, X_RANGE.describe()));
+        }
+        Ok(())
     }
     fn load(r: &mut StateReader<'_>) -> Result<Self, String> {
         let decay = Decay {

@@ -57,6 +57,10 @@ fn set_real_is_all_or_nothing_and_respects_the_phase() {
         i.set_real(&[4], &[f64::INFINITY]),
         Err(Fmi2Error::ValueRejected { name: "u", .. })
     ));
+    assert!(matches!(
+        i.set_real(&[4], &[10.5]),
+        Err(Fmi2Error::ValueRejected { name: "u", .. })
+    ));
     assert!(i.set_real(&[99], &[1.0]).is_err());
     assert!(i.set_real(&[1], &[1.0]).is_err(), "an output");
     i.set_real(&[4], &[5.0]).unwrap();
@@ -70,7 +74,7 @@ fn set_real_is_all_or_nothing_and_respects_the_phase() {
 #[test]
 fn a_failed_step_keeps_the_state_and_time() {
     let mut i = initialized_cs();
-    i.set_real(&[4], &[f64::MAX]).unwrap();
+    i.set_real(&[4], &[5.0]).unwrap();
     let before = i.model().clone();
     assert!(matches!(
         i.do_step(0.0, 100.0),

@@ -396,6 +396,10 @@ macro_rules! contract_suite {
             $crate::suite::large_start_times_step_contiguously(fmu(), PARAMETERS);
         }
         #[test]
+        fn contract_huge_steps_return_promptly_and_stay_bounded() {
+            $crate::suite::huge_steps_return_promptly_and_stay_bounded(fmu(), PARAMETERS);
+        }
+        #[test]
         fn contract_independent_instances_on_threads() {
             $crate::suite::independent_instances_on_threads(fmu(), PARAMETERS);
         }

@@ -581,6 +581,57 @@ pub fn large_start_times_step_contiguously(fmu: &Fmu, parameters: &[(&str, Value
     }
 }
 
+/// A huge communication step (1e4 s, 1e300 s) after a few ordinary steps returns within
+/// [`crate::random::CALL_LIMIT`] and is either refused or discarded with every variable kept, or
+/// accepted with every Real variable finite and within its declared [min, max] (a fixed-substep
+/// explicit method that returned fmi2OK with x = -19999 after DoStep(0, 1e4) is caught here).
+pub fn huge_steps_return_promptly_and_stay_bounded(
+    fmu: &'static Fmu,
+    parameters: &'static [(&'static str, Value)],
+) {
+    for huge in [1e4, 1e300] {
+        let (sender, receiver) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let mut i = fmu.initialized("huge step", parameters);
+            let (t, _) = run(&mut i, 0, 0.0, 5);
+            let before = i.all_values();
+            let status = i.do_step(t, huge);
+            let _ = sender.send((status, before, i.all_values(), i.log.dump()));
+        });
+        let (status, before, after, log) = receiver
+            .recv_timeout(crate::random::CALL_LIMIT)
+            .unwrap_or_else(|_| {
+                panic!(
+                    "fmi2DoStep(h = {huge:e}) did not return within {:?}",
+                    crate::random::CALL_LIMIT
+                )
+            });
+        if status > fmi2Status_fmi2Warning {
+            assert_eq!(
+                after, before,
+                "h = {huge:e}: status {status} changed the variables"
+            );
+            continue;
+        }
+        let variables = &fmu.description.variables;
+        for (v, bits) in variables.iter().zip(&after) {
+            if v.kind != VariableType::Real {
+                continue;
+            }
+            let x = f64::from_bits(*bits);
+            let inside = x.is_finite()
+                && v.min.is_none_or(|min| x >= min)
+                && v.max.is_none_or(|max| x <= max);
+            assert!(
+                inside,
+                "fmi2DoStep(h = {huge:e}) returned {status} with {} = {x} (declared [{:?}, {:?}]); \
+                 log:\n{log}",
+                v.name, v.min, v.max
+            );
+        }
+    }
+}
+
 /// Independent instances on four threads, each running the suite's drive, produce bit for bit
 /// the trajectory of the same run alone on this thread (no shared state between instances).
 pub fn independent_instances_on_threads(fmu: &Fmu, parameters: &[(&str, Value)]) {

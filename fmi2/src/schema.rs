@@ -242,6 +242,13 @@ pub struct Variable<M: 'static> {
 }
 
 impl<M> Variable<M> {
+    /// The same variable with the range `bound`: for a settable one the values admitted, for a
+    /// computed Real or Integer (an output) the range the model guarantees, declared as its
+    /// `min` and `max` in the XML (the contract suite checks outputs against it).
+    pub const fn within(self, bound: Bound) -> Self {
+        Variable { bound, ..self }
+    }
+
     /// The current value, `time` being the instance's time (s).
     pub fn read(&self, model: &M, time: f64) -> Value {
         match self.get {

@@ -304,8 +304,7 @@ fn write_type_element<M: Model>(
         };
         element = element.with_attribute(("start", text.as_str()));
     }
-    if matches!(variable.scalar_type, ScalarType::Real | ScalarType::Integer) && variable.settable()
-    {
+    if matches!(variable.scalar_type, ScalarType::Real | ScalarType::Integer) {
         let (min, max) = variable.bound.xml_limits();
         let number = |v: f64| match variable.scalar_type {
             ScalarType::Real => real(v),
