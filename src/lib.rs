@@ -10,6 +10,7 @@ pub mod model;
 pub mod solver;
 pub mod variables;
 
+use fmi2::errors::Readable;
 use fmi2::{Log, ModelInfo, Outcome};
 
 use fmi2::state::{StateReader, StateWriter};
@@ -61,15 +62,17 @@ pub enum PlantError {
     Step(#[from] StepFailure),
     /// The step needs more substeps than one call may take ([`MAX_SUBSTEPS_PER_STEP`]).
     #[error(
-        "a step of {step} s needs {substeps} RK4 substeps of at most rk4_substep = {substep} s, \
-         but one fmi2DoStep takes at most {MAX_SUBSTEPS_PER_STEP}: take smaller communication \
-         steps"
+        "a step of {} s needs {} RK4 substeps of at most rk4_substep = {} s, but one \
+         fmi2DoStep takes at most {MAX_SUBSTEPS_PER_STEP}: take smaller communication steps",
+        Readable(*step),
+        Readable(*substeps),
+        Readable(*substep)
     )]
     TooManySubsteps {
         /// The communication step, s.
         step: f64,
-        /// Substeps it would need (saturated).
-        substeps: u64,
+        /// Substeps it would need, ceil(step / rk4_substep), counted in f64.
+        substeps: f64,
         /// The largest substep in force, s.
         substep: f64,
     },
@@ -151,7 +154,7 @@ impl Plant {
         match self.solver.integrator {
             Integrator::Rk4 => {
                 let substeps = solver::substep_count(step, self.solver.rk4_substep);
-                if substeps > MAX_SUBSTEPS_PER_STEP {
+                if substeps > MAX_SUBSTEPS_PER_STEP as f64 {
                     return Err(PlantError::TooManySubsteps {
                         step,
                         substeps,

@@ -1500,6 +1500,34 @@ fn step_with_deadline(
         .unwrap_or_else(|_| panic!("fmi2DoStep(0, {h:e}) did not return within {limit:?}"))
 }
 
+/// The reason of a too-long step gives the exact substep count ceil(h / rk4_substep), counted
+/// in f64 (not saturated at u64::MAX), and prints huge numbers in exponent form, not 300 digits.
+#[test]
+fn the_reason_of_a_too_long_step_is_exact_and_readable() {
+    let limit = std::time::Duration::from_secs(60);
+    for (h, needle) in [
+        (
+            1e4,
+            "a step of 10000 s needs 1000000000 RK4 substeps of at most rk4_substep = 0.00001 s",
+        ),
+        (1e7, "a step of 10000000 s needs 1000000000000 RK4 substeps"),
+        (1e300, "a step of 1e300 s needs 1e305 RK4 substeps"),
+    ] {
+        let (status, _, log) = step_with_deadline(h, &[], limit);
+        assert_eq!(status, DISCARD, "{log}");
+        assert!(
+            log.contains(needle),
+            "DoStep(0, {h:e}): {needle:?} not in\n{log}"
+        );
+        assert!(log.contains("step from t = 0 s by "), "{log}");
+        assert!(!log.contains("18446744073709551615"), "{log}");
+        assert!(
+            log.lines().all(|l| l.len() < 600),
+            "a readable message: {log}"
+        );
+    }
+}
+
 #[test]
 fn a_step_that_needs_too_many_substeps_is_refused_promptly_with_the_state_kept() {
     let limit = std::time::Duration::from_secs(60);

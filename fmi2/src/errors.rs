@@ -6,6 +6,23 @@ use crate::phase::Phase;
 use crate::schema::LogCategory;
 use crate::status::Status;
 
+/// A number as a message shows it: plain decimal between 1e-6 and 1e16 (`0.001`,
+/// `1700000000.002`, exact as Rust prints an f64), exponent form outside (`1e300`, `1e-9`)
+/// rather than hundreds of digits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Readable(pub f64);
+
+impl std::fmt::Display for Readable {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let x = self.0;
+        if x == 0.0 || !x.is_finite() || (1e-6..1e16).contains(&x.abs()) {
+            write!(f, "{x}")
+        } else {
+            write!(f, "{x:e}")
+        }
+    }
+}
+
 /// Everything that can go wrong in a call, with what the host needs to know to fix it.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum Fmi2Error {
@@ -122,7 +139,12 @@ pub enum Fmi2Error {
     #[error("initialization failed: {0}")]
     Initialization(String),
     /// The model could not compute a step; the state before it is kept.
-    #[error("step from t = {time} s by {step} s discarded, state at t = {time} s kept: {reason}")]
+    #[error(
+        "step from t = {} s by {} s discarded, state at t = {} s kept: {reason}",
+        Readable(*time),
+        Readable(*step),
+        Readable(*time)
+    )]
     StepDiscarded {
         /// Communication point.
         time: f64,
@@ -164,3 +186,21 @@ impl Fmi2Error {
 
 /// Result of a safe fmi2 function.
 pub type CallResult<T = Status> = Result<T, Fmi2Error>;
+
+#[cfg(test)]
+mod tests {
+    use super::Readable;
+
+    #[test]
+    fn numbers_are_readable_in_messages() {
+        let shown = |x: f64| Readable(x).to_string();
+        assert_eq!(shown(0.001), "0.001");
+        assert_eq!(shown(1700000000.002), "1700000000.002");
+        assert_eq!(shown(-1e-5), "-0.00001");
+        assert_eq!(shown(1e300), "1e300");
+        assert_eq!(shown(-1e-9), "-1e-9");
+        assert_eq!(shown(1e16), "1e16");
+        assert_eq!(shown(0.0), "0");
+        assert_eq!(shown(f64::NAN), "NaN");
+    }
+}

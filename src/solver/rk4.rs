@@ -7,14 +7,23 @@
 use super::{StateVector, StepFailure, rate};
 use crate::model::{Drives, Parameters, PlantState};
 
-/// Number of equal substeps no longer than `max_substep` that exactly fill `step`.
+/// Number of equal substeps no longer than `max_substep` that exactly fill `step`: ceil(step /
+/// max_substep), counted in f64 so that it is exact for any step (1e300 s needs 1e305 substeps
+/// of 10 µs, not a saturated integer), at least 1.
 ///
-/// A relative slack of 1e-9 keeps a step that is an integer multiple of the substep up to
-/// round-off (1 ms / 10 µs) from gaining a needless extra substep.
-pub fn substep_count(step: f64, max_substep: f64) -> u64 {
+/// One substep fewer is taken when the ratio exceeds that count by no more than its own
+/// round-off (64 ε·ratio), so that a step that is an integer multiple of the substep up to
+/// round-off (1 ms / 10 µs is 100.00000000000001) does not gain a needless extra substep. (A
+/// relative slack of 1e-9 swallowed a whole substep from 1e9 of them on: 1e4 s / 10 µs gave
+/// 999999999.)
+pub fn substep_count(step: f64, max_substep: f64) -> f64 {
     let ratio = step / max_substep;
-    // `as` saturates for huge ratios; at least one substep.
-    ((ratio * (1.0 - 1e-9)).ceil() as u64).max(1)
+    let count = ratio.ceil().max(1.0);
+    if count > 1.0 && ratio - (count - 1.0) <= 64.0 * f64::EPSILON * ratio {
+        count - 1.0
+    } else {
+        count
+    }
 }
 
 /// One classical RK4 step of length `h` from `z`.
@@ -40,7 +49,9 @@ pub fn integrate(
     theta_max: f64,
 ) -> Result<PlantState, StepFailure> {
     let n = substep_count(step, max_substep);
-    let h = step / n as f64;
+    let h = step / n;
+    // The caller bounds n (MAX_SUBSTEPS_PER_STEP); `as` saturates beyond u64.
+    let n = n as u64;
     let mut z = StateVector::from(state.to_array());
     for _ in 0..n {
         z = rk4(parameters, drives, &z, h);
@@ -89,10 +100,14 @@ mod tests {
 
     #[test]
     fn substep_count_lands_on_communication_points() {
-        assert_eq!(substep_count(1e-3, 1e-5), 100);
-        assert_eq!(substep_count(1e-3, 3e-4), 4);
-        assert_eq!(substep_count(1e-6, 1e-5), 1);
-        assert_eq!(substep_count(0.1, 1e-5), 10_000);
+        assert_eq!(substep_count(1e-3, 1e-5), 100.0);
+        assert_eq!(substep_count(1e-3, 3e-4), 4.0);
+        assert_eq!(substep_count(1e-6, 1e-5), 1.0);
+        assert_eq!(substep_count(0.1, 1e-5), 10_000.0);
+        assert_eq!(substep_count(10.0 + 1e-5, 1e-5), 1_000_001.0);
+        assert_eq!(substep_count(1e4, 1e-5), 1e9);
+        assert_eq!(substep_count(1e7, 1e-5), 1e12);
+        assert_eq!(substep_count(1e300, 1e-5), 1e305);
     }
 
     #[test]

@@ -1,6 +1,7 @@
 //! The co-simulation functions: fmi2DoStep, fmi2CancelStep, the status queries, input and output derivatives.
 
 use super::*;
+use crate::errors::Readable;
 use crate::functions;
 
 impl<M: Model> Instance<M> {
@@ -15,14 +16,16 @@ impl<M: Model> Instance<M> {
         };
         if !(step.is_finite() && step > 0.0) {
             return Err(invalid(format!(
-                "communicationStepSize = {step} must be finite and > 0"
+                "communicationStepSize = {} must be finite and > 0",
+                Readable(step)
             )));
         }
         if !current_time.is_finite() || !times_match(current_time, self.core.time) {
             return Err(invalid(format!(
-                "currentCommunicationPoint = {current_time} s is not the FMU's time {} s \
+                "currentCommunicationPoint = {} s is not the FMU's time {} s \
                  (steps must be contiguous; tolerance {:e} s)",
-                self.core.time,
+                Readable(current_time),
+                Readable(self.core.time),
                 time_tolerance(current_time, self.core.time)
             )));
         }
@@ -32,7 +35,9 @@ impl<M: Model> Instance<M> {
             && !times_match(end, stop)
         {
             return Err(invalid(format!(
-                "the step would end at {end} s, beyond the stopTime {stop} s of fmi2SetupExperiment"
+                "the step would end at {} s, beyond the stopTime {} s of fmi2SetupExperiment",
+                Readable(end),
+                Readable(stop)
             )));
         }
         let mut model = self.core.model.clone();
