@@ -530,8 +530,8 @@ pub fn fmu_state_round_trip(fmu: &Fmu, parameters: &[(&str, Value)]) {
 }
 
 /// Hosts that start at a large time (a Unix-epoch start time, 1.7e9 s, or 1e12 s) and compute
-/// each communication point as t0 + n·h, as fmpy does, step 1000 times with the step size
-/// h = 1 ms up to a stopTime of t0 + 1000·h: the FMU's time check allows for the rounding of
+/// each communication point as t0 + n·h, passing the fixed step size h = 1 ms, step 1000 times
+/// up to a stopTime of t0 + 1000·h: the FMU's time check allows for the rounding of
 /// an f64 at that magnitude. A step that starts 500 s away from the FMU's time at 1e12 s (issue
 /// 7's defect 4) is still refused and loses nothing.
 pub fn large_start_times_step_contiguously(fmu: &Fmu, parameters: &[(&str, Value)]) {

@@ -61,8 +61,10 @@ pub const TIME_TOLERANCE_FLOOR: f64 = 1e-9;
 /// The relative part of the time tolerance, in units of [`f64::EPSILON`] × |t|.
 ///
 /// Above about 4e6 s an f64 cannot resolve 1 ns, so a fixed tolerance alone would refuse a host
-/// that starts at a Unix-epoch time and computes each communication point as t0 + n·h (fmpy
-/// does). The error does not grow with n: the FMU takes the host's communication point as its
+/// that starts at a Unix-epoch time, computes each communication point as t0 + n·h and passes
+/// the fixed step h. (fmpy computes the points so but passes t_n+1 − t_n, which is exact for
+/// neighbouring points, so its steps end exactly on the next point.) The error does not grow
+/// with n: the FMU takes the host's communication point as its
 /// time at each step and only adds h. With t0, h ≥ 0 (so |n·h| ≤ |t|) and half an ulp of t at
 /// most ε·|t|/2, the host's t_n = fl(t0 + fl(n·h)) is within ε·|t| of t0 + n·h, as is t_n+1,
 /// and the FMU's fl(t_n + h) adds ε·|t|/2: they differ by at most 2.5 ε·|t|. Four covers that
