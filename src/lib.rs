@@ -10,6 +10,7 @@ pub mod model;
 pub mod solver;
 pub mod variables;
 
+use fmi2::errors::Readable;
 use fmi2::{Log, ModelInfo, Outcome};
 
 use fmi2::state::{StateReader, StateWriter};
@@ -61,18 +62,25 @@ pub enum PlantError {
     Step(#[from] StepFailure),
     /// The step needs more substeps than one call may take ([`MAX_SUBSTEPS_PER_STEP`]).
     #[error(
-        "a step of {step} s needs {substeps} RK4 substeps of at most rk4_substep = {substep} s, \
-         but one fmi2DoStep takes at most {MAX_SUBSTEPS_PER_STEP}: take smaller communication \
-         steps"
+        "a step of {} s needs {} RK4 substeps of at most rk4_substep = {} s, but one \
+         fmi2DoStep takes at most {MAX_SUBSTEPS_PER_STEP}: take smaller communication steps",
+        Readable(*step),
+        Readable(*substeps),
+        Readable(*substep)
     )]
     TooManySubsteps {
         /// The communication step, s.
         step: f64,
-        /// Substeps it would need (saturated).
-        substeps: u64,
+        /// Substeps it would need, ceil(step / rk4_substep), counted in f64.
+        substeps: f64,
         /// The largest substep in force, s.
         substep: f64,
     },
+    /// The step ended in a state the physics rules out (a speed beyond
+    /// [`model::SPEED_LIMIT`], a negative activation, a broken tendon invariant):
+    /// [`model::unreachable_state`] says which.
+    #[error("the step would end in an unphysical state: {0}")]
+    Unphysical(String),
     /// The parameters give no finite primary-position equilibrium.
     #[error("the primary-position equilibrium is not finite for these parameters: {0:?}")]
     NonFiniteEquilibrium(PlantState),
@@ -146,7 +154,7 @@ impl Plant {
         match self.solver.integrator {
             Integrator::Rk4 => {
                 let substeps = solver::substep_count(step, self.solver.rk4_substep);
-                if substeps > MAX_SUBSTEPS_PER_STEP {
+                if substeps > MAX_SUBSTEPS_PER_STEP as f64 {
                     return Err(PlantError::TooManySubsteps {
                         step,
                         substeps,
@@ -183,7 +191,11 @@ impl Plant {
                 self.carried_step = advanced.carry;
             }
         }
-        Ok(())
+        // The FMI layer keeps the state before the step when this fails.
+        match model::unreachable_state(&self.parameters, &self.state) {
+            Some(reason) => Err(PlantError::Unphysical(reason)),
+            None => Ok(()),
+        }
     }
 }
 
@@ -351,8 +363,9 @@ impl fmi2::Model for Plant {
 
     /// Before initialization the state is the primary-position equilibrium of the parameters
     /// (possibly not finite, which exit of initialization refuses); after it, every state is
-    /// finite, and a co-simulation step that ends with |θ| > theta_max is discarded, so no
-    /// co-simulation state is beyond it (Model Exchange states are the environment's).
+    /// finite, and a co-simulation step that ends with |θ| > theta_max or in a state
+    /// [`model::unreachable_state`] rules out is discarded, so no co-simulation state is either
+    /// (Model Exchange states are the environment's, set by fmi2SetContinuousStates).
     fn check_reachable(&self, interface: Interface, phase: Phase) -> Result<(), String> {
         if matches!(phase, Phase::Instantiated | Phase::InitializationMode) {
             let bits = |s: &PlantState| s.to_array().map(f64::to_bits);
@@ -380,7 +393,12 @@ impl fmi2::Model for Plant {
                  ends there"
             ));
         }
-        Ok(())
+        match model::unreachable_state(&self.parameters, &self.state) {
+            Some(reason) if interface == Interface::CoSimulation => {
+                Err(format!("{reason}: no co-simulation step ends there"))
+            }
+            _ => Ok(()),
+        }
     }
 
     fn save(&self, out: &mut StateWriter) {

@@ -897,8 +897,9 @@ fn numerical_blow_up_is_discarded_with_the_state_kept() {
     assert_eq!(inst.setup(0.0, Some(1.0)), OK);
     // 1 ms is far above the RK4 stability limit (about 0.34 ms at rest, model.md §7). theta_max
     // is lifted so that the state overflows to non-finite values instead of hitting the angle
-    // limit first (that path is tested below); the state grows by about 1e5 per 10 ms and
-    // overflows after some 600 steps.
+    // limit first (that path is tested below); the state grows by about 1e5 per 10 ms, and the
+    // first step whose end is faster than model::SPEED_LIMIT is discarded, long before the
+    // overflow (a_step_stops_at_the_first_non_finite_state tests that within one step).
     assert_eq!(
         inst.set(&[(vr::RK4_SUBSTEP, 1e-3), (vr::THETA_MAX, f64::MAX)]),
         OK
@@ -916,8 +917,8 @@ fn numerical_blow_up_is_discarded_with_the_state_kept() {
         status,
         &[
             &format!("step from t = {t} s by 0.001 s discarded"),
-            "became non-finite",
-            "reduce rk4_substep",
+            "unphysical state",
+            "beyond the speed limit",
         ],
     );
     // The discarded step is not counted as terminated.
@@ -1499,6 +1500,34 @@ fn step_with_deadline(
         .unwrap_or_else(|_| panic!("fmi2DoStep(0, {h:e}) did not return within {limit:?}"))
 }
 
+/// The reason of a too-long step gives the exact substep count ceil(h / rk4_substep), counted
+/// in f64 (not saturated at u64::MAX), and prints huge numbers in exponent form, not 300 digits.
+#[test]
+fn the_reason_of_a_too_long_step_is_exact_and_readable() {
+    let limit = std::time::Duration::from_secs(60);
+    for (h, needle) in [
+        (
+            1e4,
+            "a step of 10000 s needs 1000000000 RK4 substeps of at most rk4_substep = 0.00001 s",
+        ),
+        (1e7, "a step of 10000000 s needs 1000000000000 RK4 substeps"),
+        (1e300, "a step of 1e300 s needs 1e305 RK4 substeps"),
+    ] {
+        let (status, _, log) = step_with_deadline(h, &[], limit);
+        assert_eq!(status, DISCARD, "{log}");
+        assert!(
+            log.contains(needle),
+            "DoStep(0, {h:e}): {needle:?} not in\n{log}"
+        );
+        assert!(log.contains("step from t = 0 s by "), "{log}");
+        assert!(!log.contains("18446744073709551615"), "{log}");
+        assert!(
+            log.lines().all(|l| l.len() < 600),
+            "a readable message: {log}"
+        );
+    }
+}
+
 #[test]
 fn a_step_that_needs_too_many_substeps_is_refused_promptly_with_the_state_kept() {
     let limit = std::time::Duration::from_secs(60);
@@ -1535,9 +1564,10 @@ fn a_step_stops_at_the_first_non_finite_state() {
     assert!(log.contains("non-finite"), "{log}");
 }
 
-/// The communication point must be the FMU's time up to an absolute tolerance (1 ns), at any
-/// magnitude of time: a relative tolerance (1e-9·|t|) let a step 500 s away from the FMU's time
-/// through at t = 1e12 s (defect 4 of issue 7).
+/// The communication point must be the FMU's time up to 1 ns plus a few ulps of t (4 ε·|t|,
+/// 0.9 ms at 1e12 s), at any magnitude of time: a relative tolerance of 1e-9·|t| let a step 500 s
+/// away from the FMU's time through at t = 1e12 s (defect 4 of issue 7); one 1 ms step away is
+/// refused there too.
 #[test]
 fn the_step_start_check_is_absolute_at_any_time() {
     let mut inst = Instance::new("late", false);
