@@ -147,14 +147,25 @@ def fit(master: CoupledSaccade, data: human.MainSequenceData, start: dict[str, f
 # Start-values files
 # ----------------------------------------------------------------------------------------
 
-def write_start_values(path: Path, result: FitResult, data_source: str) -> None:
-    """The coefficients (and ``law=human``) as NAME=VALUE lines with a comment header."""
+def human_law_value(generator_fmu: Path) -> int:
+    """The integer value of the generator's ``law`` item ``human``, read from its
+    modelDescription.xml."""
+    from .parameters import read_parameters
+    return dict(read_parameters(generator_fmu, "generator")["law"].items)[human.HUMAN_LAW]
+
+
+def write_start_values(path: Path, result: FitResult, data_source: str, law_value: int) -> None:
+    """The coefficients and ``law`` = human as NAME=VALUE lines with a comment header. The
+    law is written as its integer item value (``law_value``): fmpy's ``--start-values`` sets
+    an Enumeration from its integer only, and ``--set`` accepts the integer as well as the
+    item's name."""
     lines = [
         f"# Human-law coefficients of saccade_generator.fmu fitted to {data_source}",
         f"# by `oculomotor-fmu fit` (cost {result.cost:.4g}, {result.evaluations} evaluations).",
         "# Use: oculomotor-fmu saccade --amplitude 20 $(grep -v '^#' FILE | sed 's/^/--set /')",
         "#      fmpy simulate saccade_generator.fmu --start-values $(grep -v '^#' FILE | tr = ' ')",
-        "law=human",
+        f"# law={law_value} is the item human of the Enumeration law.",
+        f"law={law_value}",
     ]
     lines += [f"{name}={value!r}" for name, value in result.coefficients.items()]
     Path(path).write_text("\n".join(lines) + "\n")
@@ -251,7 +262,7 @@ def run(args) -> int:
     master = CoupledSaccade(fmus)
     try:
         result = fit(master, data, start, args.step, args.max_evaluations)
-        write_start_values(args.out, result, str(path))
+        write_start_values(args.out, result, str(path), human_law_value(fmus.generator))
         plot_fit(master, data, result, args.plot, args.step)
     finally:
         master.close()

@@ -66,6 +66,10 @@ class Parameter:
                 names = dict(self.items)
                 if text in names:
                     return text
+                # the item's integer value, as FMI and fmpy's --start-values write it
+                by_value = {str(value): name for name, value in self.items}
+                if text in by_value:
+                    return by_value[text]
                 raise ValueError("not an item")
             else:
                 value = text

@@ -114,6 +114,11 @@ def test_boolean_integer_and_enumeration_values():
     enumeration = declared("Enumeration", items=(("rk4", 1), ("rosenbrock", 2)))
     assert enumeration.parse("rosenbrock") == "rosenbrock"
     assert enumeration.to_fmi("rosenbrock") == 2
+    # the item's integer value too (as FMI and fmpy's --start-values write it)
+    assert enumeration.parse("2") == "rosenbrock"
+    for bad in ("3", "0", "2.0"):
+        with pytest.raises(ParameterError, match="one of rk4, rosenbrock"):
+            enumeration.parse(bad)
     with pytest.raises(ParameterError, match="one of rk4, rosenbrock"):
         enumeration.parse("euler")
 

@@ -37,7 +37,8 @@ def test_shipped_data_reproduce_the_shipped_coefficients(shipped_fit, fmus, caps
     status, out = shipped_fit
     assert status == 0
     written = coefficients_of(out / "c.txt")
-    assert written.pop("law") == "human"
+    # the law as the integer of its item human (what fmpy's --start-values can set)
+    assert written.pop("law") == "2"
     starts = {v.name: float(v.start)
               for v in read_model_description(str(fmus.generator)).modelVariables
               if v.name.startswith("human_")}
@@ -53,18 +54,27 @@ def test_fit_draws_the_fitted_main_sequence(shipped_fit):
 
 
 def test_the_start_values_file_is_accepted_by_the_generator(shipped_fit, capsys):
-    """As the file's header says: each line as --set of `oculomotor-fmu saccade`, and as
-    fmpy's start values."""
-    from fmpy import simulate_fmu
+    """The written file used literally, as its header and docs/human-saccades.md say: each
+    line as --set of `oculomotor-fmu saccade`, and through fmpy's command line
+    (`fmpy simulate saccade_generator.fmu --start-values $(grep -v '^#' FILE | tr = ' ')`)."""
+    import shlex
+    import subprocess
+    import sys
     _, out = shipped_fit
-    lines = [line for line in (out / "c.txt").read_text().splitlines()
-             if not line.startswith("#")]
+    path = out / "c.txt"
+    lines = [line for line in path.read_text().splitlines() if not line.startswith("#")]
     args = [x for line in lines for x in ("--set", line)]
     assert run_cli("saccade", "--amplitude", "10", *args, "--out-dir", str(out)) == 0
-    values = {k: float(v) for k, v in coefficients_of(out / "c.txt").items() if k != "law"}
-    result = simulate_fmu(str(FMU_DIR / "saccade_generator.fmu"),
-                          start_values={**values, "law": 2, "amplitude": 10.0},  # 2 = human
-                          stop_time=0.1, output=["pulse_height"])
+    fmpy = Path(sys.executable).with_name("fmpy")
+    command = (f"{shlex.quote(str(fmpy))} simulate "
+               f"{shlex.quote(str(FMU_DIR / 'saccade_generator.fmu'))} "
+               f"--start-values $(grep -v '^#' {shlex.quote(str(path))} | tr = ' ') amplitude 10 "
+               f"--stop-time 0.1 --output-variables pulse_height "
+               f"--output-file {shlex.quote(str(out / 'fmpy.csv'))}")
+    done = subprocess.run(["bash", "-c", command], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    result = np.genfromtxt(out / "fmpy.csv", delimiter=",", names=True)
+    values = {k: float(v) for k, v in coefficients_of(path).items() if k != "law"}
     # the human pulse of 10 deg (the seed's would be 55 + 11 * 10 = 165 gf)
     burst = values["human_burst_max"] * (1 - np.exp(-10.0 / values["human_burst_saturation"]))
     assert result["pulse_height"][0] == pytest.approx(20.6 + burst, rel=1e-12)
