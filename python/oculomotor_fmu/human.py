@@ -163,15 +163,23 @@ def read_main_sequence(path: Path) -> MainSequenceData:
     """Reads a CSV with a header row (columns ``amplitude``, ``peak_velocity``, optional
     ``peak_velocity_sd``, ``duration_ms``, ``duration_sd``; any order; lines starting with
     ``#`` are comments). MainSequenceError for a missing or unknown column, a value that is
-    not a finite number, an amplitude outside (0, 50] deg, an SD that is not positive, a
-    duration SD without durations, or no data rows."""
+    not a finite number, an amplitude outside (0, 50] deg, an SD that
+    is not positive, a duration SD without durations, text that is not UTF-8, or no data
+    rows."""
     import csv
 
     path = Path(path)
     try:
-        text = path.read_text()
+        raw = path.read_bytes()
     except OSError as e:
         raise MainSequenceError(f"{path}: cannot be read ({e.strerror})") from None
+    try:
+        text = raw.decode("utf-8-sig")      # a spreadsheet's byte-order mark is fine
+    except UnicodeDecodeError as e:
+        line = raw[:e.start].count(b"\n") + 1
+        raise MainSequenceError(
+            f"{path}, line {line}: not UTF-8 text (byte 0x{raw[e.start]:02x}); save the "
+            "file as UTF-8 (or plain ASCII) CSV") from None
     lines = [(k + 1, line) for k, line in enumerate(text.splitlines())
              if line.strip() and not line.lstrip().startswith("#")]
     if not lines:

@@ -145,6 +145,19 @@ def test_bad_files_are_refused_clearly(tmp_path, capsys, header, rows, message):
     assert not (tmp_path / "c.txt").exists()
 
 
+def test_a_file_that_is_not_utf8_is_refused_clearly(tmp_path, capsys):
+    """A Latin-1 file (a degree sign in a comment, as a spreadsheet may save it)."""
+    path = tmp_path / "latin1.csv"
+    path.write_bytes("# peak velocity in \u00b0/s\namplitude,peak_velocity\n".encode("latin-1")
+                     + b"".join(b"%d,%d\n" % (a, 200 + a) for a in (5, 10, 15, 20, 30, 40)))
+    assert run_cli("fit", "--main-sequence", str(path), "--out", str(tmp_path / "c.txt"),
+                   "--plot", str(tmp_path / "p.png")) == 2
+    err = capsys.readouterr().err
+    assert "oculomotor-fmu fit: error:" in err and str(path) in err, err
+    assert "not UTF-8 text" in err and "line 1" in err and "Traceback" not in err, err
+    assert not (tmp_path / "c.txt").exists()
+
+
 def test_three_amplitudes_with_durations_are_enough_points(tmp_path, capsys):
     """Points are values: 3 amplitudes with peak velocity and duration give 6 (the check
     passes and the fit runs; --max-evaluations 1 keeps it short)."""
