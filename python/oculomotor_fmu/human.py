@@ -163,7 +163,7 @@ def read_main_sequence(path: Path) -> MainSequenceData:
     """Reads a CSV with a header row (columns ``amplitude``, ``peak_velocity``, optional
     ``peak_velocity_sd``, ``duration_ms``, ``duration_sd``; any order; lines starting with
     ``#`` are comments). MainSequenceError for a missing or unknown column, a value that is
-    not a finite number, an amplitude outside (0, 50] deg, an SD that
+    not a finite number, an amplitude outside (0, 50] deg or on more than one row, an SD that
     is not positive, a duration SD without durations, text that is not UTF-8, or no data
     rows."""
     import csv
@@ -222,6 +222,14 @@ def read_main_sequence(path: Path) -> MainSequenceData:
     for c in ("peak_velocity_sd", "duration_sd", "peak_velocity", "duration_ms"):
         if c in data and np.any(data[c] <= 0):
             raise MainSequenceError(f"{path}: {c} must be positive")
+    # one row per amplitude: rows repeating one are not independent points of the fit
+    numbers = [n for n, _ in lines[1:]]
+    for a in np.unique(data["amplitude"]):
+        on = [numbers[k] for k in np.flatnonzero(data["amplitude"] == a)]
+        if len(on) > 1:
+            raise MainSequenceError(
+                f"{path}: amplitude {a:g} deg is on lines {', '.join(map(str, on))}: give one "
+                "row per amplitude (the mean and SD of its saccades)")
     return MainSequenceData(source=str(path), **data)
 
 

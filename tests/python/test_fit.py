@@ -158,6 +158,18 @@ def test_a_file_that_is_not_utf8_is_refused_clearly(tmp_path, capsys):
     assert not (tmp_path / "c.txt").exists()
 
 
+def test_a_repeated_amplitude_is_refused_clearly(tmp_path, capsys):
+    """Six rows at 5 deg are one amplitude, not six points: refused, naming the lines."""
+    path = write_csv(tmp_path / "same.csv", "amplitude,peak_velocity,duration_ms",
+                     [(5, 200 + k, 38) for k in range(6)])
+    assert run_cli("fit", "--main-sequence", str(path), "--out", str(tmp_path / "c.txt"),
+                   "--plot", str(tmp_path / "p.png")) == 2
+    err = capsys.readouterr().err
+    assert "oculomotor-fmu fit: error:" in err and str(path) in err, err
+    assert "amplitude 5 deg is on lines 2, 3, 4, 5, 6, 7" in err, err
+    assert not (tmp_path / "c.txt").exists()
+
+
 def test_three_amplitudes_with_durations_are_enough_points(tmp_path, capsys):
     """Points are values: 3 amplitudes with peak velocity and duration give 6 (the check
     passes and the fit runs; --max-evaluations 1 keeps it short)."""
