@@ -23,28 +23,64 @@ def coefficients_of(path: Path) -> dict[str, str]:
                 if line and not line.startswith("#"))
 
 
+#: The start of the shipped-data fit: every coefficient 10 % off the shipped one.
+START_OFF = (0.9, 1.1, 1.1, 0.9, 1.1, 0.9)
+#: Function evaluations allowed to that fit (each Jacobian costs 6 more): a full fit
+#: converges in 86 evaluations, ~30 s; 8 (56 with the Jacobians, ~20 s) get within 2.3 %
+#: (human_width_curvature, the least determined) and 0.3 % of the shipped cost.
+SHIPPED_FIT_EVALUATIONS = 8
+
+
+def shipped_values(generator_fmu: Path) -> dict[str, float]:
+    """The human_* start values of modelDescription.xml, read with fmpy (not the package)."""
+    from fmpy import read_model_description
+    return {v.name: float(v.start)
+            for v in read_model_description(str(generator_fmu)).modelVariables
+            if v.name.startswith("human_")}
+
+
 @pytest.fixture(scope="module")
 def shipped_fit(tmp_path_factory, fmus):
-    """The fit of the shipped data, as a user runs it (start: the FMU's coefficients)."""
+    """The fit of the shipped data, as a user runs it, from a start-values file with every
+    coefficient 10 % off the shipped one (``--start``)."""
     out = tmp_path_factory.mktemp("fit")
+    shipped = shipped_values(fmus.generator)
+    (out / "start.txt").write_text("".join(
+        f"{name}={value * off!r}\n" for (name, value), off in zip(shipped.items(),
+                                                                  START_OFF)))
     status = run_cli("fit", "--main-sequence", "shipped", "--out", str(out / "c.txt"),
-                     "--plot", str(out / "fit.png"))
+                     "--plot", str(out / "fit.png"), "--start", str(out / "start.txt"),
+                     "--max-evaluations", str(SHIPPED_FIT_EVALUATIONS))
     return status, out
 
 
 def test_shipped_data_reproduce_the_shipped_coefficients(shipped_fit, fmus, capsys):
-    from fmpy import read_model_description
+    """From 10 % off, the fit of the shipped data comes back to the shipped coefficients
+    within 3 % each, and to their cost within 1 %."""
+    from oculomotor_fmu import fit, human
+    from oculomotor_fmu.master import CoupledSaccade
     status, out = shipped_fit
     assert status == 0
     written = coefficients_of(out / "c.txt")
     # the law as the integer of its item human (what fmpy's --start-values can set)
     assert written.pop("law") == "2"
-    starts = {v.name: float(v.start)
-              for v in read_model_description(str(fmus.generator)).modelVariables
-              if v.name.startswith("human_")}
-    assert sorted(written) == sorted(starts)
+    shipped = shipped_values(fmus.generator)
+    assert sorted(written) == sorted(shipped)
+    start = coefficients_of(out / "start.txt")
     for name, value in written.items():
-        assert float(value) == pytest.approx(starts[name], rel=0.01), name
+        assert abs(float(start[name]) / shipped[name] - 1) == pytest.approx(0.1)
+        assert float(value) == pytest.approx(shipped[name], rel=0.03), name
+    master = CoupledSaccade(fmus)
+    try:
+        data = human.read_main_sequence(human.SHIPPED_DATA)
+        cost = {k: 0.5 * np.sum(fit.evaluate(master, data, c)[0] ** 2) for k, c in
+                (("shipped", shipped), ("start", {n: float(v) for n, v in start.items()}),
+                 ("fitted", {n: float(v) for n, v in written.items()}))}
+    finally:
+        master.close()
+    print(f"\ncost of the shipped data: {cost}")
+    assert cost["start"] > 1.5 * cost["shipped"]
+    assert cost["fitted"] == pytest.approx(cost["shipped"], rel=0.01)
 
 
 def test_fit_draws_the_fitted_main_sequence(shipped_fit):
