@@ -73,7 +73,8 @@ pub const AGONIST_STEP_SHARE: f64 = 2.35 / 3.09;
 
 /// Agonist activation time constant of the human law, s: constant, so that the activation
 /// dynamics of the muscle do not depend on the amplitude asked for (the seed's (11.7 − 0.2·a)
-/// ms does); 12 ms gives the human skewness of about 0.45 for small saccades.
+/// ms does); 12 ms gives the human skewness of about 0.45 from 3 to 10 deg (1 deg saccades
+/// peak early, 0.28: docs/human-saccades.md).
 pub const HUMAN_AGONIST_ACTIVATION: f64 = 12e-3;
 
 /// The coefficients of the human law, fitted through the FMUs to the human main sequence
