@@ -174,7 +174,17 @@ def write_start_values(path: Path, result: FitResult, data_source: str, law_valu
 def read_start_values(path: Path) -> dict[str, float]:
     """The coefficients of a start-values file as ``write_start_values`` writes it."""
     values = {}
-    for number, line in enumerate(Path(path).read_text().splitlines(), 1):
+    try:
+        raw = Path(path).read_bytes()
+    except OSError as e:
+        raise CommandError(f"{path}: cannot be read ({e.strerror})") from None
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as e:
+        line = raw[:e.start].count(b"\n") + 1
+        raise CommandError(f"{path}, line {line}: not UTF-8 text "
+                           f"(byte 0x{raw[e.start]:02x})") from None
+    for number, line in enumerate(text.splitlines(), 1):
         line = line.strip()
         if not line or line.startswith("#"):
             continue

@@ -219,3 +219,19 @@ def test_three_amplitudes_with_durations_are_enough_points(tmp_path, capsys):
 def test_missing_file_is_refused(tmp_path, capsys):
     assert run_cli("fit", "--main-sequence", str(tmp_path / "none.csv")) == 2
     assert "cannot be read" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("content, message", [
+    (None, "cannot be read"),
+    ("human_burst_max=371\u00b0\n".encode("latin-1"), "line 1: not UTF-8 text"),
+])
+def test_a_bad_start_file_is_refused_clearly(tmp_path, capsys, content, message):
+    """--start FILE: a missing file or one that is not UTF-8 (no traceback)."""
+    path = tmp_path / "start.txt"
+    if content is not None:
+        path.write_bytes(content)
+    assert run_cli("fit", "--main-sequence", "shipped", "--start", str(path),
+                   "--out", str(tmp_path / "c.txt"), "--plot", str(tmp_path / "p.png")) == 2
+    err = capsys.readouterr().err
+    assert "oculomotor-fmu fit: error:" in err and str(path) in err and message in err, err
+    assert not (tmp_path / "c.txt").exists()
