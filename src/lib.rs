@@ -282,6 +282,22 @@ impl fmi2::Model for Plant {
         x.copy_from_slice(&self.state.to_array());
     }
 
+    /// The domain is |θ| <= theta_max, as for a co-simulation step: beyond it the integrator has
+    /// diverged (fmpy's forward Euler at 1 ms reaches 1e48 deg) and gets fmi2Discard.
+    fn check_continuous_states(&self, x: &[f64]) -> Result<(), String> {
+        let mut z = [0.0; STATE_COUNT];
+        z.copy_from_slice(x);
+        let theta = PlantState::from_array(z).theta;
+        let limit = self.solver.theta_max;
+        if theta.abs() > limit {
+            return Err(format!(
+                "theta = {theta} deg is beyond theta_max = {limit} deg (an explicit integrator \
+                 diverging? reduce its step, see docs/using.md)"
+            ));
+        }
+        Ok(())
+    }
+
     fn set_continuous_states(&mut self, x: &[f64]) {
         let mut z = [0.0; STATE_COUNT];
         z.copy_from_slice(x);

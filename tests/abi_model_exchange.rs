@@ -10,6 +10,7 @@ use common::*;
 
 const OK: fmi2Status = fmi2Status_fmi2OK;
 const ERROR: fmi2Status = fmi2Status_fmi2Error;
+const DISCARD: fmi2Status = fmi2Status_fmi2Discard;
 
 /// Number of continuous states (model.md §2).
 const NX: usize = 10;
@@ -427,6 +428,32 @@ fn model_exchange_calls_in_the_wrong_state_are_refused() {
     assert_eq!(set_time(&mut inst, 1.0), ERROR);
     assert_eq!(enter_event_mode(&mut inst), ERROR);
     assert_bits_eq(&states(&inst), &moved, "states after terminate");
+}
+
+#[test]
+fn states_beyond_theta_max_are_discarded_and_the_states_kept() {
+    // A diverging explicit integrator (fmpy's forward Euler at 1 ms reaches 1e48 deg) hands the
+    // FMU finite but impossible states: fmi2Discard, logged, the previous states kept; a state
+    // at theta_max itself is still accepted.
+    let mut inst = continuous_time_instance("me-domain");
+    for theta in [90.0 + 1e-9, -95.0, 2.7e48] {
+        let mut x = equilibrium();
+        x[0] = theta;
+        assert_eq!(me_set_states(&mut inst, &x), DISCARD, "theta = {theta}");
+        inst.log.assert_logged(
+            DISCARD,
+            &[
+                "fmi2SetContinuousStates",
+                &format!("theta = {theta} deg is beyond theta_max = 90 deg"),
+                "previous states kept",
+            ],
+        );
+        assert_bits_eq(&states(&inst), &equilibrium(), "states after a discard");
+    }
+    let mut x = equilibrium();
+    x[0] = -90.0;
+    set_states(&mut inst, &x);
+    assert_bits_eq(&states(&inst), &x, "a state at -theta_max");
 }
 
 #[test]

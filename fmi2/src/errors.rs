@@ -131,6 +131,15 @@ pub enum Fmi2Error {
         /// The model's reason.
         reason: String,
     },
+    /// Continuous states outside the model's domain (Model Exchange); the states before the
+    /// call are kept, and the integrator can retry with a smaller step.
+    #[error("{function}: states refused, the previous states kept: {reason}")]
+    StatesDiscarded {
+        /// The fmi2 function.
+        function: &'static str,
+        /// The model's reason.
+        reason: String,
+    },
     /// A panic inside the FMU, caught at the C boundary.
     #[error(
         "internal error in {function} (a bug in the FMU, please report it): {message}; \
@@ -148,7 +157,7 @@ impl Fmi2Error {
     /// The status that the C function returns for this error.
     pub fn status(&self) -> Status {
         match self {
-            Fmi2Error::StepDiscarded { .. } => Status::Discard,
+            Fmi2Error::StepDiscarded { .. } | Fmi2Error::StatesDiscarded { .. } => Status::Discard,
             _ => Status::Error,
         }
     }
@@ -156,7 +165,9 @@ impl Fmi2Error {
     /// The log category the error is reported under.
     pub fn category(&self) -> LogCategory {
         match self {
-            Fmi2Error::StepDiscarded { .. } => LogCategory::StatusDiscard,
+            Fmi2Error::StepDiscarded { .. } | Fmi2Error::StatesDiscarded { .. } => {
+                LogCategory::StatusDiscard
+            }
             _ => LogCategory::StatusError,
         }
     }

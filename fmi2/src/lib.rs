@@ -93,7 +93,16 @@ pub trait Model: Clone + Send + 'static {
         debug_assert!(x.is_empty());
     }
 
-    /// Sets the continuous states from `x` (already checked: right length, all finite).
+    /// Whether `x` (right length, all finite) lies in the model's domain, for fmi2SetContinuousStates:
+    /// `Err(reason)` makes the call return fmi2Discard with the reason logged and the states kept
+    /// (FMI 2.0 §2.1.3: a function outside its domain; the integrator should retry with a smaller
+    /// step), so that a diverging explicit integrator is told rather than fed garbage.
+    fn check_continuous_states(&self, _x: &[f64]) -> Result<(), String> {
+        Ok(())
+    }
+
+    /// Sets the continuous states from `x` (already checked: right length, all finite, admitted by
+    /// [`Model::check_continuous_states`]).
     fn set_continuous_states(&mut self, x: &[f64]) {
         debug_assert!(x.is_empty());
     }

@@ -191,10 +191,15 @@ def test_me_euler_at_the_default_experiment_step(fmu_path, model_description, sa
     sub = r[::round(DT / h)]
     assert len(sub) == len(cs_result)
     assert max_err(sub, cs_result, "theta") < 5e-3               # first order in h
-    diverged = simulate(fmu_path, fmi_type="ModelExchange", solver="Euler", step_size=1e-3,
-                        output_interval=1e-3, input=saccade_input, stop_time=0.2,
-                        output=["theta"])
-    assert not np.all(np.abs(diverged["theta"]) < 90.0)
+    # At 1 ms Euler diverges: the FMU refuses the first state beyond theta_max with
+    # fmi2Discard (logged), so fmpy stops with an error instead of returning garbage.
+    from fmpy.fmi1 import FMICallException
+    messages = []
+    with pytest.raises(FMICallException, match="fmi2SetContinuousStates"):
+        simulate(fmu_path, fmi_type="ModelExchange", solver="Euler", step_size=1e-3,
+                 output_interval=1e-3, input=saccade_input, stop_time=0.2, output=["theta"],
+                 logger=lambda *args: messages.append(args[-1]), debug_logging=False)
+    assert any(b"beyond theta_max = 90 deg" in m for m in messages), messages
 
 
 

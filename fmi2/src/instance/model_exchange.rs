@@ -32,7 +32,8 @@ impl<M: Model> Instance<M> {
         Ok(Status::Ok)
     }
 
-    /// fmi2SetContinuousStates: all-or-nothing, every value must be finite.
+    /// fmi2SetContinuousStates: all-or-nothing, every value must be finite (else fmi2Error) and
+    /// the states in the model's domain (else fmi2Discard).
     pub fn set_continuous_states(&mut self, x: &[f64]) -> CallResult {
         const F: &str = "fmi2SetContinuousStates";
         self.check(&functions::SET_CONTINUOUS_STATES)?;
@@ -47,6 +48,13 @@ impl<M: Model> Instance<M> {
                 rule: "a finite number (the integrator diverged?)".to_owned(),
             });
         }
+        self.core
+            .model
+            .check_continuous_states(x)
+            .map_err(|reason| Fmi2Error::StatesDiscarded {
+                function: F,
+                reason,
+            })?;
         self.core.model.set_continuous_states(x);
         Ok(Status::Ok)
     }
