@@ -181,8 +181,8 @@ def test_me_euler_at_the_default_experiment_step(fmu_path, model_description, sa
                                                  cs_result):
     """An explicit fixed-step ME importer that steps at the DefaultExperiment stepSize
     (fmpy's Euler steps at its output interval, here set to it: fmpy does not read the
-    stepSize for ME) runs the whole 10 deg saccade; at 1 ms (fmpy's default for this run) it
-    diverges."""
+    stepSize for ME) runs the whole 10 deg saccade (at 1 ms, fmpy's default for this run, it
+    diverges: see the next test)."""
     h = float(model_description.defaultExperiment.stepSize)
     assert 1e-3 / h == round(1e-3 / h), h                  # divides the pulse-step's switches
     r = drop_event_duplicates(simulate(fmu_path, fmi_type="ModelExchange", solver="Euler",
@@ -191,16 +191,23 @@ def test_me_euler_at_the_default_experiment_step(fmu_path, model_description, sa
     sub = r[::round(DT / h)]
     assert len(sub) == len(cs_result)
     assert max_err(sub, cs_result, "theta") < 5e-3               # first order in h
-    # At 1 ms Euler diverges: the FMU refuses the first state beyond theta_max with
-    # fmi2Discard (logged), so fmpy stops with an error instead of returning garbage.
-    from fmpy.fmi1 import FMICallException
-    messages = []
-    with pytest.raises(FMICallException, match="fmi2SetContinuousStates"):
-        simulate(fmu_path, fmi_type="ModelExchange", solver="Euler", step_size=1e-3,
-                 output_interval=1e-3, input=saccade_input, stop_time=0.2, output=["theta"],
-                 logger=lambda *args: messages.append(args[-1]), debug_logging=False)
-    assert any(b"beyond theta_max = 90 deg" in m for m in messages), messages
 
+
+def test_the_plain_fmpy_euler_command_stops_with_the_reason(fmu_path, input_csv, tmp_path):
+    """Issue 8's command as a user types it: fmpy steps forward Euler at 1 ms (it ignores the
+    stepSize for ME), which diverges; the FMU refuses the first state beyond theta_max with
+    fmi2Discard and a logged reason, so fmpy fails with that reason instead of writing 1e48 deg.
+    (A subprocess: fmpy's native logger proxy keeps one logger per process.)"""
+    out = tmp_path / "euler.csv"
+    r = subprocess.run([sys.executable, "-m", "fmpy", "simulate", str(fmu_path),
+                        "--interface-type", "ModelExchange", "--solver", "Euler",
+                        "--input-file", str(input_csv), "--output-file", str(out)],
+                       capture_output=True, text=True, timeout=120)
+    text = r.stdout + r.stderr
+    assert r.returncode != 0, text
+    assert "fmi2SetContinuousStates failed with status 2 (discard)" in text, text
+    assert "beyond theta_max = 90 deg" in text, text
+    assert not out.exists()
 
 
 def seed_input(amplitude, stop):
