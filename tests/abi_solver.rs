@@ -262,57 +262,6 @@ fn rk4_stays_the_default_and_ignores_the_tolerance() {
 
 #[test]
 fn physics_abuse_with_rosenbrock_gives_ok_warning_or_discard_with_the_state_kept() {
-    // tests/abi.rs's abuse cases for rk4, here with solver = rosenbrock: absurd drives, drives
-    // alternating every step, tiny and huge steps.
-    type Drive = fn(u32) -> (f64, f64);
-    let cases: [(&str, Drive, f64, u32); 6] = [
-        ("drive 1e6 gf", |_| (1e6, 20.6), 1e-3, 30),
-        ("drive 1e12 gf", |_| (1e12, 1e12), 1e-3, 30),
-        (
-            "drives alternating 0/300 gf every step",
-            |k| {
-                if k % 2 == 0 {
-                    (0.0, 300.0)
-                } else {
-                    (300.0, 0.0)
-                }
-            },
-            1e-3,
-            300,
-        ),
-        ("steps of 1e-9 s", |k| pulse_step(10.0, k), 1e-9, 300),
-        ("one step of 10 s", |_| (165.0, 20.6), 10.0, 1),
-        ("negative drives", |_| (-1e6, -1e6), 1e-3, 30),
-    ];
-    let outputs = [vr::THETA, vr::THETA_DOT, vr::F_T1, vr::F_T2, vr::A1, vr::A2];
-    for (name, drive, h, steps) in cases {
-        let mut inst = rosenbrock(name, None, None);
-        let mut t = 0.0;
-        let mut counts = [0u32; 3];
-        for k in 0..steps {
-            let (n1, n2) = drive(k);
-            assert_eq!(inst.set(&[(vr::N1, n1), (vr::N2, n2)]), OK, "{name}");
-            let before = inst.snapshot();
-            let status = inst.do_step(t, h);
-            match status {
-                OK | WARNING => {
-                    t += h;
-                    let (status, values) = inst.get_real(&outputs);
-                    assert_eq!(status, OK, "{name}, step {k}: {}", inst.log.dump());
-                    assert!(values.iter().all(|v| v.is_finite()), "{name}: {values:?}");
-                }
-                DISCARD => {
-                    assert_bits_eq(&inst.snapshot(), &before, name);
-                    let (_, last) = inst.real_status(fmi2StatusKind_fmi2LastSuccessfulTime);
-                    assert_eq!(last, t, "{name}: the time stays at the step's start");
-                }
-                other => panic!(
-                    "{name}, step {k}: status {other}; log:\n{}",
-                    inst.log.dump()
-                ),
-            }
-            counts[status as usize] += 1;
-        }
-        println!("{name}: {counts:?} (OK, Warning, Discard)");
-    }
+    // tests/abi.rs's abuse cases for rk4, here with solver = rosenbrock.
+    physics_abuse(|name| rosenbrock(name, None, None));
 }

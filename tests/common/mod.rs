@@ -459,3 +459,75 @@ pub fn directional_derivative(
     };
     (status, out)
 }
+
+/// Physics abuse (issue 7): absurd drives (1e6, 1e12 and -1e6 gf), drives alternating 0/300 gf
+/// every step, steps of 1e-9 s and one of 10 s, on instances that `initialized` makes (one per
+/// case, initialized, stop time far away). Every step must give fmi2OK or fmi2Warning with
+/// finite outputs, or fmi2Discard with the state and the time kept; never anything else.
+pub fn physics_abuse(initialized: impl Fn(&str) -> Instance) {
+    const OK: fmi2Status = fmi2Status_fmi2OK;
+    const WARNING: fmi2Status = fmi2Status_fmi2Warning;
+    const DISCARD: fmi2Status = fmi2Status_fmi2Discard;
+    type Drive = fn(u32) -> (f64, f64);
+    let cases: [(&str, Drive, f64, u32); 7] = [
+        ("drive 1e6 gf", |_| (1e6, 20.6), 1e-3, 30),
+        ("drive 1e12 gf", |_| (1e12, 1e12), 1e-3, 30),
+        (
+            "drives alternating 0/300 gf every step",
+            |k| {
+                if k % 2 == 0 {
+                    (0.0, 300.0)
+                } else {
+                    (300.0, 0.0)
+                }
+            },
+            1e-3,
+            300,
+        ),
+        ("steps of 1e-9 s", |k| pulse_step(10.0, k), 1e-9, 300),
+        (
+            "one step of 10 s at the 10 deg pulse",
+            |_| (165.0, 20.6),
+            10.0,
+            1,
+        ),
+        (
+            "one step of 10 s at the 10 deg step",
+            |_| (44.1, 13.2),
+            10.0,
+            1,
+        ),
+        ("negative drives", |_| (-1e6, -1e6), 1e-3, 30),
+    ];
+    let outputs = [vr::THETA, vr::THETA_DOT, vr::F_T1, vr::F_T2, vr::A1, vr::A2];
+    for (name, drive, h, steps) in cases {
+        let mut inst = initialized(name);
+        let mut t = 0.0;
+        let mut counts = [0u32; 3];
+        for k in 0..steps {
+            let (n1, n2) = drive(k);
+            assert_eq!(inst.set(&[(vr::N1, n1), (vr::N2, n2)]), OK, "{name}");
+            let before = inst.snapshot();
+            let status = inst.do_step(t, h);
+            match status {
+                OK | WARNING => {
+                    t += h;
+                    let (status, values) = inst.get_real(&outputs);
+                    assert_eq!(status, OK, "{name}, step {k}: {}", inst.log.dump());
+                    assert!(values.iter().all(|v| v.is_finite()), "{name}: {values:?}");
+                }
+                DISCARD => {
+                    assert_bits_eq(&inst.snapshot(), &before, name);
+                    let (_, last) = inst.real_status(fmi2StatusKind_fmi2LastSuccessfulTime);
+                    assert_eq!(last, t, "{name}: the time stays at the step's start");
+                }
+                other => panic!(
+                    "{name}, step {k}: status {other}; log:\n{}",
+                    inst.log.dump()
+                ),
+            }
+            counts[status as usize] += 1;
+        }
+        println!("{name}: {counts:?} (OK, Warning, Discard)");
+    }
+}
