@@ -30,6 +30,7 @@ from . import human
 from .fmus import FmuFiles
 from .master import CoupledSaccade
 from .metrics import saccade_metrics
+from .plotting import PngWriter
 
 NAME = "figures"
 HELP = "the seed's Figs. 5, 6, 7 and the main sequence (PNGs and figures.json)"
@@ -149,15 +150,8 @@ def plot(numbers: dict, traces: dict, out_dir: Path) -> list[Path]:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    out_dir.mkdir(parents=True, exist_ok=True)
-    written = []
-
-    def save(fig, name):
-        path = out_dir / name
-        fig.tight_layout()
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
-        written.append(path)
+    png = PngWriter(out_dir)
+    save = png.save
 
     # Fig. 5
     fig, ax = plt.subplots(2, 1, sharex=True, figsize=(7, 7))
@@ -241,7 +235,7 @@ def plot(numbers: dict, traces: dict, out_dir: Path) -> list[Path]:
     for a in ax:
         a.grid(alpha=0.3)
     save(fig, "main_sequence.png")
-    return written
+    return png.written
 
 
 def make_figures(fmus: FmuFiles, out_dir: Path, step: float = 1e-4) -> dict:

@@ -19,6 +19,7 @@ import numpy as np
 
 from .master import CoupledSaccade
 from .metrics import saccade_metrics
+from .plotting import PngWriter
 
 #: The fitted coefficients: generator parameter name, unit, a typical change (the fit's scale)
 #: and the bounds the fit keeps them in.
@@ -260,16 +261,8 @@ def plot_figures(numbers: dict, traces: dict, out_dir: Path,
     import matplotlib.pyplot as plt
 
     data = data or read_main_sequence(SHIPPED_DATA)
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    written = []
-
-    def save(fig, name):
-        path = out_dir / name
-        fig.tight_layout()
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
-        written.append(path)
+    png = PngWriter(out_dir)
+    save = png.save
 
     fig, ax = plt.subplots(2, 1, sharex=True, figsize=(7, 8))
     for law, style, label in (("seed", dict(color="k", ls="--"), "seed law 55 + 11A gf"),
@@ -312,7 +305,7 @@ def plot_figures(numbers: dict, traces: dict, out_dir: Path,
     ax.grid(alpha=0.3)
     ax.legend()
     save(fig, "human_velocity_profiles.png")
-    return written
+    return png.written
 
 
 def draw_data(ax, data: MainSequenceData) -> None:
