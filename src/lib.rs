@@ -379,9 +379,10 @@ impl fmi2::Model for Plant {
 
     /// Before initialization the state is the primary-position equilibrium of the parameters
     /// (possibly not finite, which exit of initialization refuses); after it, every state is
-    /// finite, and a co-simulation step that ends with |θ| > theta_max or in a state
-    /// [`model::unreachable_state`] rules out is discarded, so no co-simulation state is either
-    /// (Model Exchange states are the environment's, set by fmi2SetContinuousStates).
+    /// finite and within theta_max (a co-simulation step that would end beyond it is discarded,
+    /// fmi2SetContinuousStates refuses a Model Exchange state beyond it), and a co-simulation
+    /// step that would end in a state [`model::unreachable_state`] rules out is discarded, so no
+    /// co-simulation state is one (other Model Exchange states are the environment's).
     fn check_reachable(&self, interface: Interface, phase: Phase) -> Result<(), String> {
         if matches!(phase, Phase::Instantiated | Phase::InitializationMode) {
             let bits = |s: &PlantState| s.to_array().map(f64::to_bits);
@@ -402,11 +403,13 @@ impl fmi2::Model for Plant {
         if !self.state.is_finite() {
             return Err(format!("non-finite state {:?}", self.state));
         }
+        // theta_max is fixed; no co-simulation step ends beyond it and fmi2SetContinuousStates
+        // refuses Model Exchange states beyond it, so no state of either interface is there.
         let (theta, limit) = (self.state.theta, self.solver.theta_max);
-        if interface == Interface::CoSimulation && theta.abs() > limit {
+        if theta.abs() > limit {
             return Err(format!(
-                "theta = {theta} deg is beyond theta_max = {limit} deg: no co-simulation step \
-                 ends there"
+                "theta = {theta} deg is beyond theta_max = {limit} deg: no step ends there and \
+                 fmi2SetContinuousStates refuses it"
             ));
         }
         match model::unreachable_state(&self.parameters, &self.state) {

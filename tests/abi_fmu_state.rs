@@ -651,6 +651,53 @@ fn foreign_buffers_with_a_valid_checksum_are_refused() {
 }
 
 #[test]
+fn model_exchange_states_beyond_theta_max_are_refused_when_deserialized() {
+    // fmi2SetContinuousStates refuses |theta| > theta_max, so no Model Exchange instance is
+    // ever there: a resealed buffer that says otherwise is forged.
+    let mut source = initialized_me("me-source", 1.0, &[]);
+    // SAFETY: live instance.
+    assert_eq!(
+        unsafe { (me_api().enter_continuous_time_mode)(source.c) },
+        OK
+    );
+    let theta = 45.125;
+    let (status, mut x) = me_get_states(&source, 10);
+    assert_eq!(status, OK);
+    x[0] = theta;
+    assert_eq!(me_set_states(&mut source, &x), OK);
+    let bytes = serialized_now(&source);
+    let target = initialized_me("me-target", 1.0, &[]);
+    let before = target.snapshot();
+    let at = (0..bytes.len() - 8)
+        .rfind(|i| bytes[*i..*i + 8] == theta.to_le_bytes())
+        .expect("theta is in the state");
+    for forged in [90.5_f64, -1000.0] {
+        let mut c = bytes.clone();
+        c[at..at + 8].copy_from_slice(&forged.to_le_bytes());
+        format::reseal(&mut c);
+        let mut out: fmi2FMUstate = ptr::null_mut();
+        assert_eq!(
+            deserialize_into(&target, &c, &mut out),
+            ERROR,
+            "theta = {forged}"
+        );
+        assert!(out.is_null());
+        target.log.assert_logged(
+            ERROR,
+            &[
+                "fmi2DeSerializeFMUstate",
+                &format!("theta = {forged} deg is beyond theta_max = 90 deg"),
+            ],
+        );
+        assert_bits_eq(&target.snapshot(), &before, "target after a refusal");
+    }
+    // The state as it was is accepted.
+    let mut out: fmi2FMUstate = ptr::null_mut();
+    assert_eq!(deserialize_into(&target, &bytes, &mut out), OK);
+    free_state(&target, &mut out);
+}
+
+#[test]
 fn states_of_the_other_interface_are_refused() {
     let mut cs = Instance::initialized("cs", 1.0, &[]);
     run(&mut cs, 0..5);
