@@ -297,9 +297,7 @@ impl fmi2::Model for Plant {
     /// The domain is |θ| <= theta_max, as for a co-simulation step: beyond it the integrator has
     /// diverged (fmpy's forward Euler at 1 ms reaches 1e48 deg) and gets fmi2Discard.
     fn check_continuous_states(&self, x: &[f64]) -> Result<(), String> {
-        let mut z = [0.0; STATE_COUNT];
-        z.copy_from_slice(x);
-        let theta = PlantState::from_array(z).theta;
+        let theta = me_state(x).theta;
         let limit = self.solver.theta_max;
         if theta.abs() > limit {
             return Err(format!(
@@ -311,9 +309,7 @@ impl fmi2::Model for Plant {
     }
 
     fn set_continuous_states(&mut self, x: &[f64]) {
-        let mut z = [0.0; STATE_COUNT];
-        z.copy_from_slice(x);
-        self.state = PlantState::from_array(z);
+        self.state = me_state(x);
     }
 
     fn derivatives(&self, dx: &mut [f64]) {
@@ -580,6 +576,13 @@ impl fmi2::Model for Plant {
             carried_step,
         })
     }
+}
+
+/// The plant state of a Model Exchange state vector `x` (z1..z10, length checked by the layer).
+fn me_state(x: &[f64]) -> PlantState {
+    let mut z = [0.0; STATE_COUNT];
+    z.copy_from_slice(x);
+    PlantState::from_array(z)
 }
 
 fmi2::export_fmi2!(Plant);
