@@ -372,6 +372,7 @@ impl fmi2::Model for Plant {
     /// tolerance (NaN: none) and the rosenbrock solver's carried step (its size, NaN: none, and
     /// the two drives it was found under).
     const STATE_VERSION: u32 = 2;
+    const STATE_TAG: [u8; 8] = *b"OCUFMUST";
 
     /// Before initialization the state is the primary-position equilibrium of the parameters
     /// (possibly not finite, which exit of initialization refuses); after it, every state is

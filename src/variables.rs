@@ -14,7 +14,7 @@ use crate::{Plant, SolverSettings};
 /// GUID of this build of the interface; change it whenever the variable table changes.
 pub const GUID: &str = "{cd8f3622-c00e-49cc-bcea-cbe2c2baeb6d}";
 
-use fmi2::schema::{DEGREE as DEG, GRAM_FORCE as GF, types, units};
+use oculomotor_units::{DEGREE as DEG, GRAM_FORCE as GF, types, units};
 
 /// UnitDefinitions. Lengths of the muscle–tendon paths are in degree-equivalents (model.md §1),
 /// so they share the unit deg.

@@ -15,12 +15,15 @@ const ERROR: fmi2Status = fmi2Status_fmi2Error;
 /// Communication step, s.
 const H: f64 = 1e-3;
 
-/// The serialized format of fmi2/src/state.rs, as a host-independent reader sees it.
+/// The serialized format of fmu-core/src/state.rs, as a host-independent reader sees it.
 mod format {
+    /// The eye's tag (its Model::STATE_TAG).
     pub const MAGIC: &[u8; 8] = b"OCUFMUST";
     pub const VERSION_AT: usize = 8;
-    pub const GUID_LEN_AT: usize = 12;
-    pub const GUID_AT: usize = 16;
+    /// The FMI version byte (2 for these FMI 2.0 instances).
+    pub const FMI_VERSION_AT: usize = 12;
+    pub const GUID_LEN_AT: usize = 13;
+    pub const GUID_AT: usize = 17;
 
     /// FNV-1a 64 of `bytes` (offset basis 0xcbf29ce484222325, prime 0x100000001b3).
     pub fn fnv1a(bytes: &[u8]) -> u64 {
@@ -389,15 +392,21 @@ fn serialization_round_trip_and_format() {
     // Deterministic.
     assert_eq!(serialize(&inst, state), bytes);
 
-    // The documented layout (fmi2/src/state.rs): magic, version 2, GUID, ..., FNV-1a 64.
+    // The documented layout (fmu-core/src/state.rs): the eye's tag, format version 3, FMI
+    // version 2, GUID, ..., FNV-1a 64.
     assert_eq!(&bytes[..8], format::MAGIC);
     assert_eq!(
         u32::from_le_bytes(
-            bytes[format::VERSION_AT..format::GUID_LEN_AT]
+            bytes[format::VERSION_AT..format::FMI_VERSION_AT]
                 .try_into()
                 .unwrap()
         ),
-        2
+        3
+    );
+    assert_eq!(
+        bytes[format::FMI_VERSION_AT],
+        2,
+        "written by an FMI 2.0 instance"
     );
     let guid = guid().as_bytes();
     let codes = format::codes_at(&bytes);
@@ -591,15 +600,28 @@ fn foreign_buffers_with_a_valid_checksum_are_refused() {
     format::reseal(&mut magic);
     target.refuse(&magic, "bad magic", "wrong magic");
     // Wrong versions (resealed).
-    for version in [0u32, 1, 3, u32::MAX] {
+    for version in [0u32, 1, 2, u32::MAX] {
         let mut v = bytes.clone();
-        v[format::VERSION_AT..format::GUID_LEN_AT].copy_from_slice(&version.to_le_bytes());
+        v[format::VERSION_AT..format::FMI_VERSION_AT].copy_from_slice(&version.to_le_bytes());
         format::reseal(&mut v);
         target.refuse(
             &v,
-            &format!("format version {version}, this FMU reads version 2"),
+            &format!("format version {version}, this FMU reads version 3"),
             "version",
         );
+    }
+    // A state of the other FMI version (resealed), or of none.
+    for (code, needle) in [
+        (
+            3u8,
+            "written by an FMI 3.0 instance, and this is an FMI 2.0 instance",
+        ),
+        (0, "unknown FMI version (code 0)"),
+    ] {
+        let mut v = bytes.clone();
+        v[format::FMI_VERSION_AT] = code;
+        format::reseal(&mut v);
+        target.refuse(&v, needle, "FMI version");
     }
     // Invalid codes (resealed): interface, phase, status, stop flag.
     for (offset, value, needle) in [

@@ -203,6 +203,7 @@ impl fmi2::Model for Decay {
         dx[0] = self.derivative();
     }
     const STATE_VERSION: u32 = 1;
+    const STATE_TAG: [u8; 8] = *b"DECAYFMU";
     fn save(&self, out: &mut StateWriter) {
         let Decay {
             x,
@@ -252,7 +253,7 @@ fmi2::export_fmi2!(Decay);
 
 #[cfg(test)]
 mod tests {
-    use fmi2::instance::{Interface, Logger};
+    use fmi2::{Interface, Logger};
 
     #[test]
     fn the_variable_table_is_consistent() {
@@ -263,29 +264,59 @@ mod tests {
     fn every_type_is_read_and_written_by_its_own_functions() {
         let mut i = fmi2::Instance::<super::Decay>::new(
             "toy".into(),
+            fmi2::FmiVersion::Fmi2,
             Interface::CoSimulation,
             Logger::new(None, false),
         );
-        i.set_integer(&[6, 7], &[4, 2]).unwrap();
-        i.set_boolean(&[5], &[true]).unwrap();
-        assert!(i.set_integer(&[7], &[3]).is_err(), "only 2 methods");
-        assert!(i.set_integer(&[6], &[0]).is_err(), "substeps >= 1");
-        assert!(i.set_real(&[6], &[4.0]).is_err(), "substeps is an Integer");
-        assert!(i.set_boolean(&[1], &[true]).is_err(), "x is a Real output");
-        i.enter_initialization_mode().unwrap();
-        i.exit_initialization_mode().unwrap();
+        i.set_integer(&fmi2::functions::SET_INTEGER, &[6, 7], &[4, 2])
+            .unwrap();
+        i.set_boolean(&fmi2::functions::SET_BOOLEAN, &[5], &[true])
+            .unwrap();
+        assert!(
+            i.set_integer(&fmi2::functions::SET_INTEGER, &[7], &[3])
+                .is_err(),
+            "only 2 methods"
+        );
+        assert!(
+            i.set_integer(&fmi2::functions::SET_INTEGER, &[6], &[0])
+                .is_err(),
+            "substeps >= 1"
+        );
+        assert!(
+            i.set_real(&fmi2::functions::SET_REAL, &[6], &[4.0])
+                .is_err(),
+            "substeps is an Integer"
+        );
+        assert!(
+            i.set_boolean(&fmi2::functions::SET_BOOLEAN, &[1], &[true])
+                .is_err(),
+            "x is a Real output"
+        );
+        i.enter_initialization_mode(&fmi2::functions::ENTER_INITIALIZATION_MODE)
+            .unwrap();
+        i.exit_initialization_mode(&fmi2::functions::EXIT_INITIALIZATION_MODE)
+            .unwrap();
         let (mut ints, mut flags) = ([0; 3], [false; 1]);
-        i.get_integer(&[6, 7, 8], &mut ints).unwrap();
-        i.get_boolean(&[5], &mut flags).unwrap();
+        i.get_integer(&fmi2::functions::GET_INTEGER, &[6, 7, 8], &mut ints)
+            .unwrap();
+        i.get_boolean(&fmi2::functions::GET_BOOLEAN, &[5], &mut flags)
+            .unwrap();
         assert_eq!((ints, flags), ([4, 2, 0], [true]));
-        i.set_boolean(&[5], &[false]).unwrap();
-        i.do_step(0.0, 0.5).unwrap();
+        i.set_boolean(&fmi2::functions::SET_BOOLEAN, &[5], &[false])
+            .unwrap();
+        i.do_step(&fmi2::functions::DO_STEP, 0.0, 0.5).unwrap();
         let mut x = [0.0];
-        i.get_real(&[1], &mut x).unwrap();
+        i.get_real(&fmi2::functions::GET_REAL, &[1], &mut x)
+            .unwrap();
         // four midpoint steps of 0.125 with k = 2: (1 - 0.25 + 0.03125)^4
         assert!((x[0] - 0.78125_f64.powi(4)).abs() < 1e-15, "{}", x[0]);
-        i.get_integer(&[8], &mut ints[..1]).unwrap();
+        i.get_integer(&fmi2::functions::GET_INTEGER, &[8], &mut ints[..1])
+            .unwrap();
         assert_eq!(ints[0], 1);
-        assert!(i.set_integer(&[7], &[1]).is_err(), "method is fixed");
+        assert!(
+            i.set_integer(&fmi2::functions::SET_INTEGER, &[7], &[1])
+                .is_err(),
+            "method is fixed"
+        );
     }
 }

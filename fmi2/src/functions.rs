@@ -4,12 +4,12 @@
 //! one place where a call is tested against them; every safe function of the instance starts
 //! with it.
 
-use crate::errors::{CallResult, Fmi2Error};
-use crate::interface::Interface;
-use crate::phase::Phase::{
+use fmu_core::Phase::{
     self, ContinuousTimeMode, Error as ErrorPhase, EventMode, InitializationMode, Instantiated,
     StepComplete, Terminated,
 };
+use fmu_core::instance::CallRule;
+use fmu_core::{CallError as Fmi2Error, CallResult, FmiVersion, Interface};
 
 /// The interfaces a function belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -57,10 +57,20 @@ impl Function {
         if !self.phases.contains(&phase) {
             return Err(Fmi2Error::IllegalCall {
                 function: self.name,
-                phase,
+                state: phase.name_in(FmiVersion::Fmi2),
             });
         }
         Ok(())
+    }
+}
+
+impl CallRule for Function {
+    fn name(&self) -> &'static str {
+        self.name
+    }
+
+    fn check(&self, interface: Interface, phase: Phase) -> CallResult<()> {
+        Function::check(self, interface, phase)
     }
 }
 

@@ -12,7 +12,7 @@
 
 use std::io::{self, Write};
 
-use fmi2::schema::units;
+use oculomotor_units::units;
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, Event};
 use zip::CompressionMethod;
@@ -85,7 +85,7 @@ const EYE_CONNECTORS: &[Connector] = &[
     ("a2", Kind::Output, "gf"),
 ];
 
-/// The units of the SSD's connectors: the FMUs' own (fmi2's shared units), so that names and
+/// The units of the SSD's connectors: the FMUs' own (oculomotor-units), so that names and
 /// factors agree with their modelDescription.xml.
 const UNITS: [fmi2::Unit; 5] = [
     units::ONE,

@@ -199,6 +199,7 @@ impl fmi2::Model for Generator {
     /// saccade in flight (a flag and ΔE) and the programs (a count, then due time and target of
     /// each).
     const STATE_VERSION: u32 = 3;
+    const STATE_TAG: [u8; 8] = *b"OCUSGNST";
 
     fn save(&self, out: &mut StateWriter) {
         let Generator {
@@ -309,7 +310,7 @@ fmi2::export_fmi2!(Generator);
 #[cfg(test)]
 mod tests {
     use super::*;
-    use fmi2::instance::{Interface, Logger};
+    use fmi2::{Interface, Logger};
 
     #[test]
     fn outputs_follow_the_start_time_of_the_experiment() {
@@ -319,18 +320,29 @@ mod tests {
         let initialized = |onset: f64| {
             let mut instance = fmi2::Instance::<Generator>::new(
                 "g".into(),
+                fmi2::FmiVersion::Fmi2,
                 Interface::CoSimulation,
                 Logger::new(None, false),
             );
-            instance.setup_experiment(None, 2.0, None).unwrap();
-            instance.set_real(&[101], &[onset]).unwrap();
-            instance.enter_initialization_mode().unwrap();
-            instance.exit_initialization_mode().unwrap();
+            instance
+                .setup_experiment(&fmi2::functions::SETUP_EXPERIMENT, None, 2.0, None)
+                .unwrap();
+            instance
+                .set_real(&fmi2::functions::SET_REAL, &[101], &[onset])
+                .unwrap();
+            instance
+                .enter_initialization_mode(&fmi2::functions::ENTER_INITIALIZATION_MODE)
+                .unwrap();
+            instance
+                .exit_initialization_mode(&fmi2::functions::EXIT_INITIALIZATION_MODE)
+                .unwrap();
             instance
         };
         let drives = |instance: &fmi2::Instance<Generator>| {
             let mut values = [0.0; 2];
-            instance.get_real(&[1, 2], &mut values).unwrap();
+            instance
+                .get_real(&fmi2::functions::GET_REAL, &[1, 2], &mut values)
+                .unwrap();
             values
         };
         let past = initialized(1.0);
@@ -343,7 +355,7 @@ mod tests {
         assert_eq!(drives(&later), [20.6, 20.6]);
         let mut t = 2.0;
         for _ in 0..50 {
-            later.do_step(t, 1e-3).unwrap();
+            later.do_step(&fmi2::functions::DO_STEP, t, 1e-3).unwrap();
             t += 1e-3;
         }
         assert_eq!(drives(&later), [165.0, 0.5]);
@@ -386,23 +398,38 @@ mod tests {
     fn target_changes_start_saccades_after_the_latency_and_bad_targets_are_refused() {
         let mut instance = fmi2::Instance::<Generator>::new(
             "g".into(),
+            fmi2::FmiVersion::Fmi2,
             Interface::CoSimulation,
             Logger::new(None, false),
         );
-        instance.setup_experiment(None, 0.0, None).unwrap();
-        instance.set_integer(&[106], &[2]).unwrap(); // law = human
-        instance.set_real(&[100, 107], &[0.0, 0.15]).unwrap(); // no amplitude saccade, latency
-        instance.enter_initialization_mode().unwrap();
-        instance.exit_initialization_mode().unwrap();
+        instance
+            .setup_experiment(&fmi2::functions::SETUP_EXPERIMENT, None, 0.0, None)
+            .unwrap();
+        instance
+            .set_integer(&fmi2::functions::SET_INTEGER, &[106], &[2])
+            .unwrap(); // law = human
+        instance
+            .set_real(&fmi2::functions::SET_REAL, &[100, 107], &[0.0, 0.15])
+            .unwrap(); // no amplitude saccade, latency
+        instance
+            .enter_initialization_mode(&fmi2::functions::ENTER_INITIALIZATION_MODE)
+            .unwrap();
+        instance
+            .exit_initialization_mode(&fmi2::functions::EXIT_INITIALIZATION_MODE)
+            .unwrap();
         let read = |instance: &fmi2::Instance<Generator>, vr: u32| {
             let mut value = [0.0];
-            instance.get_real(&[vr], &mut value).unwrap();
+            instance
+                .get_real(&fmi2::functions::GET_REAL, &[vr], &mut value)
+                .unwrap();
             value[0]
         };
         let mut t = 0.0;
         let mut step = |instance: &mut fmi2::Instance<Generator>, until: f64| {
             while t < until - 1e-9 {
-                instance.do_step(t, 1e-3).unwrap();
+                instance
+                    .do_step(&fmi2::functions::DO_STEP, t, 1e-3)
+                    .unwrap();
                 t += 1e-3;
             }
         };
@@ -412,7 +439,9 @@ mod tests {
             1.0,
             "no saccade without a target change"
         );
-        instance.set_real(&[3], &[12.0]).unwrap();
+        instance
+            .set_real(&fmi2::functions::SET_REAL, &[3], &[12.0])
+            .unwrap();
         step(&mut instance, 0.249);
         assert_eq!(read(&instance, 7), 1.0, "not before the latency");
         step(&mut instance, 0.26);
@@ -423,8 +452,16 @@ mod tests {
         assert!((e - 12.0).abs() < 0.12, "E = {e}");
         // refused: beyond the range, not a number; the target and the states stay
         let saved = instance.model().clone();
-        assert!(instance.set_real(&[3], &[60.0]).is_err());
-        assert!(instance.set_real(&[3], &[f64::NAN]).is_err());
+        assert!(
+            instance
+                .set_real(&fmi2::functions::SET_REAL, &[3], &[60.0])
+                .is_err()
+        );
+        assert!(
+            instance
+                .set_real(&fmi2::functions::SET_REAL, &[3], &[f64::NAN])
+                .is_err()
+        );
         assert_eq!(instance.model(), &saved);
         assert_eq!(read(&instance, 3), 12.0);
     }
@@ -433,18 +470,34 @@ mod tests {
     fn a_human_law_step_beyond_the_substep_limit_is_refused_and_the_state_kept() {
         let mut instance = fmi2::Instance::<Generator>::new(
             "g".into(),
+            fmi2::FmiVersion::Fmi2,
             Interface::CoSimulation,
             Logger::new(None, false),
         );
-        instance.setup_experiment(None, 0.0, None).unwrap();
-        instance.set_integer(&[106], &[2]).unwrap();
-        instance.enter_initialization_mode().unwrap();
-        instance.exit_initialization_mode().unwrap();
-        instance.do_step(0.0, 0.06).unwrap();
+        instance
+            .setup_experiment(&fmi2::functions::SETUP_EXPERIMENT, None, 0.0, None)
+            .unwrap();
+        instance
+            .set_integer(&fmi2::functions::SET_INTEGER, &[106], &[2])
+            .unwrap();
+        instance
+            .enter_initialization_mode(&fmi2::functions::ENTER_INITIALIZATION_MODE)
+            .unwrap();
+        instance
+            .exit_initialization_mode(&fmi2::functions::EXIT_INITIALIZATION_MODE)
+            .unwrap();
+        instance
+            .do_step(&fmi2::functions::DO_STEP, 0.0, 0.06)
+            .unwrap();
         let before = instance.model().clone();
-        let error = instance.do_step(0.06, 1e3).unwrap_err().to_string();
+        let error = instance
+            .do_step(&fmi2::functions::DO_STEP, 0.06, 1e3)
+            .unwrap_err()
+            .to_string();
         assert!(error.contains("substeps"), "{error}");
         assert_eq!(instance.model(), &before);
-        instance.do_step(0.06, 10.0).unwrap();
+        instance
+            .do_step(&fmi2::functions::DO_STEP, 0.06, 10.0)
+            .unwrap();
     }
 }

@@ -10,7 +10,7 @@ use crate::pulse_step::{Law, SaccadeCommand};
 /// GUID of this build of the interface; change it whenever the variable table changes.
 pub const GUID: &str = "{8f1d2a64-3b7e-4c95-a0d8-6e2f9b41c7a3}";
 
-use fmi2::schema::{types, units};
+use oculomotor_units::{types, units};
 
 /// UnitDefinitions (the same names and factors as the plant's).
 pub static UNITS: [Unit; 7] = [
@@ -30,7 +30,7 @@ pub const GF_S2_PER_DEG: Unit = Unit::new(
     1,
     0,
     -1,
-    fmi2::schema::GRAM_FORCE / fmi2::schema::DEGREE,
+    oculomotor_units::GRAM_FORCE / oculomotor_units::DEGREE,
 );
 
 /// Gram-force per degree per second: drive per commanded eye speed (the human law's gains).
@@ -40,7 +40,7 @@ pub const GF_S_PER_DEG: Unit = Unit::new(
     1,
     -1,
     -1,
-    fmi2::schema::GRAM_FORCE / fmi2::schema::DEGREE,
+    oculomotor_units::GRAM_FORCE / oculomotor_units::DEGREE,
 );
 
 /// The pulse–step laws (enumeration type `Law`, values in the order of [`Law::ALL`]).

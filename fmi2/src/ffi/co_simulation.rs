@@ -5,7 +5,7 @@ use super::*;
 simple_call!(
     /// fmi2CancelStep.
     cancel_step,
-    "fmi2CancelStep",
+    CANCEL_STEP,
     cancel_step
 );
 
@@ -29,7 +29,13 @@ pub unsafe fn do_step<M: Model>(
                     "currentCommunicationPoint={current_communication_point}, communicationStepSize={communication_step_size}"
                 )
             },
-            |instance| instance.do_step(current_communication_point, communication_step_size),
+            |instance| {
+                instance.do_step(
+                    &crate::functions::DO_STEP,
+                    current_communication_point,
+                    communication_step_size,
+                )
+            },
         )
     }
 }
@@ -65,7 +71,8 @@ pub unsafe fn get_status<M: Model>(
             F,
             || format!("s={kind}"),
             |instance| {
-                let status = instance.get_status(status_kind(kind, F)?)?;
+                let status =
+                    instance.get_status(&crate::functions::GET_STATUS, status_kind(kind, F)?)?;
                 write_out(value, status_code(status), F, "value")?;
                 Ok(Status::Ok)
             },
@@ -90,7 +97,8 @@ pub unsafe fn get_real_status<M: Model>(
             F,
             || format!("s={kind}"),
             |instance| {
-                let real = instance.get_real_status(status_kind(kind, F)?)?;
+                let real = instance
+                    .get_real_status(&crate::functions::GET_REAL_STATUS, status_kind(kind, F)?)?;
                 write_out(value, real, F, "value")?;
                 Ok(Status::Ok)
             },
@@ -115,7 +123,10 @@ pub unsafe fn get_integer_status<M: Model>(
             F,
             || format!("s={kind}"),
             |instance| {
-                let integer = instance.get_integer_status(status_kind(kind, F)?)?;
+                let integer = instance.get_integer_status(
+                    &crate::functions::GET_INTEGER_STATUS,
+                    status_kind(kind, F)?,
+                )?;
                 write_out(value, integer, F, "value")?;
                 Ok(Status::Ok)
             },
@@ -140,7 +151,10 @@ pub unsafe fn get_boolean_status<M: Model>(
             F,
             || format!("s={kind}"),
             |instance| {
-                let flag = instance.get_boolean_status(status_kind(kind, F)?)?;
+                let flag = instance.get_boolean_status(
+                    &crate::functions::GET_BOOLEAN_STATUS,
+                    status_kind(kind, F)?,
+                )?;
                 write_out(value, fmi2Boolean::from(flag), F, "value")?;
                 Ok(Status::Ok)
             },
@@ -165,7 +179,10 @@ pub unsafe fn get_string_status<M: Model>(
             F,
             || format!("s={kind}"),
             |instance| {
-                instance.get_string_status(status_kind(kind, F)?)?;
+                instance.get_string_status(
+                    &crate::functions::GET_STRING_STATUS,
+                    status_kind(kind, F)?,
+                )?;
                 Ok(Status::Ok)
             },
         )
@@ -189,7 +206,9 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
             c,
             "fmi2SetRealInputDerivatives",
             || format!("nvr={nvr}"),
-            |instance| instance.set_real_input_derivatives(),
+            |instance| {
+                instance.set_real_input_derivatives(&crate::functions::SET_REAL_INPUT_DERIVATIVES)
+            },
         )
     }
 }
@@ -211,7 +230,9 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
             c,
             "fmi2GetRealOutputDerivatives",
             || format!("nvr={nvr}"),
-            |instance| instance.get_real_output_derivatives(),
+            |instance| {
+                instance.get_real_output_derivatives(&crate::functions::GET_REAL_OUTPUT_DERIVATIVES)
+            },
         )
     }
 }

@@ -29,7 +29,7 @@ pub unsafe fn set_debug_logging<M: Model>(
                     })?);
                 }
                 let names: Vec<&str> = names.iter().map(String::as_str).collect();
-                instance.set_debug_logging(on != 0, &names)
+                instance.set_debug_logging(&crate::functions::SET_DEBUG_LOGGING, on != 0, &names)
             },
         )
     }
@@ -60,6 +60,7 @@ pub unsafe fn setup_experiment<M: Model>(
             },
             |instance| {
                 instance.setup_experiment(
+                    &crate::functions::SETUP_EXPERIMENT,
                     (tolerance_defined != 0).then_some(tolerance),
                     start_time,
                     (stop_time_defined != 0).then_some(stop_time),
@@ -72,30 +73,30 @@ pub unsafe fn setup_experiment<M: Model>(
 simple_call!(
     /// fmi2EnterInitializationMode.
     enter_initialization_mode,
-    "fmi2EnterInitializationMode",
+    ENTER_INITIALIZATION_MODE,
     enter_initialization_mode
 );
 simple_call!(
     /// fmi2ExitInitializationMode.
     exit_initialization_mode,
-    "fmi2ExitInitializationMode",
+    EXIT_INITIALIZATION_MODE,
     exit_initialization_mode
 );
 simple_call!(
     /// fmi2Terminate.
     terminate,
-    "fmi2Terminate",
+    TERMINATE,
     terminate
 );
 simple_call!(
     /// fmi2Reset.
     reset,
-    "fmi2Reset",
+    RESET,
     reset
 );
 /// fmi2Get* of a type whose values the instance writes directly (Real, Integer).
 macro_rules! typed_get {
-    ($(#[$doc:meta])* $name:ident, $fmi:literal, $value:ty) => {
+    ($(#[$doc:meta])* $name:ident, $rule:ident, $value:ty) => {
         $(#[$doc])*
         ///
         /// # Safety
@@ -108,10 +109,10 @@ macro_rules! typed_get {
         ) -> fmi2Status {
             // SAFETY: forwarded contract.
             unsafe {
-                call::<M>(c, $fmi, || format!("nvr={nvr}"), |instance| {
-                    let vrs = slice(vr, nvr, $fmi, "vr")?;
-                    let values = slice_mut(value, nvr, $fmi, "value")?;
-                    instance.$name(vrs, values)
+                call::<M>(c, crate::functions::$rule.name, || format!("nvr={nvr}"), |instance| {
+                    let vrs = slice(vr, nvr, crate::functions::$rule.name, "vr")?;
+                    let values = slice_mut(value, nvr, crate::functions::$rule.name, "value")?;
+                    instance.$name(&crate::functions::$rule, vrs, values)
                 })
             }
         }
@@ -120,7 +121,7 @@ macro_rules! typed_get {
 
 /// fmi2Set* of a type whose values the instance reads directly (Real, Integer).
 macro_rules! typed_set {
-    ($(#[$doc:meta])* $name:ident, $fmi:literal, $value:ty) => {
+    ($(#[$doc:meta])* $name:ident, $rule:ident, $value:ty) => {
         $(#[$doc])*
         ///
         /// # Safety
@@ -135,16 +136,16 @@ macro_rules! typed_set {
             unsafe {
                 call::<M>(
                     c,
-                    $fmi,
+                    crate::functions::$rule.name,
                     || {
-                        let vrs = slice(vr, nvr, $fmi, "vr").unwrap_or_default();
-                        let values = slice(value, nvr, $fmi, "value").unwrap_or_default();
+                        let vrs = slice(vr, nvr, crate::functions::$rule.name, "vr").unwrap_or_default();
+                        let values = slice(value, nvr, crate::functions::$rule.name, "value").unwrap_or_default();
                         format!("vr={vrs:?}, value={values:?}")
                     },
                     |instance| {
-                        let vrs = slice(vr, nvr, $fmi, "vr")?;
-                        let values = slice(value, nvr, $fmi, "value")?;
-                        instance.$name(vrs, values)
+                        let vrs = slice(vr, nvr, crate::functions::$rule.name, "vr")?;
+                        let values = slice(value, nvr, crate::functions::$rule.name, "value")?;
+                        instance.$name(&crate::functions::$rule, vrs, values)
                     },
                 )
             }
@@ -155,25 +156,25 @@ macro_rules! typed_set {
 typed_get!(
     /// fmi2GetReal.
     get_real,
-    "fmi2GetReal",
+    GET_REAL,
     fmi2Real
 );
 typed_set!(
     /// fmi2SetReal: all-or-nothing.
     set_real,
-    "fmi2SetReal",
+    SET_REAL,
     fmi2Real
 );
 typed_get!(
     /// fmi2GetInteger (Integer and Enumeration variables).
     get_integer,
-    "fmi2GetInteger",
+    GET_INTEGER,
     fmi2Integer
 );
 typed_set!(
     /// fmi2SetInteger (Integer and Enumeration variables): all-or-nothing.
     set_integer,
-    "fmi2SetInteger",
+    SET_INTEGER,
     fmi2Integer
 );
 
@@ -198,7 +199,8 @@ pub unsafe fn get_boolean<M: Model>(
                 let vrs = slice(vr, nvr, F, "vr")?;
                 let out = slice_mut(value, nvr, F, "value")?;
                 let mut flags = vec![false; nvr];
-                let status = instance.get_boolean(vrs, &mut flags)?;
+                let status =
+                    instance.get_boolean(&crate::functions::GET_BOOLEAN, vrs, &mut flags)?;
                 for (slot, flag) in out.iter_mut().zip(flags) {
                     *slot = fmi2Boolean::from(flag);
                 }
@@ -228,7 +230,7 @@ pub unsafe fn get_string<M: Model>(
             |instance| {
                 let vrs = slice(vr, nvr, F, "vr")?;
                 slice_mut(value, nvr, F, "value")?;
-                instance.get_string(vrs)
+                instance.get_string(&crate::functions::GET_STRING, vrs)
             },
         )
     }
@@ -281,7 +283,7 @@ pub unsafe fn set_boolean<M: Model>(
                         }
                     });
                 }
-                instance.set_boolean(vrs, &flags)
+                instance.set_boolean(&crate::functions::SET_BOOLEAN, vrs, &flags)
             },
         )
     }
@@ -307,7 +309,7 @@ pub unsafe fn set_string<M: Model>(
             |instance| {
                 let vrs = slice(vr, nvr, F, "vr")?;
                 slice(value, nvr, F, "value")?;
-                instance.set_string(vrs)
+                instance.set_string(&crate::functions::SET_STRING, vrs)
             },
         )
     }
@@ -338,7 +340,13 @@ pub unsafe fn get_directional_derivative<M: Model>(
                 let knowns = slice(knowns, n_knowns, F, "vKnown_ref")?;
                 let seed = slice(dv_known, n_knowns, F, "dvKnown")?;
                 let out = slice_mut(dv_unknown, n_unknowns, F, "dvUnknown")?;
-                instance.get_directional_derivative(unknowns, knowns, seed, out)
+                instance.get_directional_derivative(
+                    &crate::functions::GET_DIRECTIONAL_DERIVATIVE,
+                    unknowns,
+                    knowns,
+                    seed,
+                    out,
+                )
             },
         )
     }

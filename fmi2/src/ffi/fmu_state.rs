@@ -80,7 +80,12 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
     // SAFETY: forwarded contract.
     unsafe {
         call_with_states::<M>(c, F, String::new, |instance, states| {
-            store_state(state, instance.get_fmu_state()?, states, F)?;
+            store_state(
+                state,
+                instance.get_fmu_state(&crate::functions::GET_FMU_STATE)?,
+                states,
+                F,
+            )?;
             Ok(Status::Ok)
         })
     }
@@ -96,7 +101,7 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
     unsafe {
         call::<M>(c, F, String::new, |instance| {
             let handle = state_handle::<M>(state, F)?;
-            instance.set_fmu_state(&handle.snapshot)
+            instance.set_fmu_state(&crate::functions::SET_FMU_STATE, &handle.snapshot)
         })
     }
 }
@@ -154,7 +159,12 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
         call::<M>(c, F, String::new, |instance| {
             instance.require_fmu_state_call(&crate::functions::SERIALIZED_FMU_STATE_SIZE)?;
             let handle = state_handle::<M>(state, F)?;
-            write_out(size, handle.snapshot.serialize().len(), F, "size")?;
+            write_out(
+                size,
+                handle.snapshot.serialize(FmiVersion::Fmi2).len(),
+                F,
+                "size",
+            )?;
             Ok(Status::Ok)
         })
     }
@@ -181,7 +191,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
             |instance| {
                 instance.require_fmu_state_call(&crate::functions::SERIALIZE_FMU_STATE)?;
                 let handle = state_handle::<M>(state, F)?;
-                let serialized = handle.snapshot.serialize();
+                let serialized = handle.snapshot.serialize(FmiVersion::Fmi2);
                 if size < serialized.len() {
                     return Err(Fmi2Error::InvalidArgument {
                         function: F,
@@ -219,7 +229,8 @@ pub unsafe fn de_serialize_fmu_state<M: Model>(
             || format!("size={size}"),
             |instance, states| {
                 let input = slice(bytes.cast::<u8>(), size, F, "serializedState")?;
-                let snapshot = instance.deserialize_fmu_state(input)?;
+                let snapshot = instance
+                    .deserialize_fmu_state(&crate::functions::DE_SERIALIZE_FMU_STATE, input)?;
                 store_state(state, snapshot, states, F)?;
                 Ok(Status::Ok)
             },

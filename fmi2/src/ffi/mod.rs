@@ -4,7 +4,7 @@
 //! over this module's handles, pointer helpers and the one `call` wrapper.
 //!
 //! Every function here converts the host's raw pointers into Rust values (checking for NULL),
-//! runs the safe implementation in [`crate::instance`] under `catch_unwind` so that a panic never
+//! runs the safe implementation in [`fmu_core::instance`] under `catch_unwind` so that a panic never
 //! crosses the C ABI, logs any error through the host's logger, and returns the status code.
 //! [`export_fmi2!`](crate::export_fmi2) emits the `extern "C"` fmi2* symbols of an FMU's cdylib,
 //! each forwarding to the generic function of the same name here.
@@ -14,14 +14,18 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::ptr;
 
 macro_rules! simple_call {
-    ($(#[$doc:meta])* $name:ident, $fmi:literal, $method:ident) => {
+    ($(#[$doc:meta])* $name:ident, $rule:ident, $method:ident) => {
         $(#[$doc])*
         ///
         /// # Safety
         /// `c` is NULL or a live instance from [`instantiate`] (FMI 2.0 calling contract).
         pub unsafe fn $name<M: Model>(c: fmi2Component) -> fmi2Status {
             // SAFETY: forwarded contract.
-            unsafe { call::<M>(c, $fmi, String::new, |instance| instance.$method()) }
+            unsafe {
+                call::<M>(c, crate::functions::$rule.name, String::new, |instance| {
+                    instance.$method(&crate::functions::$rule)
+                })
+            }
         }
     };
 }
@@ -38,15 +42,14 @@ pub use model_exchange::*;
 
 use fmu_state::StateHandle;
 
-use crate::errors::{CallResult, Fmi2Error};
-use crate::instance::Instance;
-use crate::interface::Interface;
-use crate::logging::Logger;
-use crate::schema::LogCategory;
-use crate::state::Snapshot;
-use crate::status::{Status, StatusKind};
+use crate::instance::Fmi2CoSimulation;
+use crate::status::StatusKind;
 use crate::sys::*;
-use crate::{Log, Model};
+use fmu_core::schema::LogCategory;
+use fmu_core::state::Snapshot;
+use fmu_core::{
+    CallError as Fmi2Error, CallResult, FmiVersion, Instance, Interface, Log, Logger, Model, Status,
+};
 
 /// The tag at offset 0 of every instance of model `M`: the address of `M`'s [`crate::ModelInfo`],
 /// different for every model in the process (each FMU library has its own), so that a handle of
@@ -372,7 +375,7 @@ pub unsafe fn instantiate<M: Model>(
         }
         Some(Box::new(Handle {
             tag: instance_tag::<M>(),
-            instance: Instance::<M>::new(name, interface, logger),
+            instance: Instance::<M>::new(name, FmiVersion::Fmi2, interface, logger),
             states: Vec::new(),
         }))
     }));
@@ -588,6 +591,7 @@ mod tests {
             panic!("deliberate panic inside the model");
         }
         const STATE_VERSION: u32 = 1;
+        const STATE_TAG: [u8; 8] = *b"PANICKY!";
         fn save(&self, _: &mut crate::state::StateWriter) {
             let Panicky = self;
         }

@@ -5,13 +5,13 @@ use super::*;
 simple_call!(
     /// fmi2EnterEventMode (Model Exchange).
     enter_event_mode,
-    "fmi2EnterEventMode",
+    ENTER_EVENT_MODE,
     enter_event_mode
 );
 simple_call!(
     /// fmi2EnterContinuousTimeMode (Model Exchange).
     enter_continuous_time_mode,
-    "fmi2EnterContinuousTimeMode",
+    ENTER_CONTINUOUS_TIME_MODE,
     enter_continuous_time_mode
 );
 
@@ -33,7 +33,7 @@ pub unsafe fn new_discrete_states<M: Model>(
                     argument: "fmi2eventInfo",
                 });
             }
-            let event = instance.new_discrete_states()?;
+            let event = instance.new_discrete_states(&crate::functions::NEW_DISCRETE_STATES)?;
             let flag = |b: bool| fmi2Boolean::from(b);
             info.write(fmi2EventInfo {
                 newDiscreteStatesNeeded: flag(event.new_discrete_states_needed),
@@ -62,7 +62,8 @@ pub unsafe fn completed_integrator_step<M: Model>(
     // SAFETY: forwarded contract.
     unsafe {
         call::<M>(c, F, String::new, |instance| {
-            let status = instance.completed_integrator_step()?;
+            let status =
+                instance.completed_integrator_step(&crate::functions::COMPLETED_INTEGRATOR_STEP)?;
             write_out(enter_event_mode, 0, F, "enterEventMode")?;
             write_out(terminate_simulation, 0, F, "terminateSimulation")?;
             Ok(status)
@@ -81,7 +82,7 @@ pub unsafe fn set_time<M: Model>(c: fmi2Component, time: fmi2Real) -> fmi2Status
             c,
             "fmi2SetTime",
             || format!("time={time}"),
-            |instance| instance.set_time(time),
+            |instance| instance.set_time(&crate::functions::SET_TIME, time),
         )
     }
 }
@@ -102,13 +103,18 @@ pub unsafe fn set_continuous_states<M: Model>(
             c,
             F,
             || format!("nx={nx}"),
-            |instance| instance.set_continuous_states(slice(x, nx, F, "x")?),
+            |instance| {
+                instance.set_continuous_states(
+                    &crate::functions::SET_CONTINUOUS_STATES,
+                    slice(x, nx, F, "x")?,
+                )
+            },
         )
     }
 }
 
 macro_rules! state_vector_call {
-    ($(#[$doc:meta])* $name:ident, $fmi:literal, $method:ident, $arg:literal) => {
+    ($(#[$doc:meta])* $name:ident, $rule:ident, $method:ident, $arg:literal) => {
         $(#[$doc])*
         ///
         /// # Safety
@@ -118,9 +124,9 @@ macro_rules! state_vector_call {
             unsafe {
                 call::<M>(
                     c,
-                    $fmi,
+                    crate::functions::$rule.name,
                     || format!("n={n}"),
-                    |instance| instance.$method(slice_mut(values, n, $fmi, $arg)?),
+                    |instance| instance.$method(&crate::functions::$rule, slice_mut(values, n, crate::functions::$rule.name, $arg)?),
                 )
             }
         }
@@ -130,21 +136,21 @@ macro_rules! state_vector_call {
 state_vector_call!(
     /// fmi2GetDerivatives (Model Exchange).
     get_derivatives,
-    "fmi2GetDerivatives",
+    GET_DERIVATIVES,
     get_derivatives,
     "derivatives"
 );
 state_vector_call!(
     /// fmi2GetContinuousStates (Model Exchange).
     get_continuous_states,
-    "fmi2GetContinuousStates",
+    GET_CONTINUOUS_STATES,
     get_continuous_states,
     "x"
 );
 state_vector_call!(
     /// fmi2GetNominalsOfContinuousStates (Model Exchange).
     get_nominals_of_continuous_states,
-    "fmi2GetNominalsOfContinuousStates",
+    GET_NOMINALS_OF_CONTINUOUS_STATES,
     get_nominals,
     "x_nominal"
 );
@@ -164,7 +170,7 @@ pub unsafe fn get_event_indicators<M: Model>(
             c,
             "fmi2GetEventIndicators",
             || format!("ni={n}"),
-            |instance| instance.get_event_indicators(n),
+            |instance| instance.get_event_indicators(&crate::functions::GET_EVENT_INDICATORS, n),
         )
     }
 }

@@ -1,7 +1,7 @@
 //! Message delivery through the host's logger callback, filtered by log category.
 
 use crate::Log;
-use crate::errors::{CallResult, Fmi2Error};
+use crate::errors::{CallError, CallResult};
 use crate::schema::LogCategory;
 use crate::status::Status;
 
@@ -41,9 +41,15 @@ impl Logger {
         }
     }
 
-    /// fmi2SetDebugLogging: with no names, every debug category (logEvents, logCalls) follows
-    /// `on`; with names, exactly the named categories do (status categories included).
-    pub fn set_debug_logging(&mut self, on: bool, names: &[&str]) -> CallResult {
+    /// SetDebugLogging (`function` names it in errors): with no names, every debug category
+    /// (logEvents, logCalls) follows `on`; with names, exactly the named categories do (status
+    /// categories included).
+    pub fn set_debug_logging(
+        &mut self,
+        function: &'static str,
+        on: bool,
+        names: &[&str],
+    ) -> CallResult {
         if names.is_empty() {
             for category in LogCategory::ALL {
                 if !category.on_by_default() {
@@ -55,8 +61,8 @@ impl Logger {
         let mut categories = Vec::with_capacity(names.len());
         for name in names {
             let category =
-                LogCategory::from_name(name).ok_or_else(|| Fmi2Error::InvalidArgument {
-                    function: "fmi2SetDebugLogging",
+                LogCategory::from_name(name).ok_or_else(|| CallError::InvalidArgument {
+                    function,
                     reason: format!(
                         "unknown log category \"{name}\" (declared: {})",
                         LogCategory::ALL.map(LogCategory::name).join(", ")
@@ -90,13 +96,17 @@ mod tests {
         let mut logger = Logger::new(Some(Box::new(|_, _, _| {})), false);
         assert!(!logger.enabled(LogCategory::Events));
         assert!(logger.enabled(LogCategory::StatusError));
-        logger.set_debug_logging(true, &[]).unwrap();
+        logger.set_debug_logging("f", true, &[]).unwrap();
         assert!(logger.enabled(LogCategory::Events));
         logger
-            .set_debug_logging(false, &["logStatusError"])
+            .set_debug_logging("f", false, &["logStatusError"])
             .unwrap();
         assert!(!logger.enabled(LogCategory::StatusError));
         assert!(logger.enabled(LogCategory::Events));
-        assert!(logger.set_debug_logging(true, &["logNothing"]).is_err());
+        assert!(
+            logger
+                .set_debug_logging("f", true, &["logNothing"])
+                .is_err()
+        );
     }
 }

@@ -1,16 +1,16 @@
-//! The two FMI 2.0 interfaces.
+//! The two interfaces these FMUs offer, in FMI 2.0 and 3.0 alike.
 
 /// The FMI interface an instance was created for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Interface {
-    /// fmi2ModelExchange: the environment integrates the continuous states.
+    /// Model Exchange: the environment integrates the continuous states.
     ModelExchange,
-    /// fmi2CoSimulation: the FMU integrates over fmi2DoStep.
+    /// Co-Simulation: the FMU integrates over DoStep.
     CoSimulation,
 }
 
 impl Interface {
-    /// The code in a serialized FMU state (fmi2Type's values).
+    /// The code in a serialized FMU state (fmi2Type's values, for both versions).
     pub fn code(self) -> u8 {
         match self {
             Interface::ModelExchange => 0,

@@ -2,7 +2,6 @@
 //! boundary.
 
 use crate::interface::Interface;
-use crate::phase::Phase;
 use crate::schema::LogCategory;
 use crate::status::Status;
 
@@ -25,19 +24,19 @@ impl std::fmt::Display for Readable {
 
 /// Everything that can go wrong in a call, with what the host needs to know to fix it.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum Fmi2Error {
-    /// A function called in a state where FMI 2.0 forbids it.
-    #[error("{function} may not be called in state {phase}")]
+pub enum CallError {
+    /// A function called in a state where its standard forbids it.
+    #[error("{function} may not be called in state {state}")]
     IllegalCall {
-        /// The fmi2 function.
+        /// The function.
         function: &'static str,
-        /// The instance's state.
-        phase: Phase,
+        /// The instance's state, as its standard names it.
+        state: &'static str,
     },
     /// A value reference that the FMU does not have (for this type).
     #[error("{function}: unknown value reference {value_reference} (see modelDescription.xml)")]
     UnknownValueReference {
-        /// The fmi2 function.
+        /// The function.
         function: &'static str,
         /// The offending value reference.
         value_reference: u32,
@@ -48,7 +47,7 @@ pub enum Fmi2Error {
          (see modelDescription.xml); nothing was changed"
     )]
     WrongType {
-        /// The fmi2 function.
+        /// The function.
         function: &'static str,
         /// Variable name.
         name: &'static str,
@@ -58,13 +57,13 @@ pub enum Fmi2Error {
         scalar_type: &'static str,
     },
     /// A value that is not finite at the current state (e.g. parameters without a finite
-    /// initial state): never handed out with fmi2OK.
+    /// initial state): never handed out with OK.
     #[error(
         "{function}: {name} = {value} is not finite at the current state (check the \
          parameters); no value is returned"
     )]
     NonFiniteValue {
-        /// The fmi2 function.
+        /// The function.
         function: &'static str,
         /// Variable name.
         name: &'static str,
@@ -72,7 +71,7 @@ pub enum Fmi2Error {
         value: f64,
     },
     /// A variable that may not be set now (or never).
-    #[error("variable {name} ({causality}, {variability}) may not be set in state {phase}")]
+    #[error("variable {name} ({causality}, {variability}) may not be set in state {state}")]
     NotSettable {
         /// Variable name.
         name: &'static str,
@@ -80,8 +79,8 @@ pub enum Fmi2Error {
         causality: &'static str,
         /// Its variability.
         variability: &'static str,
-        /// The instance's state.
-        phase: Phase,
+        /// The instance's state, as its standard names it.
+        state: &'static str,
     },
     /// A value outside a variable's admissible range (NaN and infinities included).
     #[error("{name} = {value} rejected: it must be {rule}; nothing was changed")]
@@ -96,7 +95,7 @@ pub enum Fmi2Error {
     /// A required pointer argument was NULL.
     #[error("{function}: argument {argument} is NULL")]
     NullPointer {
-        /// The fmi2 function.
+        /// The function.
         function: &'static str,
         /// The argument name.
         argument: &'static str,
@@ -104,17 +103,17 @@ pub enum Fmi2Error {
     /// Any other bad argument.
     #[error("{function}: {reason}")]
     InvalidArgument {
-        /// The fmi2 function.
+        /// The function.
         function: &'static str,
         /// What is wrong.
         reason: String,
     },
-    /// A function of the other interface (e.g. fmi2DoStep on a Model Exchange instance).
+    /// A function of the other interface (e.g. DoStep on a Model Exchange instance).
     #[error(
         "{function} does not belong to the {interface:?} interface this instance was created for"
     )]
     WrongInterface {
-        /// The fmi2 function.
+        /// The function.
         function: &'static str,
         /// The instance's interface.
         interface: Interface,
@@ -122,7 +121,7 @@ pub enum Fmi2Error {
     /// An FMU state that cannot be used.
     #[error("{function}: FMU state refused, nothing changed: {reason}")]
     BadFmuState {
-        /// The fmi2 function.
+        /// The function.
         function: &'static str,
         /// Why.
         reason: String,
@@ -130,7 +129,7 @@ pub enum Fmi2Error {
     /// A function whose capability flag is false in modelDescription.xml.
     #[error("{function} is not supported by this FMU ({reason})")]
     Unsupported {
-        /// The fmi2 function.
+        /// The function.
         function: &'static str,
         /// Which capability is off.
         reason: &'static str,
@@ -157,7 +156,7 @@ pub enum Fmi2Error {
     /// call are kept, and the integrator can retry with a smaller step.
     #[error("{function}: states refused, the previous states kept: {reason}")]
     StatesDiscarded {
-        /// The fmi2 function.
+        /// The function.
         function: &'static str,
         /// The model's reason.
         reason: String,
@@ -165,21 +164,21 @@ pub enum Fmi2Error {
     /// A panic inside the FMU, caught at the C boundary.
     #[error(
         "internal error in {function} (a bug in the FMU, please report it): {message}; \
-         the instance is now in the error state (fmi2Reset or fmi2FreeInstance)"
+         the instance is now in the error state (reset it or free it)"
     )]
     Internal {
-        /// The fmi2 function.
+        /// The function.
         function: &'static str,
         /// The panic message.
         message: String,
     },
 }
 
-impl Fmi2Error {
+impl CallError {
     /// The status that the C function returns for this error.
     pub fn status(&self) -> Status {
         match self {
-            Fmi2Error::StepDiscarded { .. } | Fmi2Error::StatesDiscarded { .. } => Status::Discard,
+            CallError::StepDiscarded { .. } | CallError::StatesDiscarded { .. } => Status::Discard,
             _ => Status::Error,
         }
     }
@@ -187,7 +186,7 @@ impl Fmi2Error {
     /// The log category the error is reported under.
     pub fn category(&self) -> LogCategory {
         match self {
-            Fmi2Error::StepDiscarded { .. } | Fmi2Error::StatesDiscarded { .. } => {
+            CallError::StepDiscarded { .. } | CallError::StatesDiscarded { .. } => {
                 LogCategory::StatusDiscard
             }
             _ => LogCategory::StatusError,
@@ -195,8 +194,8 @@ impl Fmi2Error {
     }
 }
 
-/// Result of a safe fmi2 function.
-pub type CallResult<T = Status> = Result<T, Fmi2Error>;
+/// Result of a safe function of the instance.
+pub type CallResult<T = Status> = Result<T, CallError>;
 
 #[cfg(test)]
 mod tests {

@@ -1,44 +1,48 @@
 //! The functions of both interfaces: life cycle, debug logging, get and set of every type, directional derivatives.
 
 use super::*;
-use crate::functions;
 use crate::schema::{Causality, ScalarType, Value, Variability, Variable};
 
 impl<M: Model> Instance<M> {
     /// fmi2SetDebugLogging.
-    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> CallResult {
-        self.check(&functions::SET_DEBUG_LOGGING)?;
-        self.logger.set_debug_logging(on, categories)
+    pub fn set_debug_logging(
+        &mut self,
+        rule: &dyn CallRule,
+        on: bool,
+        categories: &[&str],
+    ) -> CallResult {
+        self.check(rule)?;
+        self.logger.set_debug_logging(rule.name(), on, categories)
     }
 
     /// fmi2SetupExperiment. A defined tolerance goes to the model ([`Model::set_tolerance`]).
     pub fn setup_experiment(
         &mut self,
+        rule: &dyn CallRule,
         tolerance: Option<f64>,
         start_time: f64,
         stop_time: Option<f64>,
     ) -> CallResult {
-        const F: &str = "fmi2SetupExperiment";
-        self.check(&functions::SETUP_EXPERIMENT)?;
+        self.check(rule)?;
         if let Some(tolerance) = tolerance
             && !(tolerance.is_finite() && tolerance > 0.0)
         {
-            return Err(Fmi2Error::InvalidArgument {
-                function: F,
+            return Err(CallError::InvalidArgument {
+                function: rule.name(),
                 reason: format!("tolerance = {tolerance} must be finite and positive"),
             });
         }
         if !start_time.is_finite() {
-            return Err(Fmi2Error::InvalidArgument {
-                function: F,
+            return Err(CallError::InvalidArgument {
+                function: rule.name(),
                 reason: format!("startTime = {start_time} is not finite"),
             });
         }
         if let Some(stop) = stop_time
             && !(stop.is_finite() && stop >= start_time)
         {
-            return Err(Fmi2Error::InvalidArgument {
-                function: F,
+            return Err(CallError::InvalidArgument {
+                function: rule.name(),
                 reason: format!("stopTime = {stop} must be finite and >= startTime = {start_time}"),
             });
         }
@@ -49,8 +53,8 @@ impl<M: Model> Instance<M> {
     }
 
     /// fmi2EnterInitializationMode.
-    pub fn enter_initialization_mode(&mut self) -> CallResult {
-        self.check(&functions::ENTER_INITIALIZATION_MODE)?;
+    pub fn enter_initialization_mode(&mut self, rule: &dyn CallRule) -> CallResult {
+        self.check(rule)?;
         self.core.model.update_initial_values();
         self.core.phase = InitializationMode;
         self.logger.event("entered initialization mode");
@@ -59,12 +63,12 @@ impl<M: Model> Instance<M> {
 
     /// fmi2ExitInitializationMode: the model fixes its initial state; on refusal the instance
     /// stays in initialization mode so that the host can correct the parameters.
-    pub fn exit_initialization_mode(&mut self) -> CallResult {
-        self.check(&functions::EXIT_INITIALIZATION_MODE)?;
+    pub fn exit_initialization_mode(&mut self, rule: &dyn CallRule) -> CallResult {
+        self.check(rule)?;
         let mut model = self.core.model.clone();
         let outcome = model
             .exit_initialization(&self.logger)
-            .map_err(|e| Fmi2Error::Initialization(e.to_string()))?;
+            .map_err(|e| CallError::Initialization(e.to_string()))?;
         self.core.model = model;
         self.core.phase = match self.core.interface {
             Interface::CoSimulation => StepComplete,
@@ -78,8 +82,8 @@ impl<M: Model> Instance<M> {
     }
 
     /// fmi2Terminate.
-    pub fn terminate(&mut self) -> CallResult {
-        self.check(&functions::TERMINATE)?;
+    pub fn terminate(&mut self, rule: &dyn CallRule) -> CallResult {
+        self.check(rule)?;
         self.core.phase = Terminated;
         self.logger
             .event(&format!("terminated at t = {} s", self.core.time));
@@ -87,8 +91,8 @@ impl<M: Model> Instance<M> {
     }
 
     /// fmi2Reset: back to the state after fmi2Instantiate, every variable at its start value.
-    pub fn reset(&mut self) -> CallResult {
-        self.check(&functions::RESET)?;
+    pub fn reset(&mut self, rule: &dyn CallRule) -> CallResult {
+        self.check(rule)?;
         self.core = Snapshot::instantiated(self.core.interface);
         self.logger.event("reset to the instantiated state");
         Ok(Status::Ok)
@@ -102,14 +106,14 @@ impl<M: Model> Instance<M> {
     ) -> CallResult<&'static Variable<M>> {
         let variable = M::info()
             .variable(vr)
-            .ok_or(Fmi2Error::UnknownValueReference {
+            .ok_or(CallError::UnknownValueReference {
                 function,
                 value_reference: vr,
             })?;
         if types.contains(&variable.scalar_type) {
             Ok(variable)
         } else {
-            Err(Fmi2Error::WrongType {
+            Err(CallError::WrongType {
                 function,
                 name: variable.name,
                 value_reference: vr,
@@ -121,28 +125,28 @@ impl<M: Model> Instance<M> {
     /// fmi2Get*: reads every variable of `vrs` (of the `types` of `function`) into `out`.
     fn get_values<T>(
         &self,
-        function: &'static Function,
+        rule: &dyn CallRule,
         types: &[ScalarType],
         vrs: &[u32],
         out: &mut [T],
         convert: fn(Value) -> Option<T>,
     ) -> CallResult {
-        self.check(function)?;
+        self.check(rule)?;
         let time = self.core.time;
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            let variable = Self::variable_for(function.name, *vr, types)?;
+            let variable = Self::variable_for(rule.name(), *vr, types)?;
             let value = variable.read(&self.core.model, time);
             if let Value::Real(x) = value
                 && !x.is_finite()
             {
-                return Err(Fmi2Error::NonFiniteValue {
-                    function: function.name,
+                return Err(CallError::NonFiniteValue {
+                    function: rule.name(),
                     name: variable.name,
                     value: x,
                 });
             }
-            *slot = convert(value).ok_or_else(|| Fmi2Error::WrongType {
-                function: function.name,
+            *slot = convert(value).ok_or_else(|| CallError::WrongType {
+                function: rule.name(),
                 name: variable.name,
                 value_reference: *vr,
                 scalar_type: variable.scalar_type.as_str(),
@@ -152,23 +156,17 @@ impl<M: Model> Instance<M> {
     }
 
     /// fmi2GetReal.
-    pub fn get_real(&self, vrs: &[u32], values: &mut [f64]) -> CallResult {
-        self.get_values(
-            &functions::GET_REAL,
-            &[ScalarType::Real],
-            vrs,
-            values,
-            |v| match v {
-                Value::Real(x) => Some(x),
-                _ => None,
-            },
-        )
+    pub fn get_real(&self, rule: &dyn CallRule, vrs: &[u32], values: &mut [f64]) -> CallResult {
+        self.get_values(rule, &[ScalarType::Real], vrs, values, |v| match v {
+            Value::Real(x) => Some(x),
+            _ => None,
+        })
     }
 
     /// fmi2GetInteger (Integer and Enumeration variables).
-    pub fn get_integer(&self, vrs: &[u32], values: &mut [i32]) -> CallResult {
+    pub fn get_integer(&self, rule: &dyn CallRule, vrs: &[u32], values: &mut [i32]) -> CallResult {
         self.get_values(
-            &functions::GET_INTEGER,
+            rule,
             &[ScalarType::Integer, ScalarType::Enumeration],
             vrs,
             values,
@@ -180,45 +178,33 @@ impl<M: Model> Instance<M> {
     }
 
     /// fmi2GetBoolean.
-    pub fn get_boolean(&self, vrs: &[u32], values: &mut [bool]) -> CallResult {
-        self.get_values(
-            &functions::GET_BOOLEAN,
-            &[ScalarType::Boolean],
-            vrs,
-            values,
-            |v| match v {
-                Value::Boolean(x) => Some(x),
-                _ => None,
-            },
-        )
+    pub fn get_boolean(&self, rule: &dyn CallRule, vrs: &[u32], values: &mut [bool]) -> CallResult {
+        self.get_values(rule, &[ScalarType::Boolean], vrs, values, |v| match v {
+            Value::Boolean(x) => Some(x),
+            _ => None,
+        })
     }
 
     /// fmi2GetString: the FMUs of this workspace have no String variables, so any value
     /// reference is refused (an empty request is fine where the function is legal).
-    pub fn get_string(&self, vrs: &[u32]) -> CallResult {
-        self.get_values::<()>(
-            &functions::GET_STRING,
-            &[],
-            vrs,
-            &mut vec![(); vrs.len()],
-            |_| None,
-        )
+    pub fn get_string(&self, rule: &dyn CallRule, vrs: &[u32]) -> CallResult {
+        self.get_values::<()>(rule, &[], vrs, &mut vec![(); vrs.len()], |_| None)
     }
 
     /// fmi2Set*: all-or-nothing, every value is checked (type, phase, rule) before any is
     /// applied.
     fn set_values(
         &mut self,
-        function: &'static Function,
+        rule: &dyn CallRule,
         types: &[ScalarType],
         vrs: &[u32],
         values: impl Iterator<Item = Value>,
     ) -> CallResult {
-        self.check(function)?;
+        self.check(rule)?;
         let phase = self.core.phase;
         let mut checked = Vec::with_capacity(vrs.len());
         for (vr, value) in vrs.iter().zip(values) {
-            let variable = Self::variable_for(function.name, *vr, types)?;
+            let variable = Self::variable_for(rule.name(), *vr, types)?;
             let input = variable.causality == Causality::Input;
             let tunable = variable.causality == Causality::Parameter
                 && variable.variability == Variability::Tunable;
@@ -229,15 +215,15 @@ impl<M: Model> Instance<M> {
                 _ => input || tunable,
             };
             if !(variable.settable() && settable_now) {
-                return Err(Fmi2Error::NotSettable {
+                return Err(CallError::NotSettable {
                     name: variable.name,
                     causality: variable.causality.as_str(),
                     variability: variable.variability.as_str(),
-                    phase,
+                    state: phase.name_in(self.version),
                 });
             }
             if !variable.admits(value) {
-                return Err(Fmi2Error::ValueRejected {
+                return Err(CallError::ValueRejected {
                     name: variable.name,
                     value: value.to_string(),
                     rule: variable.rule(),
@@ -259,9 +245,9 @@ impl<M: Model> Instance<M> {
     }
 
     /// fmi2SetReal. All-or-nothing: every value is checked before any is applied.
-    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
+    pub fn set_real(&mut self, rule: &dyn CallRule, vrs: &[u32], values: &[f64]) -> CallResult {
         self.set_values(
-            &functions::SET_REAL,
+            rule,
             &[ScalarType::Real],
             vrs,
             values.iter().map(|v| Value::Real(*v)),
@@ -269,9 +255,9 @@ impl<M: Model> Instance<M> {
     }
 
     /// fmi2SetInteger (Integer and Enumeration variables), all-or-nothing.
-    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
+    pub fn set_integer(&mut self, rule: &dyn CallRule, vrs: &[u32], values: &[i32]) -> CallResult {
         self.set_values(
-            &functions::SET_INTEGER,
+            rule,
             &[ScalarType::Integer, ScalarType::Enumeration],
             vrs,
             values.iter().map(|v| Value::Integer(*v)),
@@ -279,9 +265,9 @@ impl<M: Model> Instance<M> {
     }
 
     /// fmi2SetBoolean, all-or-nothing.
-    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> CallResult {
+    pub fn set_boolean(&mut self, rule: &dyn CallRule, vrs: &[u32], values: &[bool]) -> CallResult {
         self.set_values(
-            &functions::SET_BOOLEAN,
+            rule,
             &[ScalarType::Boolean],
             vrs,
             values.iter().map(|v| Value::Boolean(*v)),
@@ -289,13 +275,8 @@ impl<M: Model> Instance<M> {
     }
 
     /// fmi2SetString: no String variables, so any value reference is refused.
-    pub fn set_string(&mut self, vrs: &[u32]) -> CallResult {
-        self.set_values(
-            &functions::SET_STRING,
-            &[],
-            vrs,
-            std::iter::repeat(Value::Boolean(false)),
-        )
+    pub fn set_string(&mut self, rule: &dyn CallRule, vrs: &[u32]) -> CallResult {
+        self.set_values(rule, &[], vrs, std::iter::repeat(Value::Boolean(false)))
     }
 
     // ----- directional derivatives -------------------------------------------------------------
@@ -304,16 +285,16 @@ impl<M: Model> Instance<M> {
     /// Jacobian. Unknowns must be outputs or state derivatives, knowns states or inputs.
     pub fn get_directional_derivative(
         &self,
+        rule: &dyn CallRule,
         unknowns: &[u32],
         knowns: &[u32],
         seed: &[f64],
         out: &mut [f64],
     ) -> CallResult {
-        const F: &str = "fmi2GetDirectionalDerivative";
-        self.check(&functions::GET_DIRECTIONAL_DERIVATIVE)?;
+        self.check(rule)?;
         if !M::PROVIDES_DIRECTIONAL_DERIVATIVE {
-            return Err(Fmi2Error::Unsupported {
-                function: F,
+            return Err(CallError::Unsupported {
+                function: rule.name(),
                 reason: "providesDirectionalDerivative=\"false\"",
             });
         }
@@ -321,13 +302,13 @@ impl<M: Model> Instance<M> {
         let is_state = |vr: u32| crate::state_index::<M>(vr).is_some();
         let is_derivative = |vr: u32| crate::derivative_index::<M>(vr).is_some();
         for vr in unknowns {
-            let variable = info.variable(*vr).ok_or(Fmi2Error::UnknownValueReference {
-                function: F,
+            let variable = info.variable(*vr).ok_or(CallError::UnknownValueReference {
+                function: rule.name(),
                 value_reference: *vr,
             })?;
             if variable.causality != Causality::Output && !is_derivative(*vr) {
-                return Err(Fmi2Error::InvalidArgument {
-                    function: F,
+                return Err(CallError::InvalidArgument {
+                    function: rule.name(),
                     reason: format!(
                         "unknown {} is neither an output nor a state derivative",
                         variable.name
@@ -336,28 +317,28 @@ impl<M: Model> Instance<M> {
             }
         }
         for vr in knowns {
-            let variable = info.variable(*vr).ok_or(Fmi2Error::UnknownValueReference {
-                function: F,
+            let variable = info.variable(*vr).ok_or(CallError::UnknownValueReference {
+                function: rule.name(),
                 value_reference: *vr,
             })?;
             if variable.causality != Causality::Input && !is_state(*vr) {
-                return Err(Fmi2Error::InvalidArgument {
-                    function: F,
+                return Err(CallError::InvalidArgument {
+                    function: rule.name(),
                     reason: format!("known {} is neither an input nor a state", variable.name),
                 });
             }
         }
         if let Some(bad) = seed.iter().find(|v| !v.is_finite()) {
-            return Err(Fmi2Error::InvalidArgument {
-                function: F,
+            return Err(CallError::InvalidArgument {
+                function: rule.name(),
                 reason: format!("seed value {bad} is not finite"),
             });
         }
         self.core
             .model
             .directional_derivative(unknowns, knowns, seed, out)
-            .map_err(|reason| Fmi2Error::InvalidArgument {
-                function: F,
+            .map_err(|reason| CallError::InvalidArgument {
+                function: rule.name(),
                 reason,
             })?;
         Ok(Status::Ok)

@@ -1,4 +1,5 @@
-//! The FMU state (fmi2GetFMUstate and friends) and its serialized form.
+//! The FMU state (fmi2GetFMUstate, fmi3GetFMUState and friends) and its serialized form, the
+//! same envelope for both FMI versions.
 //!
 //! The whole state of an instance is one plain struct, so an FMU state is a copy of it, and
 //! restoring one is a copy back: bit for bit, across instances of the same FMU.
@@ -7,12 +8,13 @@
 //! status) and the model serializes the whole of its struct ([`crate::Model::save`] and
 //! [`crate::Model::load`], required and written by destructuring, so that nothing is forgotten).
 //!
-//! Serialized format, version 2, all numbers little-endian:
+//! Serialized format, version 3, all numbers little-endian:
 //!
 //! | bytes | content |
 //! |---|---|
-//! | 8 | magic `OCUFMUST` |
+//! | 8 | the model's tag ([`crate::Model::STATE_TAG`]) |
 //! | 4 | format version (u32) |
+//! | 1 | FMI version of the instance that wrote it ([`FmiVersion::code`]: 2 or 3) |
 //! | 4 + n | GUID length (u32) and its UTF-8 bytes |
 //! | 4 | interface, phase, last step status, stop time defined (u8 each; explicit codes: [`Interface::code`], [`Phase::code`], fmi2Status) |
 //! | 16 | time, stop time (f64) |
@@ -20,20 +22,19 @@
 //! | 4 + k | length (u32) and bytes of the model's own record ([`StateWriter`]) |
 //! | 8 | FNV-1a 64 checksum of everything before it |
 //!
-//! Reading checks each part (length, magic, version, GUID, codes, model version, record length,
+//! Reading checks each part (length, tag, format version, FMI version, GUID (the
+//! instantiationToken in FMI 3.0), codes, model version, record length,
 //! checksum) and then the contents (finite times, a phase of the right interface, the model's own
 //! checks in `load`, every settable variable within its rule), so a truncated, corrupted, forged
 //! or foreign buffer is refused and changes nothing.
 
 use crate::Model;
 use crate::interface::Interface;
-use crate::phase::Phase;
+use crate::phase::{FmiVersion, Phase};
 use crate::status::Status;
 
-/// Leading bytes of every serialized FMU state.
-pub const MAGIC: [u8; 8] = *b"OCUFMUST";
 /// Version of the serialized format.
-pub const FORMAT_VERSION: u32 = 2;
+pub const FORMAT_VERSION: u32 = 3;
 
 /// Everything of an instance that an FMU state holds.
 #[derive(Clone, Debug)]
@@ -44,11 +45,11 @@ pub struct Snapshot<M> {
     pub phase: Phase,
     /// Time, s.
     pub time: f64,
-    /// stopTime of fmi2SetupExperiment, if defined.
+    /// The experiment's stopTime, if defined.
     pub stop_time: Option<f64>,
     /// The model.
     pub model: M,
-    /// Status of the last fmi2DoStep.
+    /// Status of the last DoStep.
     pub last_step_status: Status,
 }
 
@@ -58,9 +59,19 @@ pub enum StateError {
     /// Shorter than the data it announces.
     #[error("truncated: {0}")]
     Truncated(&'static str),
-    /// Not an FMU state of this project.
-    #[error("not a serialized FMU state of this FMU (bad magic bytes)")]
+    /// Not an FMU state of this model.
+    #[error(
+        "not a serialized FMU state of this FMU (bad magic: its first 8 bytes are not the model's tag)"
+    )]
     BadMagic,
+    /// Written by an instance of the other FMI version.
+    #[error("it was written by an {found} instance, and this is an {expected} instance")]
+    ForeignVersion {
+        /// The version that wrote it ("FMI 2.0", or a code).
+        found: String,
+        /// This instance's version.
+        expected: FmiVersion,
+    },
     /// A format this build cannot read.
     #[error("format version {found}, this FMU reads version {FORMAT_VERSION}")]
     Version {
@@ -211,15 +222,16 @@ impl<'a> StateReader<'a> {
 }
 
 impl<M: Model> Snapshot<M> {
-    /// The serialized bytes.
-    pub fn serialize(&self) -> Vec<u8> {
+    /// The serialized bytes, as an instance of `version` writes them.
+    pub fn serialize(&self, version: FmiVersion) -> Vec<u8> {
         let guid = M::info().guid.as_bytes();
         let mut writer = StateWriter::default();
         self.model.save(&mut writer);
         let record = writer.into_bytes();
         let mut out = Vec::with_capacity(64 + guid.len() + record.len());
-        out.extend_from_slice(&MAGIC);
+        out.extend_from_slice(&M::STATE_TAG);
         out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+        out.push(version.code());
         out.extend_from_slice(&(guid.len() as u32).to_le_bytes());
         out.extend_from_slice(guid);
         out.push(self.interface.code());
@@ -236,15 +248,26 @@ impl<M: Model> Snapshot<M> {
         out
     }
 
-    /// Reads serialized bytes back; any inconsistency is an error and nothing is built.
-    pub fn deserialize(bytes: &[u8]) -> Result<Self, StateError> {
+    /// Reads serialized bytes back for an instance of `expected`; any inconsistency (a state
+    /// of the other FMI version included) is an error and nothing is built.
+    pub fn deserialize(bytes: &[u8], expected: FmiVersion) -> Result<Self, StateError> {
         let mut reader = Reader { bytes, at: 0 };
-        if reader.take(8, "magic")? != MAGIC {
+        if reader.take(8, "tag")? != M::STATE_TAG {
             return Err(StateError::BadMagic);
         }
         let version = reader.u32("format version")?;
         if version != FORMAT_VERSION {
             return Err(StateError::Version { found: version });
+        }
+        let fmi = reader.take(1, "FMI version")?[0];
+        if fmi != expected.code() {
+            return Err(StateError::ForeignVersion {
+                found: FmiVersion::from_code(fmi).map_or_else(
+                    || format!("unknown FMI version (code {fmi})"),
+                    |v| v.to_string(),
+                ),
+                expected,
+            });
         }
         let guid_len = reader.u32("GUID length")? as usize;
         let guid = reader.take(guid_len, "GUID")?;

@@ -729,24 +729,14 @@ impl Unit {
     }
 }
 
-/// gram-force in newton (the force unit of the oculomotor literature).
-pub const GRAM_FORCE: f64 = 0.009_806_65;
-/// degree in radian.
-pub const DEGREE: f64 = std::f64::consts::PI / 180.0;
-
-/// The units every FMU of this workspace shares (same names and factors everywhere).
+/// The units of no particular domain (a model crate declares its own, e.g. gf and deg in
+/// oculomotor-units).
 pub mod units {
-    use super::{DEGREE, GRAM_FORCE, Unit};
+    use super::Unit;
     /// Dimensionless.
     pub const ONE: Unit = Unit::new("1", 0, 0, 0, 0, 1.0);
     /// Second.
     pub const SECOND: Unit = Unit::new("s", 0, 0, 1, 0, 1.0);
-    /// Degree (also the degree-equivalent of muscle-path lengths).
-    pub const DEG: Unit = Unit::new("deg", 0, 0, 0, 1, DEGREE);
-    /// Degree per second.
-    pub const DEG_PER_S: Unit = Unit::new("deg/s", 0, 0, -1, 1, DEGREE);
-    /// Gram-force.
-    pub const GF: Unit = Unit::new("gf", 1, 1, -2, 0, GRAM_FORCE);
 }
 
 /// One item of an enumeration type; items are numbered 1, 2, ... in declaration order.
@@ -817,17 +807,9 @@ impl SimpleType {
     }
 }
 
-/// The SimpleTypes every FMU of this workspace shares (same names, quantities and units
-/// everywhere, so that connected variables agree).
+/// The SimpleTypes of no particular domain.
 pub mod types {
     use super::SimpleType;
-    /// Angle, deg.
-    pub const ANGLE: SimpleType = SimpleType::new("Angle", "Angle", "deg");
-    /// Angular velocity, deg/s.
-    pub const ANGULAR_VELOCITY: SimpleType =
-        SimpleType::new("AngularVelocity", "AngularVelocity", "deg/s");
-    /// Force, gf.
-    pub const FORCE: SimpleType = SimpleType::new("Force", "Force", "gf");
     /// Time, s.
     pub const TIME: SimpleType = SimpleType::new("Time", "Time", "s");
     /// Dimensionless.

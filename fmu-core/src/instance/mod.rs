@@ -1,22 +1,34 @@
-//! One FMU instance: the FMI 2.0 state machines (co-simulation and Model Exchange) and the safe
-//! implementation of every fmi2* function, split by function group as the standard groups them:
-//! `common` (life cycle, get/set, directional derivatives), `co_simulation`,
-//! `model_exchange` and `fmu_state`. Every function starts with the one check of the
-//! function table ([`crate::functions`]). Nothing here is `unsafe`; the C shell in
-//! [`crate::ffi`] converts pointers to slices and strings, and status codes back.
+//! One FMU instance and its transactions, the same for FMI 2.0 and 3.0: the safe
+//! implementation of every function that both versions have, split by function group as the
+//! standards group them: `common` (life cycle, get/set, directional derivatives),
+//! `co_simulation`, `model_exchange` and `fmu_state`.
+//!
+//! The state machine is the layer's: every function takes the layer's [`CallRule`] for the
+//! call (its name, and the interfaces and states its standard allows it in) and starts with
+//! that one check. Nothing here is `unsafe`; each layer's C shell converts pointers to slices
+//! and strings, and status codes back.
 
 mod co_simulation;
 mod common;
 mod fmu_state;
 mod model_exchange;
 
-pub use crate::errors::{CallResult, Fmi2Error};
+pub use crate::errors::{CallError, CallResult};
 pub use crate::interface::Interface;
 pub use crate::logging::{Logger, Sink};
-pub use crate::phase::Phase;
-pub use crate::status::{Status, StatusKind};
+pub use crate::phase::{FmiVersion, Phase};
+pub use crate::status::Status;
 
-use crate::functions::Function;
+/// A layer's rule for one of its functions: the C name, and the check that refuses a call its
+/// standard does not allow in the instance's interface and state (e.g. `fmi2DoStep` on a Model
+/// Exchange instance, or `fmi3GetFloat64` in Instantiated).
+pub trait CallRule {
+    /// The function's C name, as messages show it.
+    fn name(&self) -> &'static str;
+    /// `Err` (IllegalCall or WrongInterface) unless the standard allows the call.
+    fn check(&self, interface: Interface, phase: Phase) -> CallResult<()>;
+}
+
 use crate::phase::Phase::{
     ContinuousTimeMode, Error as ErrorPhase, EventMode, InitializationMode, Instantiated,
     StepComplete, Terminated,
@@ -25,8 +37,8 @@ use crate::state::Snapshot;
 use crate::{Log, Model, Outcome};
 
 impl<M: Model> Snapshot<M> {
-    /// The state right after fmi2Instantiate (and fmi2Reset).
-    fn instantiated(interface: Interface) -> Self {
+    /// The state right after instantiation (and reset).
+    pub fn instantiated(interface: Interface) -> Self {
         Snapshot {
             interface,
             phase: Instantiated,
@@ -38,7 +50,8 @@ impl<M: Model> Snapshot<M> {
     }
 }
 
-/// fmi2EventInfo as NewDiscreteStates reports it.
+/// What an event update reports (fmi2NewDiscreteStates' fmi2EventInfo, fmi3UpdateDiscreteStates'
+/// out-arguments).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct EventInfo {
     /// newDiscreteStatesNeeded.
@@ -88,16 +101,19 @@ fn times_match(a: f64, b: f64) -> bool {
 /// One FMU instance.
 pub struct Instance<M: Model> {
     name: String,
+    version: FmiVersion,
     logger: Logger,
     /// The whole simulation state in one plain struct: FMU states and rollback are copies of it.
     core: Snapshot<M>,
 }
 
 impl<M: Model> Instance<M> {
-    /// A new instance named `name` for `interface`, in state instantiated with start values.
-    pub fn new(name: String, interface: Interface, logger: Logger) -> Self {
+    /// A new instance named `name` of an FMU of `version` for `interface`, in state
+    /// instantiated with start values.
+    pub fn new(name: String, version: FmiVersion, interface: Interface, logger: Logger) -> Self {
         let instance = Instance {
             name,
+            version,
             logger,
             core: Snapshot::instantiated(interface),
         };
@@ -140,10 +156,20 @@ impl<M: Model> Instance<M> {
         self.core.interface
     }
 
-    /// Refuses a call of `function` that FMI 2.0 does not allow in this instance's interface and
-    /// phase (the one check of [`Function::check`]).
-    fn check(&self, function: &Function) -> CallResult<()> {
-        function.check(self.core.interface, self.core.phase)
+    /// The FMI version the instance speaks.
+    pub fn version(&self) -> FmiVersion {
+        self.version
+    }
+
+    /// Status of the last DoStep (Ok before the first).
+    pub fn last_step_status(&self) -> Status {
+        self.core.last_step_status
+    }
+
+    /// Refuses a call that the layer's `rule` does not allow in this instance's interface and
+    /// phase (the one check of every function).
+    pub fn check(&self, rule: &dyn CallRule) -> CallResult<()> {
+        rule.check(self.core.interface, self.core.phase)
     }
 
     /// Puts the instance into the error state after an internal failure.
