@@ -1,0 +1,1 @@
+//! modelDescription.xml for FMI 3.0 (placeholder: being written).
