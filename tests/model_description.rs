@@ -1,4 +1,5 @@
-//! The committed modelDescription/eye.xml must be exactly what the variable table generates.
+//! The committed modelDescription/eye.xml and modelDescription/fmi3/eye.xml must be exactly what
+//! the variable table generates.
 
 use std::path::Path;
 
@@ -6,6 +7,12 @@ use std::path::Path;
 fn committed_model_description_matches_the_variable_table() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("modelDescription/eye.xml");
     fmi2::check_committed_description::<eye::Plant>(&path).unwrap();
+}
+
+#[test]
+fn committed_fmi3_model_description_matches_the_variable_table() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("modelDescription/fmi3/eye.xml");
+    fmi3::check_committed_description::<eye::Plant>(&path).unwrap();
 }
 
 #[test]

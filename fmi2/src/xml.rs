@@ -9,21 +9,16 @@ use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, Event};
 
 use crate::Model;
-use crate::schema::{
-    Capabilities, Causality, Initial, LogCategory, ModelInfo, ScalarType, TypeKind, Value,
+use crate::schema::xml::{
+    finish, flag, real, write_default_experiment, write_log_categories, write_units,
 };
+use crate::schema::{Capabilities, Causality, Initial, ModelInfo, ScalarType, TypeKind, Value};
+
+/// The unit writer shared with SSP's ssc:Unit (fmu-build).
+pub use crate::schema::xml::write_unit;
 
 /// Name of the tool written into `generationTool`.
 pub const GENERATION_TOOL: &str = concat!("oculomotor-fmu fmi2 ", env!("CARGO_PKG_VERSION"));
-
-fn flag(value: bool) -> &'static str {
-    if value { "true" } else { "false" }
-}
-
-/// Formats a real for XML so that it reads back to the same f64 (Rust's shortest round-trip).
-fn real(value: f64) -> String {
-    format!("{value:?}")
-}
 
 /// The 1-based indices (in ModelVariables order) of the variables `keep` selects.
 fn indices<M: Model>(
@@ -42,9 +37,7 @@ fn indices<M: Model>(
 pub fn model_description<M: Model>(info: &ModelInfo<M>) -> String {
     let mut writer = Writer::new_with_indent(Vec::new(), b' ', 2);
     write_document(&mut writer, info).expect("writing to a Vec cannot fail");
-    let mut text = String::from_utf8(writer.into_inner()).expect("quick-xml writes UTF-8");
-    text.push('\n');
-    text
+    finish(writer)
 }
 
 fn write_document<M: Model>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result<()> {
@@ -66,17 +59,10 @@ fn write_document<M: Model>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io:
                 write_model_exchange(w, info)?;
             }
             write_co_simulation(w, info)?;
-            write_units(w, info)?;
+            write_units(w, info.units)?;
             write_types(w, info)?;
             write_log_categories(w)?;
-            let experiment = info.default_experiment;
-            w.create_element("DefaultExperiment")
-                .with_attributes([
-                    ("startTime", real(experiment.start_time).as_str()),
-                    ("stopTime", real(experiment.stop_time).as_str()),
-                    ("stepSize", real(experiment.step_size).as_str()),
-                ])
-                .write_empty()?;
+            write_default_experiment(w, info.default_experiment)?;
             write_variables(w, info)?;
             write_structure(w, info)
         })?;
@@ -144,48 +130,6 @@ fn write_co_simulation<M: Model>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -
     Ok(())
 }
 
-/// Writes one unit as `<{unit_tag} name=..><{base_tag} kg=.. m=.. s=.. rad=.. factor=../>` (the
-/// shape shared by FMI's UnitDefinitions and SSP's ssc:Unit).
-pub fn write_unit(
-    w: &mut Writer<Vec<u8>>,
-    unit_tag: &str,
-    base_tag: &str,
-    unit: &crate::Unit,
-) -> io::Result<()> {
-    w.create_element(unit_tag)
-        .with_attribute(("name", unit.name))
-        .write_inner_content(|w| {
-            let mut base = w.create_element(base_tag);
-            for (name, exponent) in [
-                ("kg", unit.kg),
-                ("m", unit.m),
-                ("s", unit.s),
-                ("rad", unit.rad),
-            ] {
-                if exponent != 0 {
-                    base = base.with_attribute((name, exponent.to_string().as_str()));
-                }
-            }
-            if unit.factor != 1.0 {
-                base = base.with_attribute(("factor", real(unit.factor).as_str()));
-            }
-            base.write_empty()?;
-            Ok(())
-        })?;
-    Ok(())
-}
-
-fn write_units<M: Model>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result<()> {
-    w.create_element("UnitDefinitions")
-        .write_inner_content(|w| {
-            for unit in info.units {
-                write_unit(w, "Unit", "BaseUnit", unit)?;
-            }
-            Ok(())
-        })?;
-    Ok(())
-}
-
 fn write_types<M: Model>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Result<()> {
     w.create_element("TypeDefinitions")
         .write_inner_content(|w| {
@@ -220,21 +164,6 @@ fn write_types<M: Model>(w: &mut Writer<Vec<u8>>, info: &ModelInfo<M>) -> io::Re
             }
             Ok(())
         })?;
-    Ok(())
-}
-
-fn write_log_categories(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
-    w.create_element("LogCategories").write_inner_content(|w| {
-        for category in LogCategory::ALL {
-            w.create_element("Category")
-                .with_attributes([
-                    ("name", category.name()),
-                    ("description", category.description()),
-                ])
-                .write_empty()?;
-        }
-        Ok(())
-    })?;
     Ok(())
 }
 

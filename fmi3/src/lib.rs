@@ -13,3 +13,4 @@ pub mod xml;
 
 pub use fmi_sys::fmi3 as sys;
 pub use fmu_core::{Model, ModelInfo, TIME_VALUE_REFERENCE};
+pub use xml::{check_committed_description, model_description_tool};

@@ -2,6 +2,8 @@
 //! `modelDescription.xml`. Each FMU declares every variable once, here; getters, setters, start
 //! values, range checks and the XML all come from that one declaration.
 
+pub mod xml;
+
 /// FMI 2.0 `causality` of a ScalarVariable.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Causality {

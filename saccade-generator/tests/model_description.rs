@@ -1,5 +1,5 @@
-//! The committed modelDescription/saccade_generator.xml must be exactly what the variable table
-//! generates.
+//! The committed modelDescription/saccade_generator.xml (and its FMI 3.0 twin under
+//! modelDescription/fmi3/) must be exactly what the variable table generates.
 
 use std::path::Path;
 
@@ -10,6 +10,15 @@ fn committed_model_description_matches_the_variable_table() {
         .expect("the crate lives one level below the workspace root")
         .join("modelDescription/saccade_generator.xml");
     fmi2::check_committed_description::<saccade_generator::Generator>(&path).unwrap();
+}
+
+#[test]
+fn committed_fmi3_model_description_matches_the_variable_table() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("the crate lives one level below the workspace root")
+        .join("modelDescription/fmi3/saccade_generator.xml");
+    fmi3::check_committed_description::<saccade_generator::Generator>(&path).unwrap();
 }
 
 #[test]
