@@ -10,7 +10,7 @@ fn committed_model_description_matches_the_variable_table() {
 
 #[test]
 fn committed_fmi3_model_description_matches_the_variable_table() {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../modelDescription/fmi3/decay.xml");
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../modelDescription/fmi3/decay.xml");
     fmi3::check_committed_description::<decay::Decay>(&path).unwrap();
 }
