@@ -587,3 +587,4 @@ fn me_state(x: &[f64]) -> PlantState {
 }
 
 fmi2::export_fmi2!(Plant);
+fmi3::export_fmi3!(Plant);

@@ -250,6 +250,7 @@ impl fmi2::Model for Decay {
 }
 
 fmi2::export_fmi2!(Decay);
+fmi3::export_fmi3!(Decay);
 
 #[cfg(test)]
 mod tests {

@@ -4,78 +4,16 @@
 //! one place where a call is tested against them; every safe function of the instance starts
 //! with it.
 
+use fmu_core::FmiVersion;
 use fmu_core::Phase::{
     self, ContinuousTimeMode, Error as ErrorPhase, EventMode, InitializationMode, Instantiated,
     StepComplete, Terminated,
 };
-use fmu_core::instance::CallRule;
-use fmu_core::{CallError as Fmi2Error, CallResult, FmiVersion, Interface};
-
-/// The interfaces a function belongs to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Interfaces {
-    /// Both.
-    Both,
-    /// Co-simulation only.
-    CoSimulation,
-    /// Model Exchange only.
-    ModelExchange,
-}
-
-impl Interfaces {
-    /// Whether `interface` is one of them.
-    pub fn contain(self, interface: Interface) -> bool {
-        match self {
-            Interfaces::Both => true,
-            Interfaces::CoSimulation => interface == Interface::CoSimulation,
-            Interfaces::ModelExchange => interface == Interface::ModelExchange,
-        }
-    }
-}
-
-/// One fmi2 function of the table.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Function {
-    /// Its C name.
-    pub name: &'static str,
-    /// The interfaces it belongs to.
-    pub interfaces: Interfaces,
-    /// The phases in which it may be called.
-    pub phases: &'static [Phase],
-}
-
-impl Function {
-    /// Refuses a call of this function by an instance of `interface` in `phase` that FMI 2.0
-    /// does not allow.
-    pub fn check(&self, interface: Interface, phase: Phase) -> CallResult<()> {
-        if !self.interfaces.contain(interface) {
-            return Err(Fmi2Error::WrongInterface {
-                function: self.name,
-                interface,
-            });
-        }
-        if !self.phases.contains(&phase) {
-            return Err(Fmi2Error::IllegalCall {
-                function: self.name,
-                state: phase.name_in(FmiVersion::Fmi2),
-            });
-        }
-        Ok(())
-    }
-}
-
-impl CallRule for Function {
-    fn name(&self) -> &'static str {
-        self.name
-    }
-
-    fn check(&self, interface: Interface, phase: Phase) -> CallResult<()> {
-        Function::check(self, interface, phase)
-    }
-}
+pub use fmu_core::rules::{Function, Interfaces};
 
 const fn f(name: &'static str, interfaces: Interfaces, phases: &'static [Phase]) -> Function {
     Function {
+        version: FmiVersion::Fmi2,
         name,
         interfaces,
         phases,
@@ -268,6 +206,7 @@ pub fn named(name: &str) -> Option<&'static Function> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use fmu_core::{CallError as Fmi2Error, Interface};
 
     #[test]
     fn names_are_unique_and_checks_follow_the_table() {

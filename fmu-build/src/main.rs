@@ -1,17 +1,21 @@
-//! fmu-build: builds every FMU of the workspace into `target/fmu/`.
+//! fmu-build: builds every FMU of the workspace into `target/fmu/` (FMI 2.0) and
+//! `target/fmu/fmi3/` (FMI 3.0).
 //!
 //! The FMUs are the workspace members with a `<package>-model-description` binary. For each it
 //! builds the cdylib in release, generates modelDescription.xml from the FMU's
 //! variable table (the FMU crate's `<id>-model-description` binary, which uses the quick-xml
-//! writer of the `fmi2` crate), checks it against the committed copy in `modelDescription/`
-//! (or updates that copy with `--update-model-description`), and zips the .fmu (deflate only).
+//! writers of the `fmi2` crate and, with `--fmi3`, of the `fmi3` crate), checks each against the
+//! committed copy in `modelDescription/` and `modelDescription/fmi3/` (or updates those copies
+//! with `--update-model-description`), and zips the .fmu files (deflate only). Both FMUs of a
+//! model hold the same cdylib, which exports the fmi2* and the fmi3* functions.
 //! It then writes the coupled system `saccade.ssp` (SSP 1.0: the saccade generator driving the
 //! plant, see [`ssp`]) and the demo's input file, the seed's 10 deg pulse-step for fmpy's
 //! `--input-file` (printed by the generator crate's `saccade-generator-input-csv`, so that the
 //! pulse-step law has one copy, in the generator crate).
 //!
 //! The FMU crates are run as separate binaries rather than linked in, because each of them
-//! exports the same fmi2* symbols and two of them cannot be linked into one executable.
+//! exports the same fmi2* (and fmi3*) symbols and two of them cannot be linked into one
+//! executable.
 
 mod ssp;
 
@@ -27,8 +31,9 @@ use zip::write::SimpleFileOptions;
 type Result<T> = std::result::Result<T, Box<dyn Error>>;
 
 /// One FMU of the workspace: a member crate with a `<package>-model-description` binary (which
-/// every FMU crate has: its `main` is [`fmi2::model_description_tool`]). The list is found, not
-/// written here: adding an FMU crate to the workspace adds it to the build.
+/// every FMU crate has: it prints the FMI 2.0 description, [`fmi2::model_description_tool`], or
+/// with `--fmi3` the FMI 3.0 one). The list is found, not written here: adding an FMU crate to
+/// the workspace adds it to the build.
 struct Fmu {
     /// Cargo package name.
     package: String,
@@ -148,16 +153,48 @@ fn model_identifier(description: &[u8]) -> Result<String> {
     Ok(text[start..start + end].to_owned())
 }
 
-fn model_description(root: &Path, target: &Path, fmu: &Fmu, update: bool) -> Result<Vec<u8>> {
-    let generated = run(&mut Command::new(
-        target.join("release").join(&fmu.description_binary),
-    ))?;
+/// What differs between the FMI 2.0 and the FMI 3.0 FMU of a model.
+struct Version {
+    /// Arguments of the model-description binary.
+    args: &'static [&'static str],
+    /// Directory of the committed descriptions, relative to the workspace root.
+    committed_dir: &'static str,
+    /// Directory of the .fmu files, relative to the target directory.
+    fmu_dir: &'static str,
+    /// Platform directory of the shared library inside the FMU.
+    platform: &'static str,
+}
+
+const FMI2: Version = Version {
+    args: &[],
+    committed_dir: "modelDescription",
+    fmu_dir: "fmu",
+    platform: "linux64",
+};
+
+const FMI3: Version = Version {
+    args: &["--fmi3"],
+    committed_dir: "modelDescription/fmi3",
+    fmu_dir: "fmu/fmi3",
+    platform: "x86_64-linux",
+};
+
+fn model_description(
+    root: &Path,
+    target: &Path,
+    fmu: &Fmu,
+    version: &Version,
+    update: bool,
+) -> Result<Vec<u8>> {
+    let generated =
+        run(Command::new(target.join("release").join(&fmu.description_binary)).args(version.args))?;
     let committed_path = root
-        .join("modelDescription")
+        .join(version.committed_dir)
         .join(format!("{}.xml", fmu.model_identifier));
     let committed = fs::read(&committed_path).unwrap_or_default();
     if committed != generated {
         if update {
+            fs::create_dir_all(root.join(version.committed_dir))?;
             fs::write(&committed_path, &generated)?;
             println!("updated {}", committed_path.display());
         } else {
@@ -184,12 +221,12 @@ fn documentation(fmu: &Fmu) -> String {
     )
 }
 
-fn zip_fmu(target: &Path, fmu: &Fmu, description: &[u8]) -> Result<PathBuf> {
+fn zip_fmu(target: &Path, fmu: &Fmu, version: &Version, description: &[u8]) -> Result<PathBuf> {
     let library = target
         .join("release")
         .join(format!("lib{}.so", fmu.package.replace('-', "_")));
     let binary = fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?;
-    let out_dir = target.join("fmu");
+    let out_dir = target.join(version.fmu_dir);
     fs::create_dir_all(&out_dir)?;
     let path = out_dir.join(format!("{}.fmu", fmu.model_identifier));
     let mut zip = zip::ZipWriter::new(fs::File::create(&path)?);
@@ -197,7 +234,7 @@ fn zip_fmu(target: &Path, fmu: &Fmu, description: &[u8]) -> Result<PathBuf> {
     zip.start_file("modelDescription.xml", options)?;
     zip.write_all(description)?;
     zip.start_file(
-        format!("binaries/linux64/{}.so", fmu.model_identifier),
+        format!("binaries/{}/{}.so", version.platform, fmu.model_identifier),
         options.unix_permissions(0o755),
     )?;
     zip.write_all(&binary)?;
@@ -223,9 +260,12 @@ fn main() -> Result<()> {
             package,
             description_binary,
         };
-        let description = model_description(&root, &target, &fmu, update)?;
-        let path = zip_fmu(&target, &fmu, &description)?;
+        let description = model_description(&root, &target, &fmu, &FMI2, update)?;
+        let path = zip_fmu(&target, &fmu, &FMI2, &description)?;
         println!("wrote {}", path.display());
+        let description3 = model_description(&root, &target, &fmu, &FMI3, update)?;
+        let path3 = zip_fmu(&target, &fmu, &FMI3, &description3)?;
+        println!("wrote {}", path3.display());
         packaged.push((fmu.model_identifier, fs::read(&path)?));
     }
     let packaged: Vec<(&str, Vec<u8>)> = packaged

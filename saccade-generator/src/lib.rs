@@ -306,6 +306,7 @@ impl fmi2::Model for Generator {
 }
 
 fmi2::export_fmi2!(Generator);
+fmi3::export_fmi3!(Generator);
 
 #[cfg(test)]
 mod tests {

@@ -122,8 +122,9 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// fmi2Get*: reads every variable of `vrs` (of the `types` of `function`) into `out`.
-    fn get_values<T>(
+    /// Get*: reads every variable of `vrs` (of the `types` the layer's function accesses) into
+    /// `out`, converted by `convert`.
+    pub fn get_values<T>(
         &self,
         rule: &dyn CallRule,
         types: &[ScalarType],
@@ -191,9 +192,9 @@ impl<M: Model> Instance<M> {
         self.get_values::<()>(rule, &[], vrs, &mut vec![(); vrs.len()], |_| None)
     }
 
-    /// fmi2Set*: all-or-nothing, every value is checked (type, phase, rule) before any is
-    /// applied.
-    fn set_values(
+    /// Set*: all-or-nothing, every value (of the `types` the layer's function accesses) is
+    /// checked (type, phase, rule) before any is applied.
+    pub fn set_values(
         &mut self,
         rule: &dyn CallRule,
         types: &[ScalarType],
@@ -281,21 +282,21 @@ impl<M: Model> Instance<M> {
 
     // ----- directional derivatives -------------------------------------------------------------
 
-    /// fmi2GetDirectionalDerivative: `out = (∂unknowns/∂knowns)·seed`, from the model's analytic
-    /// Jacobian. Unknowns must be outputs or state derivatives, knowns states or inputs.
-    pub fn get_directional_derivative(
+    /// Refuses a derivative request (directional or adjoint) unless the model provides
+    /// derivatives, every unknown is an output or a state derivative, every known an input or a
+    /// state, and every seed value finite.
+    fn check_derivative_request(
         &self,
         rule: &dyn CallRule,
         unknowns: &[u32],
         knowns: &[u32],
         seed: &[f64],
-        out: &mut [f64],
-    ) -> CallResult {
+    ) -> CallResult<()> {
         self.check(rule)?;
         if !M::PROVIDES_DIRECTIONAL_DERIVATIVE {
             return Err(CallError::Unsupported {
                 function: rule.name(),
-                reason: "providesDirectionalDerivative=\"false\"",
+                reason: "providesDirectionalDerivative(s)=\"false\"",
             });
         }
         let info = M::info();
@@ -334,6 +335,21 @@ impl<M: Model> Instance<M> {
                 reason: format!("seed value {bad} is not finite"),
             });
         }
+        Ok(())
+    }
+
+    /// GetDirectionalDerivative: `out = (∂unknowns/∂knowns)·seed` (one value per unknown), from
+    /// the model's analytic Jacobian. Unknowns must be outputs or state derivatives, knowns
+    /// states or inputs.
+    pub fn get_directional_derivative(
+        &self,
+        rule: &dyn CallRule,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> CallResult {
+        self.check_derivative_request(rule, unknowns, knowns, seed)?;
         self.core
             .model
             .directional_derivative(unknowns, knowns, seed, out)
@@ -341,6 +357,32 @@ impl<M: Model> Instance<M> {
                 function: rule.name(),
                 reason,
             })?;
+        Ok(Status::Ok)
+    }
+
+    /// GetAdjointDerivative (FMI 3.0): `out = seedᵀ·(∂unknowns/∂knowns)` (one value per known,
+    /// `seed` one per unknown), built column by column from the model's directional
+    /// derivatives: the same Jacobian, so the two can never disagree.
+    pub fn get_adjoint_derivative(
+        &self,
+        rule: &dyn CallRule,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> CallResult {
+        self.check_derivative_request(rule, unknowns, knowns, seed)?;
+        let mut column = vec![0.0; unknowns.len()];
+        for (known, slot) in knowns.iter().zip(out.iter_mut()) {
+            self.core
+                .model
+                .directional_derivative(unknowns, std::slice::from_ref(known), &[1.0], &mut column)
+                .map_err(|reason| CallError::InvalidArgument {
+                    function: rule.name(),
+                    reason,
+                })?;
+            *slot = seed.iter().zip(&column).map(|(s, c)| s * c).sum();
+        }
         Ok(Status::Ok)
     }
 }
