@@ -1,0 +1,566 @@
+//! eye's FMI 3.0 C ABI, loaded with dlopen and typed by fmi-sys's `fmi3*TYPE` aliases (the
+//! standard's header), against its FMI 2.0 ABI in the same library: Co-Simulation equal to the
+//! bit, the FMU-state envelope refusing the other version's states and handles, the state
+//! machine, DoStep's out-arguments, instantiation refusals, adjoint against directional
+//! derivatives. Value references are looked up by name in the committed FMI 3.0
+//! modelDescription.xml.
+
+use std::ffi::{CStr, CString, c_void};
+use std::ptr;
+use std::sync::Mutex;
+
+use fmi_sys::fmi2::*;
+use fmi_sys::fmi3::*;
+
+fn dl_symbol(handle: *mut c_void, name: &str) -> *mut c_void {
+    let c_name = CString::new(name).unwrap();
+    // SAFETY: handle is a live dlopen handle, c_name is NUL-terminated.
+    let p = unsafe { libc::dlsym(handle, c_name.as_ptr()) };
+    assert!(!p.is_null(), "symbol {name} missing");
+    p
+}
+
+macro_rules! api {
+    ($($field:ident: $ty:ident = $name:literal;)*) => {
+        /// The functions of libeye.so these tests call, of both versions.
+        struct Api { $($field: <$ty as Unwrap>::F,)* }
+        impl Api {
+            fn load() -> Api {
+                let path = fmi2_contract::library_path("eye");
+                let c_path = CString::new(path.to_str().unwrap()).unwrap();
+                // SAFETY: a NUL-terminated path; never unloaded.
+                let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
+                assert!(!handle.is_null(), "dlopen {}", path.display());
+                Api { $($field: {
+                    let p = dl_symbol(handle, $name);
+                    // SAFETY: the symbol implements the standard function `$name`, whose C
+                    // signature `$ty` was generated from; function and data pointers have the
+                    // same representation on Linux.
+                    unsafe { std::mem::transmute_copy::<*mut c_void, <$ty as Unwrap>::F>(&p) }
+                },)* }
+            }
+        }
+    };
+}
+
+trait Unwrap {
+    type F: Copy;
+}
+impl<F: Copy> Unwrap for Option<F> {
+    type F = F;
+}
+
+api! {
+    version3: fmi3GetVersionTYPE = "fmi3GetVersion";
+    instantiate_cs: fmi3InstantiateCoSimulationTYPE = "fmi3InstantiateCoSimulation";
+    instantiate_me: fmi3InstantiateModelExchangeTYPE = "fmi3InstantiateModelExchange";
+    instantiate_se: fmi3InstantiateScheduledExecutionTYPE = "fmi3InstantiateScheduledExecution";
+    free3: fmi3FreeInstanceTYPE = "fmi3FreeInstance";
+    enter_init3: fmi3EnterInitializationModeTYPE = "fmi3EnterInitializationMode";
+    exit_init3: fmi3ExitInitializationModeTYPE = "fmi3ExitInitializationMode";
+    get_f64: fmi3GetFloat64TYPE = "fmi3GetFloat64";
+    set_f64: fmi3SetFloat64TYPE = "fmi3SetFloat64";
+    set_i32: fmi3SetInt32TYPE = "fmi3SetInt32";
+    get_i64: fmi3GetInt64TYPE = "fmi3GetInt64";
+    set_i64: fmi3SetInt64TYPE = "fmi3SetInt64";
+    do_step3: fmi3DoStepTYPE = "fmi3DoStep";
+    enter_config: fmi3EnterConfigurationModeTYPE = "fmi3EnterConfigurationMode";
+    enter_ct: fmi3EnterContinuousTimeModeTYPE = "fmi3EnterContinuousTimeMode";
+    get_state3: fmi3GetFMUStateTYPE = "fmi3GetFMUState";
+    set_state3: fmi3SetFMUStateTYPE = "fmi3SetFMUState";
+    free_state3: fmi3FreeFMUStateTYPE = "fmi3FreeFMUState";
+    state_size3: fmi3SerializedFMUStateSizeTYPE = "fmi3SerializedFMUStateSize";
+    serialize3: fmi3SerializeFMUStateTYPE = "fmi3SerializeFMUState";
+    deserialize3: fmi3DeserializeFMUStateTYPE = "fmi3DeserializeFMUState";
+    directional3: fmi3GetDirectionalDerivativeTYPE = "fmi3GetDirectionalDerivative";
+    adjoint3: fmi3GetAdjointDerivativeTYPE = "fmi3GetAdjointDerivative";
+    n_states3: fmi3GetNumberOfContinuousStatesTYPE = "fmi3GetNumberOfContinuousStates";
+    instantiate2: fmi2InstantiateTYPE = "fmi2Instantiate";
+    free2: fmi2FreeInstanceTYPE = "fmi2FreeInstance";
+    setup2: fmi2SetupExperimentTYPE = "fmi2SetupExperiment";
+    enter_init2: fmi2EnterInitializationModeTYPE = "fmi2EnterInitializationMode";
+    exit_init2: fmi2ExitInitializationModeTYPE = "fmi2ExitInitializationMode";
+    get_real2: fmi2GetRealTYPE = "fmi2GetReal";
+    set_real2: fmi2SetRealTYPE = "fmi2SetReal";
+    do_step2: fmi2DoStepTYPE = "fmi2DoStep";
+    get_state2: fmi2GetFMUstateTYPE = "fmi2GetFMUstate";
+    state_size2: fmi2SerializedFMUstateSizeTYPE = "fmi2SerializedFMUstateSize";
+    serialize2: fmi2SerializeFMUstateTYPE = "fmi2SerializeFMUstate";
+    deserialize2: fmi2DeSerializeFMUstateTYPE = "fmi2DeSerializeFMUstate";
+    free_state2: fmi2FreeFMUstateTYPE = "fmi2FreeFMUstate";
+}
+
+fn api() -> &'static Api {
+    static API: std::sync::OnceLock<Api> = std::sync::OnceLock::new();
+    API.get_or_init(Api::load)
+}
+
+/// Every message the FMI 3.0 instances logged, as "status category message".
+static LOG: Mutex<Vec<String>> = Mutex::new(Vec::new());
+
+unsafe extern "C" fn log_message(
+    _env: fmi3InstanceEnvironment,
+    status: fmi3Status,
+    category: fmi3String,
+    message: fmi3String,
+) {
+    // SAFETY: the FMU passes NUL-terminated strings valid for the call.
+    let (category, message) = unsafe {
+        (
+            CStr::from_ptr(category).to_string_lossy(),
+            CStr::from_ptr(message).to_string_lossy(),
+        )
+    };
+    LOG.lock()
+        .unwrap()
+        .push(format!("{status} {category} {message}"));
+}
+
+fn logged(needle: &str) -> bool {
+    LOG.lock().unwrap().iter().any(|m| m.contains(needle))
+}
+
+/// The committed FMI 3.0 description.
+fn description() -> &'static str {
+    include_str!("../modelDescription/fmi3/eye.xml")
+}
+
+/// The value reference of the variable `name`, read from the FMI 3.0 description.
+fn vr(name: &str) -> u32 {
+    let key = format!("name=\"{name}\" valueReference=\"");
+    let at = description()
+        .find(&key)
+        .unwrap_or_else(|| panic!("{name} not in modelDescription/fmi3/eye.xml"))
+        + key.len();
+    let rest = &description()[at..];
+    rest[..rest.find('"').unwrap()].parse().unwrap()
+}
+
+fn token() -> CString {
+    let key = "instantiationToken=\"";
+    let at = description().find(key).unwrap() + key.len();
+    let rest = &description()[at..];
+    CString::new(&rest[..rest.find('"').unwrap()]).unwrap()
+}
+
+const OK: fmi3Status = fmi3Status_fmi3OK;
+const ERROR: fmi3Status = fmi3Status_fmi3Error;
+
+fn cs3(name: &CStr) -> fmi3Instance {
+    let token = token();
+    // SAFETY: valid strings and callback for the duration of the call.
+    unsafe {
+        (api().instantiate_cs)(
+            name.as_ptr(),
+            token.as_ptr(),
+            ptr::null(),
+            false,
+            false,
+            false,
+            false,
+            ptr::null(),
+            0,
+            ptr::null_mut(),
+            Some(log_message),
+            None,
+        )
+    }
+}
+
+fn cs2(name: &CStr) -> fmi2Component {
+    let token = token();
+    let callbacks = fmi2CallbackFunctions {
+        logger: None,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: ptr::null_mut(),
+    };
+    // SAFETY: valid strings and callback struct for the duration of the call (copied).
+    unsafe {
+        (api().instantiate2)(
+            name.as_ptr(),
+            fmi2Type_fmi2CoSimulation,
+            token.as_ptr(),
+            ptr::null(),
+            &callbacks,
+            0,
+            0,
+        )
+    }
+}
+
+/// Outputs compared between the versions.
+const OUTPUTS: [&str; 6] = ["theta", "theta_dot", "F_t1", "F_t2", "a1", "a2"];
+
+/// A pulse-step drive at `t`, gf.
+fn drive(t: f64) -> [f64; 2] {
+    if (0.05..0.1).contains(&t) {
+        [120.0, 0.0]
+    } else if t >= 0.1 {
+        [35.0, 12.0]
+    } else {
+        [20.6, 20.6]
+    }
+}
+
+#[test]
+fn co_simulation_equals_fmi2_to_the_bit_with_do_step_out_arguments() {
+    let a = api();
+    let outputs: Vec<u32> = OUTPUTS.iter().map(|n| vr(n)).collect();
+    let inputs = [vr("N1"), vr("N2")];
+    let h = 1e-3;
+    // SAFETY: live instances of the library, arrays of the lengths passed.
+    unsafe {
+        let c3 = cs3(c"three");
+        let c2 = cs2(c"two");
+        assert!(!c3.is_null() && !c2.is_null());
+        assert_eq!(CStr::from_ptr((a.version3)()).to_str().unwrap(), "3.0");
+        assert_eq!((a.enter_init3)(c3, false, 0.0, 0.0, true, 0.3), OK);
+        assert_eq!((a.exit_init3)(c3), OK);
+        assert_eq!((a.setup2)(c2, 0, 0.0, 0.0, 1, 0.3), fmi2Status_fmi2OK);
+        assert_eq!((a.enter_init2)(c2), fmi2Status_fmi2OK);
+        assert_eq!((a.exit_init2)(c2), fmi2Status_fmi2OK);
+        let mut time = [f64::NAN];
+        assert_eq!((a.get_f64)(c3, &0, 1, time.as_mut_ptr(), 1), OK);
+        assert_eq!(time[0], 0.0, "time (value reference 0) is the FMU's time");
+        for n in 0..300 {
+            let t = f64::from(n) * h;
+            let u = drive(t);
+            assert_eq!((a.set_f64)(c3, inputs.as_ptr(), 2, u.as_ptr(), 2), OK);
+            assert_eq!((a.set_real2)(c2, inputs.as_ptr(), 2, u.as_ptr()), 0);
+            let (mut event, mut terminate, mut early, mut last) = (true, true, true, f64::NAN);
+            let status = (a.do_step3)(
+                c3,
+                t,
+                h,
+                true,
+                &mut event,
+                &mut terminate,
+                &mut early,
+                &mut last,
+            );
+            assert_eq!(status, OK);
+            assert!(!event && !terminate && !early);
+            assert_eq!(last, t + h, "lastSuccessfulTime is the end of the step");
+            assert_eq!((a.do_step2)(c2, t, h, 1), fmi2Status_fmi2OK);
+            let mut y3 = [0.0; 6];
+            let mut y2 = [0.0; 6];
+            assert_eq!((a.get_f64)(c3, outputs.as_ptr(), 6, y3.as_mut_ptr(), 6), OK);
+            assert_eq!((a.get_real2)(c2, outputs.as_ptr(), 6, y2.as_mut_ptr()), 0);
+            assert_eq!(y3.map(f64::to_bits), y2.map(f64::to_bits), "step {n}");
+        }
+        let mut theta = [0.0];
+        (a.get_f64)(c3, &vr("theta"), 1, theta.as_mut_ptr(), 1);
+        assert!(theta[0] > 5.0, "the pulse moved the eye: {}", theta[0]);
+
+        // A refused step (not contiguous) changes nothing and reports the FMU's time.
+        let mut last = f64::NAN;
+        let (mut e, mut t, mut r) = (false, false, false);
+        assert_eq!(
+            (a.do_step3)(c3, 0.1, h, false, &mut e, &mut t, &mut r, &mut last),
+            ERROR
+        );
+        assert!(logged("steps must be contiguous"));
+        assert!((last - 0.3).abs() < 1e-12, "lastSuccessfulTime {last}");
+        // NULL out-arguments are refused with the argument named.
+        assert_eq!(
+            (a.do_step3)(
+                c3,
+                0.3,
+                h,
+                false,
+                ptr::null_mut(),
+                &mut t,
+                &mut r,
+                &mut last
+            ),
+            ERROR
+        );
+        assert!(logged("argument eventHandlingNeeded is NULL"));
+        // nValues must match the scalars' count.
+        let mut two = [0.0; 2];
+        assert_eq!((a.get_f64)(c3, &vr("theta"), 1, two.as_mut_ptr(), 2), ERROR);
+        assert!(logged("nValues = 2, but it must be 1"));
+        // time cannot be set.
+        assert_eq!((a.set_f64)(c3, &0, 1, [1.0].as_ptr(), 1), ERROR);
+        assert!(logged("is time, the independent variable"));
+        (a.free3)(c3);
+        (a.free2)(c2);
+    }
+}
+
+#[test]
+fn instantiation_refusals_are_null_with_the_reason_logged() {
+    let a = api();
+    // SAFETY: valid strings and callback for the duration of each call.
+    unsafe {
+        let bad = (a.instantiate_cs)(
+            c"bad".as_ptr(),
+            c"{not-the-token}".as_ptr(),
+            ptr::null(),
+            false,
+            false,
+            false,
+            false,
+            ptr::null(),
+            0,
+            ptr::null_mut(),
+            Some(log_message),
+            None,
+        );
+        assert!(bad.is_null());
+        assert!(logged(
+            "instantiationToken \"{not-the-token}\" does not match"
+        ));
+        let token = token();
+        let event_mode = (a.instantiate_cs)(
+            c"ev".as_ptr(),
+            token.as_ptr(),
+            ptr::null(),
+            false,
+            false,
+            true,
+            false,
+            ptr::null(),
+            0,
+            ptr::null_mut(),
+            Some(log_message),
+            None,
+        );
+        assert!(event_mode.is_null());
+        assert!(logged("hasEventMode=\"false\""));
+        let se = (a.instantiate_se)(
+            c"se".as_ptr(),
+            token.as_ptr(),
+            ptr::null(),
+            false,
+            false,
+            ptr::null_mut(),
+            Some(log_message),
+            None,
+            None,
+            None,
+        );
+        assert!(se.is_null());
+        assert!(logged("does not offer Scheduled Execution"));
+        let me = (a.instantiate_me)(
+            c"me".as_ptr(),
+            token.as_ptr(),
+            ptr::null(),
+            false,
+            false,
+            ptr::null_mut(),
+            Some(log_message),
+        );
+        assert!(!me.is_null());
+        let mut n = 0usize;
+        assert_eq!((a.n_states3)(me, &mut n), OK);
+        assert_eq!(n, 10);
+        (a.free3)(me);
+    }
+}
+
+#[test]
+fn the_state_machine_refuses_calls_out_of_place_and_absent_features() {
+    let a = api();
+    // SAFETY: a live instance; arrays of the lengths passed.
+    unsafe {
+        let c = cs3(c"machine");
+        let (mut e, mut t, mut r, mut last) = (false, false, false, 0.0);
+        assert_eq!(
+            (a.do_step3)(c, 0.0, 1e-3, false, &mut e, &mut t, &mut r, &mut last),
+            ERROR
+        );
+        assert!(logged("fmi3DoStep may not be called in state Instantiated"));
+        assert_eq!((a.enter_config)(c), ERROR);
+        assert!(logged("no structural parameters"));
+        // Enumerations go through Int64; a value that is no item is refused, nothing changed.
+        let solver = vr("solver");
+        assert_eq!((a.set_i64)(c, &solver, 1, [7i64].as_ptr(), 1), ERROR);
+        assert_eq!((a.set_i64)(c, &solver, 1, [i64::MAX].as_ptr(), 1), ERROR);
+        let mut item = [0i64];
+        assert_eq!((a.get_i64)(c, &solver, 1, item.as_mut_ptr(), 1), OK);
+        assert_eq!(item[0], 1, "rk4 kept");
+        // An enumeration is not an Int32.
+        assert_eq!((a.set_i32)(c, &solver, 1, [1i32].as_ptr(), 1), ERROR);
+        assert!(logged("fmi3SetInt32: value reference"));
+        (a.free3)(c);
+    }
+}
+
+#[test]
+fn fmu_states_of_the_other_version_are_refused_and_own_states_round_trip() {
+    let a = api();
+    // SAFETY: live instances and states; buffers of the sizes passed.
+    unsafe {
+        let c3 = cs3(c"state3");
+        let c2 = cs2(c"state2");
+        assert_eq!((a.enter_init3)(c3, false, 0.0, 0.0, false, 0.0), OK);
+        assert_eq!((a.exit_init3)(c3), OK);
+        let theta = vr("theta");
+        let (mut e, mut t, mut r, mut last) = (false, false, false, 0.0);
+        let n1 = vr("N1");
+        (a.set_f64)(c3, &n1, 1, [90.0].as_ptr(), 1);
+        for n in 0..20 {
+            let now = f64::from(n) * 1e-3;
+            (a.do_step3)(c3, now, 1e-3, false, &mut e, &mut t, &mut r, &mut last);
+        }
+        let mut state: fmi3FMUState = ptr::null_mut();
+        assert_eq!((a.get_state3)(c3, &mut state), OK);
+        let mut size = 0usize;
+        assert_eq!((a.state_size3)(c3, state, &mut size), OK);
+        let mut bytes = vec![0u8; size];
+        assert_eq!((a.serialize3)(c3, state, bytes.as_mut_ptr(), size), OK);
+        assert_eq!(bytes[12], 3, "the envelope records FMI 3.0");
+        let mut saved = [0.0];
+        (a.get_f64)(c3, &theta, 1, saved.as_mut_ptr(), 1);
+        (a.do_step3)(c3, 0.02, 1e-3, false, &mut e, &mut t, &mut r, &mut last);
+        let mut restored: fmi3FMUState = ptr::null_mut();
+        assert_eq!(
+            (a.deserialize3)(c3, bytes.as_ptr(), size, &mut restored),
+            OK
+        );
+        assert_eq!((a.set_state3)(c3, restored), OK);
+        let mut again = [0.0];
+        (a.get_f64)(c3, &theta, 1, again.as_mut_ptr(), 1);
+        assert_eq!(again[0].to_bits(), saved[0].to_bits());
+
+        // An FMI 2.0 state of the same FMU, serialized, is refused by the FMI 3.0 instance...
+        let mut state2: fmi2FMUstate = ptr::null_mut();
+        assert_eq!((a.get_state2)(c2, &mut state2), 0);
+        let mut size2 = 0usize;
+        assert_eq!((a.state_size2)(c2, state2, &mut size2), 0);
+        let mut bytes2 = vec![0u8; size2];
+        assert_eq!(
+            (a.serialize2)(c2, state2, bytes2.as_mut_ptr().cast(), size2),
+            0
+        );
+        let mut refused: fmi3FMUState = ptr::null_mut();
+        assert_eq!(
+            (a.deserialize3)(c3, bytes2.as_ptr(), size2, &mut refused),
+            ERROR
+        );
+        assert!(refused.is_null());
+        assert!(logged(
+            "written by an FMI 2.0 instance, and this is an FMI 3.0 instance"
+        ));
+        // ... and an FMI 3.0 state by the FMI 2.0 instance.
+        let mut refused2: fmi2FMUstate = ptr::null_mut();
+        assert_eq!(
+            (a.deserialize2)(c2, bytes.as_ptr().cast(), size, &mut refused2),
+            fmi2Status_fmi2Error
+        );
+        assert!(refused2.is_null());
+        // Handles do not cross either: an FMI 2.0 state or instance given to the FMI 3.0 ABI.
+        assert_eq!((a.set_state3)(c3, state2), ERROR);
+        assert!(logged("not an FMI 3.0 FMU state of this FMU"));
+        assert_eq!((a.exit_init3)(c2.cast()), ERROR);
+        // Nothing changed: the instance still steps from where it was.
+        (a.get_f64)(c3, &theta, 1, again.as_mut_ptr(), 1);
+        assert_eq!(again[0].to_bits(), saved[0].to_bits());
+        assert_eq!(
+            (a.do_step3)(c3, 0.02, 1e-3, false, &mut e, &mut t, &mut r, &mut last),
+            OK
+        );
+        (a.free_state3)(c3, &mut state);
+        assert!(state.is_null());
+        (a.free_state3)(c3, &mut restored);
+        (a.free_state2)(c2, &mut state2);
+        (a.free3)(c3);
+        (a.free2)(c2);
+    }
+}
+
+#[test]
+fn adjoint_derivatives_are_the_transpose_of_directional_derivatives() {
+    let a = api();
+    let token = token();
+    let unknowns = [vr("der(theta)"), vr("der(theta_dot)"), vr("F_t1")];
+    let knowns = [vr("theta"), vr("theta_dot"), vr("N1")];
+    // SAFETY: a live instance; arrays of the lengths passed.
+    unsafe {
+        let me = (a.instantiate_me)(
+            c"adjoint".as_ptr(),
+            token.as_ptr(),
+            ptr::null(),
+            false,
+            false,
+            ptr::null_mut(),
+            Some(log_message),
+        );
+        assert_eq!((a.enter_init3)(me, false, 0.0, 0.0, false, 0.0), OK);
+        assert_eq!((a.exit_init3)(me), OK);
+        assert_eq!((a.enter_ct)(me), OK);
+        let n1 = vr("N1");
+        (a.set_f64)(me, &n1, 1, [80.0].as_ptr(), 1);
+        // J by columns (directional, unit seeds) and by rows (adjoint, unit seeds).
+        let mut by_columns = [[0.0; 3]; 3];
+        let mut by_rows = [[0.0; 3]; 3];
+        for k in 0..3 {
+            let mut seed = [0.0; 3];
+            seed[k] = 1.0;
+            let mut column = [0.0; 3];
+            let status = (a.directional3)(
+                me,
+                unknowns.as_ptr(),
+                3,
+                knowns.as_ptr(),
+                3,
+                seed.as_ptr(),
+                3,
+                column.as_mut_ptr(),
+                3,
+            );
+            assert_eq!(status, OK);
+            for i in 0..3 {
+                by_columns[i][k] = column[i];
+            }
+            let mut row = [0.0; 3];
+            let status = (a.adjoint3)(
+                me,
+                unknowns.as_ptr(),
+                3,
+                knowns.as_ptr(),
+                3,
+                seed.as_ptr(),
+                3,
+                row.as_mut_ptr(),
+                3,
+            );
+            assert_eq!(status, OK);
+            by_rows[k] = row;
+        }
+        for i in 0..3 {
+            for k in 0..3 {
+                let (c, r) = (by_columns[i][k], by_rows[i][k]);
+                assert!(
+                    (c - r).abs() <= 1e-12 * c.abs().max(1.0),
+                    "J[{i}][{k}]: {c} vs {r}"
+                );
+            }
+        }
+        assert!(
+            by_columns[1][0] != 0.0,
+            "the globe's stiffness enters d(theta_dot)/d(theta)"
+        );
+        // Seed lengths follow the standard: nSeed = nUnknowns for the adjoint.
+        let mut out = [0.0; 3];
+        assert_eq!(
+            (a.adjoint3)(
+                me,
+                unknowns.as_ptr(),
+                3,
+                knowns.as_ptr(),
+                3,
+                [1.0; 2].as_ptr(),
+                2,
+                out.as_mut_ptr(),
+                3
+            ),
+            ERROR
+        );
+        assert!(logged("nSeed = 2, but it must be 3"));
+        (a.free3)(me);
+    }
+}
