@@ -955,7 +955,7 @@ fn reset_returns_to_the_instantiated_state_and_its_fmu_state_works() {
 
 /// A buffer that passes the checksum (recomputed by whoever crafted it) but whose contents no
 /// instance of this FMU can be in: a value that fmi2SetReal refuses (NaN input, negative
-/// inertia), a NaN time, a co-simulation state in a Model Exchange phase. fmi2/src/state.rs
+/// inertia), a NaN time, a co-simulation state in a Model Exchange phase. fmu-core/src/state.rs
 /// checks the enum codes one by one but not these, and `Model::load` bypasses the bounds of the
 /// variable table.
 #[test]
