@@ -1,6 +1,7 @@
 """Where the FMUs are: the directory that `cargo run --release -p fmu-build` writes
-(``target/fmu`` of the repository) holds ``eye.fmu``, ``saccade_generator.fmu`` and
-``saccade.ssp``."""
+(``target/fmu`` of the repository) holds the FMI 2.0 ``eye.fmu``, ``saccade_generator.fmu``
+and ``saccade.ssp``, and its subdirectory ``fmi3`` the FMI 3.0 ``eye.fmu`` and
+``saccade_generator.fmu`` (the same binaries, which export both APIs)."""
 
 from __future__ import annotations
 
@@ -9,6 +10,10 @@ from pathlib import Path
 
 #: The default of every subcommand's --fmu-dir (relative to the working directory).
 DEFAULT_FMU_DIR = Path("target") / "fmu"
+
+#: The FMI versions the tools run (--fmi), and the subdirectory of --fmu-dir of each.
+FMI_VERSIONS = (2, 3)
+FMI_SUBDIRECTORY = {2: "", 3: "fmi3"}
 
 #: The command that builds the FMUs, named in every "missing FMU" message.
 BUILD_COMMAND = "cargo run --release -p fmu-build"
@@ -48,15 +53,31 @@ class FmuFiles:
         return self.directory / "saccade.ssp"
 
     @classmethod
-    def at(cls, directory: Path | str = DEFAULT_FMU_DIR, ssp: bool = False) -> "FmuFiles":
-        """The files in ``directory``, checked: the two FMUs (and the SSP if ``ssp``) must
+    def at(cls, directory: Path | str = DEFAULT_FMU_DIR, ssp: bool = False,
+           fmi: int = 2) -> "FmuFiles":
+        """The files of FMI version ``fmi`` in fmu-build's output ``directory`` (FMI 3.0:
+        its subdirectory ``fmi3``), checked: the two FMUs (and the SSP if ``ssp``) must
         exist, else MissingFmuError."""
-        files = cls(Path(directory))
+        files = cls(fmu_directory(directory, fmi))
         require(files.eye)
         require(files.generator)
         if ssp:
             require(files.ssp)
         return files
+
+
+def fmu_directory(directory: Path | str = DEFAULT_FMU_DIR, fmi: int = 2) -> Path:
+    """Where fmu-build's output ``directory`` holds the FMUs of FMI version ``fmi``."""
+    if fmi not in FMI_SUBDIRECTORY:
+        raise ValueError(f"FMI version {fmi!r}: the FMUs are FMI 2.0 or 3.0 (2 or 3)")
+    return Path(directory) / FMI_SUBDIRECTORY[fmi]
+
+
+def add_fmi_argument(p) -> None:
+    """The --fmi option of a subcommand (argparse parser ``p``)."""
+    p.add_argument("--fmi", type=int, choices=FMI_VERSIONS, default=2,
+                   help="FMI version of the FMUs to run: 2 (default, FMU_DIR/*.fmu) or 3 "
+                        "(FMU_DIR/fmi3/*.fmu, as fmu-build writes them)")
 
 
 def default_stop_time(fmu_path: Path) -> float:

@@ -79,10 +79,58 @@ def _callbacks(log: list) -> object:
 _READ_MODEL_DESCRIPTION = threading.Lock()
 
 
+#: FMI 3.0 type names as the FMI 2.0 ones the package uses (Parameter.type, Slave.names).
+FMI2_TYPE = {"Float64": "Real", "Float32": "Real", "Int64": "Integer", "Int32": "Integer",
+             "Int16": "Integer", "Int8": "Integer", "UInt64": "Integer", "UInt32": "Integer",
+             "UInt16": "Integer", "UInt8": "Integer"}
+
+
+def fmi2_type(type_: str) -> str:
+    """The FMI 2.0 name of a variable type (Float64 -> Real, Int32 -> Integer, ...)."""
+    return FMI2_TYPE.get(type_, type_)
+
+
+def _fmu3_slave_class():
+    """fmpy's FMU3Slave with the FMI 2.0 names of the calls the masters make (the adapter
+    that keeps one code path for both versions): ``setupExperiment(startTime)`` keeps the
+    start time for ``enterInitializationMode``; ``getReal``/``setReal`` are the Float64
+    calls; ``doStep`` drops fmi3DoStep's out-arguments (fmpy raises on an error status, as
+    it does for FMI 2.0)."""
+    from fmpy.fmi3 import FMU3Slave
+
+    class FMU3CoSimulation(FMU3Slave):
+        _start_time = 0.0
+
+        def setupExperiment(self, tolerance=None, startTime=0.0, stopTime=None):
+            self._start_time = startTime
+
+        def enterInitializationMode(self, tolerance=None, startTime=None, stopTime=None):
+            return super().enterInitializationMode(
+                tolerance=tolerance,
+                startTime=self._start_time if startTime is None else startTime,
+                stopTime=stopTime)
+
+        def getReal(self, vr, nValues=None):
+            return self.getFloat64(vr, nValues)
+
+        def setReal(self, vr, values):
+            return self.setFloat64(vr, values)
+
+        def doStep(self, currentCommunicationPoint, communicationStepSize,
+                   noSetFMUStatePriorToCurrentPoint=True):
+            super().doStep(currentCommunicationPoint, communicationStepSize,
+                           noSetFMUStatePriorToCurrentPoint)
+
+    return FMU3CoSimulation
+
+
 class Slave:
-    """One co-simulation instance of an FMU through fmpy's FMU2Slave, reusable: ``start`` resets
-    it (fmi2Reset) when it has run before, so many simulations share one instance. What the FMU
-    logs (warnings and errors) is collected in ``log`` as (status, message)."""
+    """One co-simulation instance of an FMU through fmpy's FMU2Slave (FMI 2.0) or FMU3Slave
+    (FMI 3.0, as the FMU's modelDescription.xml says), reusable: ``start`` resets it
+    (fmi2Reset / fmi3Reset) when it has run before, so many simulations share one instance.
+    ``fmu`` takes the FMI 2.0 calls for either version (setupExperiment, getReal, setReal,
+    doStep, terminate, reset). What the FMU logs (warnings and errors) is collected in
+    ``log`` as (status, message)."""
 
     def __init__(self, fmu_path: Path, instance_name: str, unzip_dir: Path | None = None):
         import tempfile
@@ -93,6 +141,7 @@ class Slave:
         self.path = require(fmu_path)
         with _READ_MODEL_DESCRIPTION:
             self.model_description = read_model_description(str(self.path))
+        self.fmi_version = int(self.model_description.fmiVersion.split(".")[0])
         # unpacked into a new directory (in unzip_dir if given), removed by close()
         self.unzipdir = extract(str(self.path), unzipdir=tempfile.mkdtemp(
             prefix=f"{self.path.stem}-", dir=unzip_dir))
@@ -100,12 +149,22 @@ class Slave:
         self._remove_unzipdir = weakref.finalize(self, shutil.rmtree, self.unzipdir, True)
         self.variables = {v.name: v for v in self.model_description.modelVariables}
         self.vr = {name: v.valueReference for name, v in self.variables.items()}
-        self.fmu = FMU2Slave(guid=self.model_description.guid, unzipDirectory=self.unzipdir,
-                             modelIdentifier=self.model_description.coSimulation.modelIdentifier,
-                             instanceName=instance_name)
+        slave_class = FMU2Slave if self.fmi_version == 2 else _fmu3_slave_class()
+        self.fmu = slave_class(guid=self.model_description.guid, unzipDirectory=self.unzipdir,
+                               modelIdentifier=self.model_description.coSimulation.modelIdentifier,
+                               instanceName=instance_name)
         self.log: list[tuple[int, str]] = []
-        self._callbacks = _callbacks(self.log)     # kept alive as long as the instance
-        self.fmu.instantiate(callbacks=self._callbacks)
+        if self.fmi_version == 2:
+            self._callbacks = _callbacks(self.log)     # kept alive as long as the instance
+            self.fmu.instantiate(callbacks=self._callbacks)
+        else:
+            self._callbacks = None                     # fmpy keeps the logger with the FMU
+            log = self.log
+
+            def log_message(environment, status, category, message):
+                log.append((int(status), message.decode("utf-8", "replace")))
+
+            self.fmu.instantiate(logMessage=log_message)
         self._used = False
 
     def logged(self) -> list[str]:
@@ -115,7 +174,7 @@ class Slave:
     def names(self, causality: str, type_: str | None = None) -> list[str]:
         """Variable names of one causality (and type), in the modelDescription's order."""
         return [v.name for v in self.model_description.modelVariables
-                if v.causality == causality and (type_ is None or v.type == type_)]
+                if v.causality == causality and (type_ is None or fmi2_type(v.type) == type_)]
 
     def refs(self, names: Iterable[str]) -> list[int]:
         return [self.vr[n] for n in names]
@@ -140,8 +199,12 @@ class Slave:
             v = self.variables[name]
             if v.type == "Enumeration" and isinstance(value, str):
                 value = {item.name: int(item.value) for item in v.declaredType.items}[value]
-            kind = "Integer" if v.type == "Enumeration" else v.type
-            convert = {"Real": float, "Integer": int, "Boolean": bool, "String": str}[kind]
+            if self.fmi_version == 2:
+                kind = "Integer" if v.type == "Enumeration" else v.type
+            else:                             # FMI 3.0 sets Enumerations with fmi3SetInt64
+                kind = "Int64" if v.type == "Enumeration" else v.type
+            convert = {"Real": float, "Integer": int, "Boolean": bool,
+                       "String": str}[fmi2_type(kind)]
             refs, vals = by_type.setdefault(kind, ([], []))
             refs.append(v.valueReference)
             vals.append(convert(value))
@@ -155,7 +218,8 @@ class Slave:
 
     def close(self):
         self.fmu.freeInstance()
-        _LOGS.pop(self._callbacks.componentEnvironment or 0, None)
+        if self._callbacks is not None:
+            _LOGS.pop(self._callbacks.componentEnvironment or 0, None)
         self._remove_unzipdir()
 
 

@@ -112,11 +112,14 @@ def read_parameters(fmu_path: Path, element: str) -> dict[str, Parameter]:
     """Every ``parameter`` of the FMU at ``fmu_path`` by name, for element name ``element``."""
     from fmpy import read_model_description
 
+    from .master import fmi2_type
+
     md = read_model_description(str(fmu_path))
     out = {}
     for v in md.modelVariables:
         if v.causality != "parameter":
             continue
+        v_type = fmi2_type(v.type)          # FMI 3.0 Float64 / Int32 as Real / Integer
         declared = v.declaredType
         low = v.min if v.min is not None else getattr(declared, "min", None)
         high = v.max if v.max is not None else getattr(declared, "max", None)
@@ -124,10 +127,10 @@ def read_parameters(fmu_path: Path, element: str) -> dict[str, Parameter]:
         if v.type == "Enumeration" and declared is not None:
             items = tuple((item.name, int(item.value)) for item in declared.items)
         out[v.name] = Parameter(
-            fmu=element, name=v.name, type=v.type, value_reference=v.valueReference,
+            fmu=element, name=v.name, type=v_type, value_reference=v.valueReference,
             variability=v.variability, start=v.start,
-            min=_number(low) if v.type in ("Real", "Integer") else None,
-            max=_number(high) if v.type in ("Real", "Integer") else None,
+            min=_number(low) if v_type in ("Real", "Integer") else None,
+            max=_number(high) if v_type in ("Real", "Integer") else None,
             unit=v.unit or getattr(declared, "unit", None), description=v.description or "",
             items=items)
     return out

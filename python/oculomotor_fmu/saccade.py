@@ -14,6 +14,12 @@ angle.
   oculomotor-fmu saccade --amplitude 20                        # human law
   oculomotor-fmu saccade --amplitude -25 --set law=seed --set pulse_max=250 --set eye.B=0.05
   oculomotor-fmu saccade --amplitude 20 --set law=seed --tool libcosim
+  oculomotor-fmu saccade --amplitude 20 --fmi 3                # the FMI 3.0 FMUs
+
+`--fmi 3` runs the FMI 3.0 FMUs (FMU_DIR/fmi3) with fmpy. fmpy's SSP runner and libcosim
+read FMI 2.0 only (and saccade.ssp holds the FMI 2.0 FMUs), so with --fmi 3 the package's own
+fixed-step master couples them, the same zero-order hold at the same communication points;
+its results are those of `--fmi 2` (the same binaries answer both APIs).
 """
 
 from __future__ import annotations
@@ -23,8 +29,8 @@ import tempfile
 from pathlib import Path
 
 from .errors import CommandError
-from .fmus import FmuFiles, default_stop_time, require
-from .master import check_with_fmus, coupled_parameters
+from .fmus import FmuFiles, add_fmi_argument, default_stop_time, require
+from .master import CoupledSaccade, FmuError, check_with_fmus, coupled_parameters
 from .metrics import saccade_metrics
 from .parameters import ParameterError, ParameterSpace, parse_assignment, split_by_element
 
@@ -88,9 +94,11 @@ def saccade_settings(fmus: FmuFiles, args) -> tuple[float, dict, dict]:
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     add_saccade_arguments(p)
+    add_fmi_argument(p)
     p.add_argument("--tool", choices=("fmpy", "libcosim"), default="fmpy",
-                   help="fmpy's SSP runner (default) or libcosim (the SSP's own fixed step, "
-                        "1 ms)")
+                   help="fmpy's SSP runner (default; with --fmi 3 fmpy's FMU3Slave under the "
+                        "package's master) or libcosim (the SSP's own fixed step, 1 ms; FMI "
+                        "2.0 only)")
     p.add_argument("--step", type=float, default=1e-3, help="communication step of fmpy's "
                    "runner, s (default 1e-3; use a step that divides the switch times)")
     p.add_argument("--stop-time", type=float, default=None,
@@ -103,7 +111,14 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 def run(args) -> int:
     from . import ssp as tools
 
-    fmus = FmuFiles.at(args.fmu_dir, ssp=args.ssp is None)
+    fmi = getattr(args, "fmi", 2)
+    if fmi == 3 and args.tool == "libcosim":
+        raise CommandError("libcosim runs FMI 2.0 FMUs only: leave out --fmi 3 (or use "
+                           "--tool fmpy)")
+    if fmi == 3 and args.ssp is not None:
+        raise CommandError("--ssp: the SSP holds the FMI 2.0 FMUs; with --fmi 3 the "
+                           "package's master couples FMU_DIR/fmi3's FMUs (leave out --ssp)")
+    fmus = FmuFiles.at(args.fmu_dir, ssp=args.ssp is None and fmi == 2, fmi=fmi)
     ssp = require(args.ssp) if args.ssp is not None else fmus.ssp
     amplitude, options, plant = saccade_settings(fmus, args)
     explicit_law = "law" in options
@@ -134,6 +149,9 @@ def run(args) -> int:
             bound = tools.bind_saccade(fmus, Path(tmp) / "saccade.ssp", amplitude, plant,
                                        ssp=ssp, **bound_options)
             r = tools.simulate_libcosim(bound, stop_time)
+    elif fmi == 3:
+        r = simulate_master_saccade(fmus, amplitude, step_size=args.step,
+                                    stop_time=stop_time, plant=plant, **options)
     else:
         r = tools.simulate_ssp_saccade(fmus, amplitude, step_size=args.step,
                                        stop_time=stop_time, ssp=ssp, plant=plant, **options)
@@ -143,7 +161,7 @@ def run(args) -> int:
             if k.startswith("eye.")}
     taus.update({k: v for k, v in plant.items() if k in taus})
 
-    label = f"{amplitude:g}deg_{law}"
+    label = f"{amplitude:g}deg_{law}" + ("_fmi3" if fmi == 3 else "")
     args.out_dir.mkdir(parents=True, exist_ok=True)
     csv_path = args.out_dir / f"saccade_{label}.csv"
     # N1/N2: the drive the plant receives on the step that starts at each row's time
@@ -156,9 +174,11 @@ def run(args) -> int:
 
     m = saccade_metrics(t, r["theta"], r["theta_dot"])
     png_path = args.out_dir / f"saccade_{label}.png"
-    plot(r, m, amplitude, png_path, args.tool, law)
+    plot(r, m, amplitude, png_path, args.tool if fmi == 2 else "FMI 3.0, fmpy", law)
 
     print(LAW_LINES.get(law, f"law: {law}"))
+    if fmi == 3:
+        print("FMI 3.0 FMUs (FMU_DIR/fmi3), coupled by the package's master through fmpy")
     print(f"wrote {csv_path}")
     print(f"wrote {png_path}")
     print("plant time constants from the generator: " +
@@ -168,6 +188,27 @@ def run(args) -> int:
           f"({m['t_start'] * 1e3:.2f} .. {m['t_end'] * 1e3:.2f} ms)")
     print(f"final angle        {m['final_angle']:.4f} deg at {t[-1]:.3f} s")
     return 0
+
+
+def simulate_master_saccade(fmus: FmuFiles, amplitude: float, step_size: float = 1e-3,
+                            stop_time: float = 0.3, plant=None, **options):
+    """One coupled saccade through the package's master (``CoupledSaccade``, any FMI
+    version), as ``ssp.simulate_ssp_saccade`` returns it: a record array of time and the
+    plant's outputs and drives (N1, N2: those of the step that starts at each row's time)."""
+    import numpy as np
+
+    from .ssp import PLANT_SIGNALS
+
+    master = CoupledSaccade(fmus)
+    try:
+        r = master.run(amplitude, stop_time=stop_time, step_size=step_size, plant=plant,
+                       generator_outputs=["N1", "N2"], **options)
+    except FmuError as e:
+        raise CommandError(str(e)) from e
+    finally:
+        master.close()
+    return np.rec.fromarrays([r["time"], *(r[n] for n in PLANT_SIGNALS)],
+                             names=["time", *PLANT_SIGNALS])
 
 
 def plot(r, m: dict, amplitude: float, path: Path, tool: str = "fmpy",

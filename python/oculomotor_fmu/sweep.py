@@ -6,6 +6,7 @@ eye.fmu, the generator's time constants copied onto the plant), one row per run 
   oculomotor-fmu sweep --amplitudes 5,10,20 --set pulse_max=0,250 --set eye.B=0.05,0.06 \\
       --output sweep.csv                                  # a local cluster on this machine
   oculomotor-fmu sweep ... --scheduler tcp://10.0.0.5:8786  # an existing Dask cluster
+  oculomotor-fmu sweep ... --fmi 3                         # the FMI 3.0 FMUs (FMU_DIR/fmi3)
 
 NAME is any parameter of either FMU, as its modelDescription.xml declares it (Real, Integer,
 Boolean true/false, Enumeration by item name), written eye.NAME or generator.NAME where both
@@ -41,7 +42,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .errors import CommandError
-from .fmus import FmuFiles, default_stop_time
+from .fmus import FmuFiles, add_fmi_argument, default_stop_time
 from .master import CoupledSaccade, FmuError, check_with_fmus
 from .metrics import saccade_metrics
 from .parameters import Parameter, ParameterError, ParameterSpace, parse_assignment
@@ -350,6 +351,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--set", action="append", default=[], metavar="NAME=V1,V2,...",
                    help="a swept parameter of either FMU (eye.NAME / generator.NAME where "
                         "both have it); repeatable, every combination runs")
+    add_fmi_argument(p)
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="an existing Dask scheduler, [tcp://]HOST:PORT, e.g. tcp://host:8786 "
                         "(an empty or malformed one is refused; default: a local "
@@ -370,7 +372,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args) -> int:
-    fmus = FmuFiles.at(args.fmu_dir)
+    fmus = FmuFiles.at(args.fmu_dir, fmi=getattr(args, "fmi", 2))
     if args.output.suffix not in (".csv", ".parquet"):
         raise CommandError(f"--output {args.output}: write FILE.csv or FILE.parquet")
     if args.output.suffix == ".parquet":
