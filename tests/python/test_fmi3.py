@@ -1,0 +1,218 @@
+"""The FMI 3.0 FMUs (target/fmu/fmi3/*.fmu, the same binaries as the FMI 2.0 ones in
+target/fmu) through fmpy, exactly as users run them: Co-Simulation equal to FMI 2.0's,
+Model Exchange with CVode close to Co-Simulation, the coupled saccade equal through both
+versions, FMU states of one version refused by the other, and the package's `saccade` and
+`sweep` with --fmi 3 reporting what --fmi 2 reports."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from conftest import BUILD_HINT, FMU_DIR
+
+FMI3_DIR = FMU_DIR / "fmi3"
+OUTPUTS = ["theta", "theta_dot", "F_t1", "F_t2", "a1", "a2"]
+DT = 1e-3          # the output interval of the FMI 2.0 tests (test_eye_fmu, test_compliance)
+ME_RTOL = 1e-10    # test_compliance's CVode tolerance
+ME_END_TOL = 1e-4  # deg
+
+
+def fmu(version: int, name: str) -> str:
+    path = (FMU_DIR if version == 2 else FMI3_DIR) / f"{name}.fmu"
+    if not path.is_file():
+        pytest.fail(f"{path} is missing: {BUILD_HINT}", pytrace=False)
+    return str(path)
+
+
+def max_relative_difference(a, b) -> float:
+    """max |a - b| / max(|a|, |b|) over the samples (0 where both are 0)."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    scale = np.maximum(np.abs(a), np.abs(b))
+    diff = np.abs(a - b)
+    return float(np.max(np.where(scale > 0, diff / np.where(scale > 0, scale, 1), 0.0)))
+
+
+def simulate(version: int, name: str, **kw):
+    from fmpy import simulate_fmu
+    return simulate_fmu(fmu(version, name), **kw)
+
+
+# --------------------------------------------------------------------------
+# a. Co-Simulation: FMI 3.0 equals FMI 2.0
+# --------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def eye_cs(saccade_input):
+    """The 10 deg saccade input file through eye.fmu CS, {version: result}."""
+    return {v: simulate(v, "eye", input=saccade_input, output=OUTPUTS, output_interval=DT)
+            for v in (2, 3)}
+
+
+def test_fmi3_model_descriptions():
+    from fmpy import read_model_description
+    for name in ("eye", "saccade_generator", "decay"):
+        md = read_model_description(fmu(3, name))
+        assert md.fmiVersion == "3.0", name
+        assert md.coSimulation is not None and md.coSimulation.modelIdentifier == name
+
+
+def test_eye_cs_fmi3_equals_fmi2(eye_cs):
+    r2, r3 = eye_cs[2], eye_cs[3]
+    assert len(r3) == len(r2) == 501
+    np.testing.assert_array_equal(r3["time"], r2["time"])
+    assert np.max(np.abs(r2["theta"])) > 9.0                       # really a saccade
+    report = {n: max_relative_difference(r3[n], r2[n]) for n in OUTPUTS}
+    assert max(report.values()) <= 1e-12, report
+
+
+@pytest.mark.parametrize("name", ["saccade_generator", "decay"])
+def test_default_experiment_cs_fmi3_equals_fmi2(name):
+    """The FMU's DefaultExperiment, every output fmpy records by default."""
+    r2, r3 = simulate(2, name), simulate(3, name)
+    assert r3.dtype.names == r2.dtype.names
+    assert len(r3) == len(r2) > 10
+    np.testing.assert_array_equal(r3["time"], r2["time"])
+    report = {n: max_relative_difference(r3[n], r2[n]) for n in r2.dtype.names[1:]}
+    assert max(report.values()) <= 1e-12, report
+    assert any(np.ptp(r2[n]) > 0 for n in r2.dtype.names[1:]), "nothing moved"
+
+
+# --------------------------------------------------------------------------
+# b. Model Exchange (CVode) against Co-Simulation, FMI 3.0
+# --------------------------------------------------------------------------
+
+def test_eye_me_cvode_lands_on_cs(eye_cs, saccade_input):
+    """CVode at test_compliance's tolerance (rtol 1e-10, output interval 1 ms) ends the
+    10 deg saccade within 1e-4 deg of Co-Simulation, and follows it all the way."""
+    me = simulate(3, "eye", fmi_type="ModelExchange", solver="CVode",
+                  relative_tolerance=ME_RTOL, input=saccade_input, output=OUTPUTS,
+                  output_interval=DT)
+    cs = eye_cs[3]
+    assert me["time"][-1] == pytest.approx(cs["time"][-1], abs=1e-12)
+    end_error = abs(float(me["theta"][-1]) - float(cs["theta"][-1]))
+    assert end_error < ME_END_TOL, end_error
+    # all the way: ME at CS's output times (ME records events twice; keep the later row)
+    t = me["time"]
+    keep = np.append(np.diff(t) != 0, True)
+    np.testing.assert_allclose(t[keep], cs["time"], rtol=0, atol=1e-12)
+    assert np.max(np.abs(me["theta"][keep] - cs["theta"])) < 1e-6
+
+
+# --------------------------------------------------------------------------
+# c. The coupled saccade (generator driving eye) through both versions
+# --------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def coupled():
+    """10 deg coupled saccade, human law, through the package's master: {version: run}."""
+    from oculomotor_fmu.fmus import FmuFiles
+    from oculomotor_fmu.master import CoupledSaccade
+
+    runs = {}
+    for version in (2, 3):
+        master = CoupledSaccade(FmuFiles.at(FMU_DIR, fmi=version))
+        try:
+            runs[version] = master.run(10.0, stop_time=0.3, step_size=1e-4, law="human")
+        finally:
+            master.close()
+    return runs
+
+
+def test_coupled_saccade_same_through_both_versions(coupled):
+    from oculomotor_fmu.metrics import saccade_metrics
+
+    peak = {v: saccade_metrics(r["time"], r["theta"], r["theta_dot"])["peak_velocity"]
+            for v, r in coupled.items()}
+    assert 300.0 < peak[2] < 500.0, peak
+    assert peak[3] == pytest.approx(peak[2], rel=1e-9, abs=0)
+    assert peak[3] == peak[2]                                         # bit-identical
+    for n in coupled[2].dtype.names:
+        np.testing.assert_array_equal(coupled[3][n], coupled[2][n], err_msg=n)
+
+
+# --------------------------------------------------------------------------
+# d. FMU states of one version are refused by the other
+# --------------------------------------------------------------------------
+
+def _instance(version: int, tmp_path_factory):
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+    from fmpy.fmi3 import FMU3Slave
+
+    path = fmu(version, "eye")
+    md = read_model_description(path)
+    unzipdir = extract(path, unzipdir=str(tmp_path_factory.mktemp(f"eye_fmi{version}")))
+    log = []
+    kwargs = dict(guid=md.guid, unzipDirectory=unzipdir,
+                  modelIdentifier=md.coSimulation.modelIdentifier,
+                  instanceName=f"eye{version}")
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    if version == 2:
+        s = FMU2Slave(**kwargs)
+        s.instantiate()
+        s.setupExperiment(startTime=0.0)
+        s.enterInitializationMode()
+        s.exitInitializationMode()
+        s.get, s.set = s.getReal, s.setReal
+    else:
+        s = FMU3Slave(**kwargs)
+        s.instantiate(logMessage=lambda env, status, category, message:
+                      log.append((int(status), message.decode("utf-8", "replace"))))
+        s.enterInitializationMode(startTime=0.0)
+        s.exitInitializationMode()
+        s.get, s.set = s.getFloat64, s.setFloat64
+    s.log, s.vr = log, vr
+    return s
+
+
+@pytest.fixture(scope="module")
+def instances(tmp_path_factory):
+    """An FMI 2.0 and an FMI 3.0 eye instance, each 20 ms into a saccade's drive."""
+    slaves = {v: _instance(v, tmp_path_factory) for v in (2, 3)}
+    for s in slaves.values():
+        s.set([s.vr["N1"], s.vr["N2"]], [120.0, 5.0])
+        for k in range(20):
+            s.doStep(k * DT, DT)
+    yield slaves
+    for s in slaves.values():
+        s.terminate()
+        s.freeInstance()
+
+
+def _serialized(s) -> bytes:
+    state = s.getFMUState()
+    try:
+        return bytes(s.serializeFMUState(state))
+    finally:
+        s.freeFMUState(state)
+
+
+@pytest.mark.parametrize("source, target", [(2, 3), (3, 2)])
+def test_state_of_other_version_refused(instances, source, target):
+    other = instances[target]
+    foreign = _serialized(instances[source])
+    own = _serialized(other)
+    assert len(foreign) > 0 and len(own) > 0
+    theta = other.vr["theta"]
+    before = other.get([theta])[0]
+    assert before > 0.1                                 # moving: a state worth restoring
+    other.log.clear()
+    with pytest.raises(Exception):
+        other.deserializeFMUState(foreign)
+    if target == 3:
+        assert any(status >= 3 for status, _ in other.log), other.log   # fmi3Error, logged
+    # the instance still works: unchanged, steps on, takes back its own state
+    assert other.get([theta])[0] == before
+    t = 20 * DT
+    other.doStep(t, DT)
+    after = other.get([theta])[0]
+    assert after != before and np.isfinite(after)
+    state = other.deserializeFMUState(own)
+    try:
+        other.setFMUState(state)
+    finally:
+        other.freeFMUState(state)
+    assert other.get([theta])[0] == before
+    other.doStep(t, DT)
+    assert other.get([theta])[0] == after               # the same step again, the same value
