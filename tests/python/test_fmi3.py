@@ -216,3 +216,64 @@ def test_state_of_other_version_refused(instances, source, target):
     assert other.get([theta])[0] == before
     other.doStep(t, DT)
     assert other.get([theta])[0] == after               # the same step again, the same value
+
+
+# --------------------------------------------------------------------------
+# the package: `oculomotor-fmu saccade` and `sweep` with --fmi 3 and --fmi 2
+# --------------------------------------------------------------------------
+
+def _saccade_report(capsys, tmp_path, version: int) -> dict:
+    from oculomotor_fmu import cli
+
+    assert cli.main(["saccade", "--fmu-dir", str(FMU_DIR), "--fmi", str(version),
+                     "--amplitude", "10", "--out-dir", str(tmp_path / f"fmi{version}")]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    report = {}
+    for line in lines:
+        if line.startswith("peak velocity"):
+            report["peak velocity"] = line.split()[2]
+        elif line.startswith("duration"):
+            report["duration"] = line.split()[3]
+        elif line.startswith("final angle"):
+            report["final angle"] = line.split()[2]
+    assert len(report) == 3, lines
+    return report
+
+
+def test_saccade_command_same_through_both_versions(capsys, tmp_path):
+    """`oculomotor-fmu saccade --fmi 3` (the package's master over FMU3Slave) prints the
+    peak velocity, duration and final angle that `--fmi 2` (fmpy's SSP runner) prints."""
+    r2 = _saccade_report(capsys, tmp_path, 2)
+    r3 = _saccade_report(capsys, tmp_path, 3)
+    assert r3 == r2
+    assert 300.0 < float(r2["peak velocity"]) < 500.0, r2
+    assert (tmp_path / "fmi3" / "saccade_10deg_human_fmi3.csv").is_file()
+
+
+@pytest.mark.parametrize("extra", [["--tool", "libcosim", "--set", "law=seed"],
+                                   ["--ssp", str(FMU_DIR / "saccade.ssp")]])
+def test_saccade_command_fmi3_refuses_fmi2_only_tools(capsys, tmp_path, extra):
+    from oculomotor_fmu import cli
+
+    assert cli.main(["saccade", "--fmu-dir", str(FMU_DIR), "--fmi", "3",
+                     "--out-dir", str(tmp_path), *extra]) == 2
+    assert "FMI 2.0" in capsys.readouterr().err
+
+
+def test_sweep_same_rows_through_both_versions(tmp_path):
+    """A small sweep (2 runs, a local cluster of one worker) writes the same file with
+    --fmi 3 as with --fmi 2."""
+    import csv
+
+    from oculomotor_fmu import cli
+
+    rows = {}
+    for version in (2, 3):
+        out = tmp_path / f"sweep_fmi{version}.csv"
+        assert cli.main(["sweep", "--fmu-dir", str(FMU_DIR), "--fmi", str(version),
+                         "--amplitudes", "5,10", "--stop-time", "0.2", "--workers", "1",
+                         "--no-progress", "--output", str(out)]) == 0
+        with open(out, newline="") as f:
+            rows[version] = list(csv.DictReader(f))
+    assert len(rows[2]) == 2 and all(row["error"] == "" for row in rows[2]), rows[2]
+    assert rows[3] == rows[2]
