@@ -19,7 +19,7 @@ angle.
 `--fmi 3` runs the FMI 3.0 FMUs (FMU_DIR/fmi3) with fmpy. fmpy's SSP runner and libcosim
 read FMI 2.0 only (and saccade.ssp holds the FMI 2.0 FMUs), so with --fmi 3 the package's own
 fixed-step master couples them, the same zero-order hold at the same communication points;
-its results are those of `--fmi 2` (the same binaries answer both APIs).
+it prints what `--fmi 2` prints (the CSVs agree to ~1e-11: fmpy's SSP runner starts 1 s early).
 """
 
 from __future__ import annotations
