@@ -431,7 +431,7 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
     }
 }
 
-/// fmi3InstantiateScheduledExecution: not offered (no <ScheduledExecution> element); NULL with
+/// fmi3InstantiateScheduledExecution: not offered (no `<ScheduledExecution>` element); NULL with
 /// the reason logged.
 ///
 /// # Safety

@@ -9,6 +9,8 @@
 //! - the modelDescription.xml writer for fmiVersion 3.0 ([`xml`]);
 //! - the `extern "C"` shell ([`ffi`]), the only place with `unsafe` in this crate.
 
+pub mod ffi;
+pub mod functions;
 pub mod xml;
 
 pub use fmi_sys::fmi3 as sys;

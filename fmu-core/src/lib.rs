@@ -9,7 +9,8 @@
 //! - the FMU-state envelope and its serialized form, which records the FMI version ([`state`]);
 //! - the instance's transactions, written once: atomic sets, rollback of a failed step, the
 //!   checks of every argument ([`instance`]), with the vocabulary they use ([`interface`],
-//!   [`phase`], [`status`], [`errors`], [`logging`]).
+//!   [`phase`], [`status`], [`errors`], [`logging`]), and the mechanism of the layers' state
+//!   machines ([`rules`]: each layer writes its own table).
 //!
 //! What differs between the versions lives in the layers: the C ABI, the modelDescription.xml
 //! writer and the state machine (which function may be called in which state). Nothing here is
@@ -20,6 +21,7 @@ pub mod instance;
 pub mod interface;
 pub mod logging;
 pub mod phase;
+pub mod rules;
 pub mod schema;
 pub mod state;
 pub mod status;
