@@ -761,6 +761,14 @@ pub unsafe fn get_float64<M: Model>(
                 check_length(rule.name, "nValues", n, nvr)?;
                 let vrs = slice(vr, nvr, rule.name, "valueReferences")?;
                 let out = slice_mut(values, n, rule.name, "values")?;
+                let real = |v| match v {
+                    Value::Real(x) => Some(x),
+                    _ => None,
+                };
+                if !vrs.contains(&TIME_VALUE_REFERENCE) {
+                    // The common case in one call: no `time` among the value references.
+                    return instance.get_values(rule, &[ScalarType::Real], vrs, out, real);
+                }
                 instance.check(rule)?;
                 for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
                     if *vr == TIME_VALUE_REFERENCE {
@@ -771,10 +779,7 @@ pub unsafe fn get_float64<M: Model>(
                             &[ScalarType::Real],
                             std::slice::from_ref(vr),
                             std::slice::from_mut(slot),
-                            |v| match v {
-                                Value::Real(x) => Some(x),
-                                _ => None,
-                            },
+                            real,
                         )?;
                     }
                 }
@@ -854,11 +859,14 @@ macro_rules! typed_access {
                         let given = slice(values, n, rule.name, "values")?;
                         refuse_time(rule.name, vrs)?;
                         let convert: fn(&$c) -> CallResult<Value> = $from;
+                        // Every value converts before any is set (no allocation per call).
+                        for value in given {
+                            convert(value)?;
+                        }
                         let converted = given
                             .iter()
-                            .map(convert)
-                            .collect::<CallResult<Vec<Value>>>()?;
-                        instance.set_values(rule, &[$($types),*], vrs, converted.into_iter())
+                            .map(|v| convert(v).unwrap_or(Value::Boolean(false)));
+                        instance.set_values(rule, &[$($types),*], vrs, converted)
                     },
                 )
             }
@@ -1435,6 +1443,21 @@ pub unsafe fn update_discrete_states<M: Model>(
     // SAFETY: forwarded contract.
     unsafe {
         call::<M>(c, rule.name, String::new, |instance, _| {
+            // Every out-pointer is checked before the call, so that a refusal writes none.
+            if discrete_states_need_update.is_null()
+                || terminate_simulation.is_null()
+                || nominals_changed.is_null()
+                || values_changed.is_null()
+                || next_event_time_defined.is_null()
+                || next_event_time.is_null()
+            {
+                return Err(CallError::NullPointer {
+                    function: rule.name,
+                    argument: "an out-argument (discreteStatesNeedUpdate, terminateSimulation, \
+                               nominalsOfContinuousStatesChanged, valuesOfContinuousStatesChanged, \
+                               nextEventTimeDefined or nextEventTime)",
+                });
+            }
             let event = instance.new_discrete_states(rule)?;
             write_out(
                 discrete_states_need_update,
