@@ -26,7 +26,7 @@ macro_rules! api {
         struct Api { $($field: <$ty as Unwrap>::F,)* }
         impl Api {
             fn load() -> Api {
-                let path = fmi2_contract::library_path("eye");
+                let path = fmi_contract::library_path("eye");
                 let c_path = CString::new(path.to_str().unwrap()).unwrap();
                 // SAFETY: a NUL-terminated path; never unloaded.
                 let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };

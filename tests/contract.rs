@@ -1,6 +1,6 @@
-//! The FMI 2.0 contract suite of the workspace (fmi2-contract) on eye.fmu's library.
+//! The FMI 2.0 contract suite of the workspace (fmi-contract) on eye.fmu's library.
 
-fmi2_contract::contract_suite! {
+fmi_contract::contract_suite! {
     library: "eye",
     description: concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/eye.xml"),
     parameters: &[],

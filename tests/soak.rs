@@ -6,8 +6,8 @@
 //! - 100,000 instance churns (instantiate, initialize, step, FMU states, some left unfreed,
 //!   serialize, free): the resident memory after the first 5,000 stays within 1 MiB.
 
-use fmi2_contract::suite::resident_bytes;
-use fmi2_contract::{Fmu, Instance, fmi2Status_fmi2OK as OK, fmi2Type_fmi2CoSimulation};
+use fmi_contract::suite::resident_bytes;
+use fmi_contract::{Fmu, Instance, fmi2Status_fmi2OK as OK, fmi2Type_fmi2CoSimulation};
 
 fn eye() -> Fmu {
     Fmu::load(

@@ -1,8 +1,8 @@
-//! The FMI 2.0 contract suite of the workspace (fmi2-contract) on the toy decay FMU.
+//! The FMI 2.0 contract suite of the workspace (fmi-contract) on the toy decay FMU.
 
-use fmi2_contract::Value;
+use fmi_contract::Value;
 
-fmi2_contract::contract_suite! {
+fmi_contract::contract_suite! {
     library: "decay",
     description: concat!(env!("CARGO_MANIFEST_DIR"), "/../modelDescription/decay.xml"),
     parameters: &[("method", Value::Integer(2)), ("substeps", Value::Integer(3))],

@@ -1,10 +1,10 @@
-//! The FMI 2.0 contract suite of the workspace (fmi2-contract) on saccade_generator.fmu's
+//! The FMI 2.0 contract suite of the workspace (fmi-contract) on saccade_generator.fmu's
 //! library, with a 40 deg saccade and the antagonist floor on (the FMU state must keep the time
 //! and the Boolean).
 
-use fmi2_contract::Value;
+use fmi_contract::Value;
 
-fmi2_contract::contract_suite! {
+fmi_contract::contract_suite! {
     library: "saccade_generator",
     description: concat!(env!("CARGO_MANIFEST_DIR"), "/../modelDescription/saccade_generator.xml"),
     parameters: &[("amplitude", Value::Real(40.0)), ("antagonist_floor", Value::Boolean(true))],
@@ -17,7 +17,7 @@ fmi2_contract::contract_suite! {
 /// and 0) now and 50 steps later, not the rest drives of t = 0.
 #[test]
 fn a_restored_generator_keeps_its_time_and_its_antagonist_floor() {
-    use fmi2_contract::fmi2Status_fmi2OK as OK;
+    use fmi_contract::fmi2Status_fmi2OK as OK;
     let fmu = fmu();
     let mut a = fmu.initialized("a", PARAMETERS);
     let mut t = 0.0;
@@ -28,11 +28,11 @@ fn a_restored_generator_keeps_its_time_and_its_antagonist_floor() {
     let (status, state) = a.get_state();
     assert_eq!(status, OK);
     let bytes = a.serialize(state);
-    let mut b = fmu.instance("b", fmi2_contract::fmi2Type_fmi2CoSimulation);
+    let mut b = fmu.instance("b", fmi_contract::fmi2Type_fmi2CoSimulation);
     let (status, restored) = b.deserialize(&bytes);
     assert_eq!(status, OK, "{}", b.log.dump());
     assert_eq!(b.set_state(restored), OK);
-    let drives = |i: &fmi2_contract::Instance<'_>| {
+    let drives = |i: &fmi_contract::Instance<'_>| {
         let vrs = ["N1", "N2"].map(|n| fmu.description.variable(n).value_reference);
         i.get_reals(&vrs).1
     };

@@ -1,5 +1,5 @@
 //! Shared helpers of the eye's C-ABI integration tests: `libeye.so` loaded with the contract
-//! suite's loader (fmi2-contract: dlopen, every fmi2* symbol), and an instance wrapped together
+//! suite's loader (fmi-contract: dlopen, every fmi2* symbol), and an instance wrapped together
 //! with the suite's logger callback that records every message the FMU sends.
 //!
 //! Nothing here calls the FMU's Rust code: only the GUID string and the variable table of the
@@ -11,9 +11,9 @@ use std::ffi::CString;
 use std::path::PathBuf;
 use std::ptr;
 
+/// The recording logger of the workspace's contract suite (fmi-contract).
+pub use fmi_contract::log::{LogBook, callbacks};
 pub use fmi_sys::fmi2::*;
-/// The recording logger of the workspace's contract suite (fmi2-contract).
-pub use fmi2_contract::log::{LogBook, callbacks};
 
 /// Value references of `src/variables.rs`.
 pub mod vr {
@@ -47,11 +47,11 @@ pub mod vr {
 }
 
 /// Every fmi2* function of the loaded library (Model Exchange included).
-pub type Api = fmi2_contract::Library;
+pub type Api = fmi_contract::Library;
 
-/// Path of `libeye.so` built for this test run (see [`fmi2_contract::library_path`]).
+/// Path of `libeye.so` built for this test run (see [`fmi_contract::library_path`]).
 pub fn library_path() -> PathBuf {
-    fmi2_contract::library_path("eye")
+    fmi_contract::library_path("eye")
 }
 
 /// The library, loaded once per test process.

@@ -345,7 +345,7 @@ impl Drop for Instance<'_> {
 /// Generates the contract tests of one FMU (see [`suite`]):
 ///
 /// ```ignore
-/// fmi2_contract::contract_suite! {
+/// fmi_contract::contract_suite! {
 ///     library: "eye",
 ///     description: concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/eye.xml"),
 ///     parameters: &[],
