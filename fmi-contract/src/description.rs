@@ -43,16 +43,18 @@ pub struct ScalarVariable {
 }
 
 impl ScalarVariable {
-    /// Whether the environment sets it (parameter or input).
+    /// Whether the environment sets it (parameter or input; never FMI 3.0's independent time).
     pub fn settable(&self) -> bool {
         self.causality == "parameter" || self.causality == "input"
     }
 }
 
-/// The parts of modelDescription.xml the suite uses.
+/// The parts of modelDescription.xml the suite uses, of FMI 2.0 or FMI 3.0.
 #[derive(Debug, Clone, Default)]
 pub struct Description {
-    /// guid.
+    /// fmiVersion ("2.0" or "3.0").
+    pub fmi_version: String,
+    /// guid (FMI 2.0), or instantiationToken (FMI 3.0).
     pub guid: String,
     /// modelIdentifier (of CoSimulation, or ModelExchange).
     pub model_identifier: String,
@@ -60,15 +62,16 @@ pub struct Description {
     pub model_exchange: bool,
     /// Whether a CoSimulation element is present.
     pub co_simulation: bool,
-    /// canGetAndSetFMUstate of CoSimulation.
+    /// canGetAndSetFMUstate (FMI 3.0: canGetAndSetFMUState) of CoSimulation.
     pub can_get_and_set_state: bool,
-    /// canSerializeFMUstate of CoSimulation.
+    /// canSerializeFMUstate (FMI 3.0: canSerializeFMUState) of CoSimulation.
     pub can_serialize_state: bool,
     /// ModelVariables in document order.
     pub variables: Vec<ScalarVariable>,
     /// Items of each enumeration SimpleType: (name, number of items).
     pub enumerations: Vec<(String, usize)>,
-    /// Number of ModelStructure/Derivatives entries (continuous states).
+    /// Number of ModelStructure/Derivatives entries (FMI 3.0: ContinuousStateDerivative), the
+    /// continuous states.
     pub states: usize,
     /// DefaultExperiment stepSize, if given.
     pub step_size: Option<f64>,
@@ -106,7 +109,12 @@ impl Description {
                 Event::Start(e) | Event::Empty(e) => {
                     let name = AsRef::<str>::as_ref(&e.name()).to_owned();
                     match name.as_str() {
-                        "fmiModelDescription" => d.guid = attribute(&e, "guid").expect("guid"),
+                        "fmiModelDescription" => {
+                            d.fmi_version = attribute(&e, "fmiVersion").expect("fmiVersion");
+                            d.guid = attribute(&e, "guid")
+                                .or_else(|| attribute(&e, "instantiationToken"))
+                                .expect("guid or instantiationToken");
+                        }
                         "ModelExchange" => {
                             d.model_exchange = true;
                             d.model_identifier = attribute(&e, "modelIdentifier").unwrap();
@@ -114,13 +122,48 @@ impl Description {
                         "CoSimulation" => {
                             d.co_simulation = true;
                             d.model_identifier = attribute(&e, "modelIdentifier").unwrap();
-                            d.can_get_and_set_state = flag(&e, "canGetAndSetFMUstate");
-                            d.can_serialize_state = flag(&e, "canSerializeFMUstate");
+                            d.can_get_and_set_state = flag(&e, "canGetAndSetFMUstate")
+                                || flag(&e, "canGetAndSetFMUState");
+                            d.can_serialize_state = flag(&e, "canSerializeFMUstate")
+                                || flag(&e, "canSerializeFMUState");
                         }
                         "DefaultExperiment" => {
                             d.step_size = attribute(&e, "stepSize").map(|s| s.parse().unwrap())
                         }
-                        "SimpleType" => current_type = attribute(&e, "name"),
+                        "SimpleType" | "EnumerationType" => current_type = attribute(&e, "name"),
+                        // FMI 3.0: the type element is the variable.
+                        "Float64" | "Int32" | "Boolean" | "Enumeration" | "String"
+                            if d.fmi_version.starts_with('3') =>
+                        {
+                            d.variables.push(ScalarVariable {
+                                name: attribute(&e, "name").unwrap(),
+                                value_reference: attribute(&e, "valueReference")
+                                    .unwrap()
+                                    .parse()
+                                    .unwrap(),
+                                kind: match name.as_str() {
+                                    "Float64" => VariableType::Real,
+                                    "Int32" => VariableType::Integer,
+                                    "Boolean" => VariableType::Boolean,
+                                    "Enumeration" => VariableType::Enumeration,
+                                    _ => VariableType::String,
+                                },
+                                causality: attribute(&e, "causality")
+                                    .unwrap_or_else(|| "local".into()),
+                                variability: attribute(&e, "variability").unwrap_or_else(|| {
+                                    if name == "Float64" {
+                                        "continuous"
+                                    } else {
+                                        "discrete"
+                                    }
+                                    .into()
+                                }),
+                                start: attribute(&e, "start"),
+                                min: attribute(&e, "min").map(|s| s.parse().unwrap()),
+                                max: attribute(&e, "max").map(|s| s.parse().unwrap()),
+                                declared_type: attribute(&e, "declaredType"),
+                            });
+                        }
                         "Item" => {
                             let type_name = current_type.clone().expect("Item inside SimpleType");
                             match d.enumerations.iter_mut().find(|(n, _)| *n == type_name) {
@@ -164,6 +207,7 @@ impl Description {
                         }
                         "Derivatives" => in_structure_derivatives = true,
                         "Unknown" if in_structure_derivatives => d.states += 1,
+                        "ContinuousStateDerivative" => d.states += 1,
                         _ => {}
                     }
                 }

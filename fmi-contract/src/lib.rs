@@ -15,7 +15,9 @@
 // refuse: checking them is the FMU's job, so these wrappers are safe to call.
 #![allow(clippy::not_unsafe_ptr_arg_deref)]
 
+pub mod common;
 pub mod description;
+pub mod fmi3;
 pub mod library;
 pub mod log;
 pub mod random;
@@ -26,7 +28,7 @@ use std::ptr;
 
 pub use description::{Description, ScalarVariable, VariableType};
 pub use fmi_sys::fmi2::*;
-pub use library::{Library, library_path};
+pub use library::{Library, Library3, library_path};
 pub use log::{LogBook, Message};
 
 /// An FMU under test: its library and its modelDescription.xml.
@@ -342,6 +344,78 @@ impl Drop for Instance<'_> {
     }
 }
 
+impl common::Subject for Fmu {
+    type Slave<'f> = Instance<'f>;
+    fn description(&self) -> &Description {
+        &self.description
+    }
+    fn prefix(&self) -> &'static str {
+        "fmi2"
+    }
+    fn fresh(&self, name: &str) -> Instance<'_> {
+        self.instance(name, fmi2Type_fmi2CoSimulation)
+    }
+    fn started(
+        &self,
+        name: &str,
+        start: f64,
+        stop: Option<f64>,
+        parameters: &[(&str, Value)],
+    ) -> Instance<'_> {
+        let mut i = self.instance(name, fmi2Type_fmi2CoSimulation);
+        assert_eq!(i.setup(start, stop), fmi2Status_fmi2OK, "{}", i.log.dump());
+        for (name, value) in parameters {
+            assert_eq!(
+                i.set_value(name, *value),
+                fmi2Status_fmi2OK,
+                "{}",
+                i.log.dump()
+            );
+        }
+        assert_eq!(i.enter_init(), fmi2Status_fmi2OK, "{}", i.log.dump());
+        let status = i.exit_init();
+        assert!(status <= fmi2Status_fmi2Warning, "{}", i.log.dump());
+        i
+    }
+}
+
+impl common::Slave for Instance<'_> {
+    fn description(&self) -> &Description {
+        &self.fmu.description
+    }
+    fn step(&mut self, t: f64, h: f64) -> common::Status {
+        self.do_step(t, h)
+    }
+    fn set(&mut self, vr: u32, _kind: VariableType, value: Value) -> common::Status {
+        match value {
+            Value::Real(v) => self.set_real(vr, v),
+            Value::Integer(v) => self.set_integer(vr, v),
+            Value::Boolean(v) => self.set_boolean(vr, fmi2Boolean::from(v)),
+        }
+    }
+    fn values(&self) -> Vec<u64> {
+        self.all_values()
+    }
+    fn take_state(&self) -> (common::Status, *mut std::ffi::c_void) {
+        self.get_state()
+    }
+    fn restore_state(&mut self, state: *mut std::ffi::c_void) -> common::Status {
+        self.set_state(state)
+    }
+    fn release_state(&self, state: &mut *mut std::ffi::c_void) -> common::Status {
+        self.free_state(state)
+    }
+    fn serialize_state(&self, state: *mut std::ffi::c_void) -> Vec<u8> {
+        self.serialize(state)
+    }
+    fn deserialize_state(&self, bytes: &[u8]) -> (common::Status, *mut std::ffi::c_void) {
+        self.deserialize(bytes)
+    }
+    fn book(&self) -> &LogBook {
+        &self.log
+    }
+}
+
 /// Generates the contract tests of one FMU (see [`suite`]):
 ///
 /// ```ignore
@@ -413,6 +487,94 @@ macro_rules! contract_suite {
         #[ignore = "run in its own process by contract_fmu_states_are_freed_with_their_instance"]
         fn contract_fmu_states_are_freed_with_their_instance_probe() {
             $crate::suite::fmu_states_are_freed_with_their_instance(fmu());
+        }
+    };
+}
+
+/// Generates the FMI 3.0 contract tests of one FMU (see [`fmi3::suite`], [`common`] and
+/// [`fmi3::random`]), next to [`contract_suite!`] in the same `tests/contract.rs`:
+///
+/// ```ignore
+/// fmi_contract::contract_suite_fmi3! {
+///     library: "eye",
+///     description: concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/fmi3/eye.xml"),
+///     fmi2_description: concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/eye.xml"),
+///     parameters: &[],
+///     other_library: ("decay", concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/fmi3/decay.xml")),
+/// }
+/// ```
+///
+/// `fmi2_description` is the same library's FMI 2.0 description (its handles and states must
+/// be refused by the FMI 3.0 ABI); `other_library` another FMU's FMI 3.0 description.
+#[macro_export]
+macro_rules! contract_suite_fmi3 {
+    (library: $lib:expr, description: $xml:expr, fmi2_description: $xml2:expr,
+     parameters: $parameters:expr, other_library: ($other:expr, $other_xml:expr) $(,)?) => {
+        fn fmu3() -> &'static $crate::fmi3::Fmu3 {
+            static FMU: std::sync::OnceLock<$crate::fmi3::Fmu3> = std::sync::OnceLock::new();
+            FMU.get_or_init(|| $crate::fmi3::Fmu3::load($lib, std::path::Path::new($xml)))
+        }
+        fn fmu3_as_fmi2() -> $crate::Fmu {
+            $crate::Fmu::load($lib, std::path::Path::new($xml2))
+        }
+        const PARAMETERS3: &[(&str, $crate::Value)] = $parameters;
+
+        #[test]
+        fn contract3_instantiate_refuses_bad_arguments() {
+            $crate::fmi3::suite::instantiate_refuses_bad_arguments(fmu3());
+        }
+        #[test]
+        fn contract3_null_and_short_arguments_are_refused() {
+            $crate::fmi3::suite::null_and_short_arguments_are_refused(fmu3());
+        }
+        #[test]
+        fn contract3_declared_bounds_are_accepted_and_sets_are_atomic() {
+            $crate::fmi3::suite::declared_bounds_are_accepted(fmu3());
+        }
+        #[test]
+        fn contract3_forged_serialized_states_are_refused() {
+            $crate::fmi3::suite::forged_states_are_refused(fmu3(), &fmu3_as_fmi2());
+        }
+        #[test]
+        fn contract3_foreign_and_fmi2_handles_are_refused_without_reading_past_them() {
+            let other = $crate::fmi3::Fmu3::load($other, std::path::Path::new($other_xml));
+            $crate::fmi3::suite::foreign_handles_are_refused(fmu3(), &fmu3_as_fmi2(), &other);
+        }
+        #[test]
+        fn contract3_fmu_state_round_trip_through_a_fresh_instance() {
+            $crate::common::fmu_state_round_trip(fmu3(), PARAMETERS3);
+        }
+        #[test]
+        fn contract3_call_sequence_tables() {
+            $crate::fmi3::random::call_sequence_tables(fmu3(), 6);
+        }
+        #[test]
+        fn contract3_random_call_sequences() {
+            let (seed, sequences) = $crate::random::settings(200);
+            $crate::fmi3::random::random_call_sequences(fmu3(), seed, sequences, 60);
+        }
+        #[test]
+        fn contract3_large_start_times_step_contiguously() {
+            $crate::common::large_start_times_step_contiguously(fmu3(), PARAMETERS3, &[1e9, 1e12]);
+        }
+        #[test]
+        fn contract3_huge_steps_return_promptly_and_stay_bounded() {
+            $crate::common::huge_steps_return_promptly_and_stay_bounded(fmu3(), PARAMETERS3);
+        }
+        #[test]
+        fn contract3_independent_instances_on_threads() {
+            $crate::common::independent_instances_on_threads(fmu3(), PARAMETERS3);
+        }
+        #[test]
+        fn contract3_fmu_states_are_freed_with_their_instance() {
+            $crate::common::in_own_process(
+                "contract3_fmu_states_are_freed_with_their_instance_probe",
+            );
+        }
+        #[test]
+        #[ignore = "run in its own process by contract3_fmu_states_are_freed_with_their_instance"]
+        fn contract3_fmu_states_are_freed_with_their_instance_probe() {
+            $crate::common::fmu_states_are_freed_with_their_instance(fmu3(), 20_000);
         }
     };
 }

@@ -1,11 +1,12 @@
-//! `dlopen` of an FMU's shared library and every fmi2* symbol, typed by fmi-sys's `fmi2*TYPE`
-//! aliases (the standard's header).
+//! `dlopen` of an FMU's shared library and every fmi2* and fmi3* symbol, typed by fmi-sys's
+//! `fmi2*TYPE` and `fmi3*TYPE` aliases (the standards' headers).
 
 use std::ffi::{CStr, CString, c_void};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 use fmi_sys::fmi2::*;
+use fmi_sys::fmi3::*;
 
 #[cfg(not(all(
     target_os = "linux",
@@ -49,29 +50,45 @@ fn symbol<T: Unwrapped>(handle: *mut c_void, name: &str) -> Fun<T> {
     unsafe { std::mem::transmute_copy::<*mut c_void, Fun<T>>(&p) }
 }
 
+/// Defines a struct `$lib` of the functions listed, loaded from one library with `dlopen`, and
+/// its `open`, which loads each path once per process.
 macro_rules! library {
-    ($($field:ident: $ty:ident = $name:literal;)*) => {
-        /// Every fmi2* function of one loaded library.
-        pub struct Library {
+    ($(#[$meta:meta])* $lib:ident { $($field:ident: $ty:ident = $name:literal;)* }) => {
+        $(#[$meta])*
+        pub struct $lib {
             /// Where it was loaded from.
             pub path: PathBuf,
             $(#[doc = $name] pub $field: Fun<$ty>,)*
         }
 
-        impl Library {
-            fn load(path: &Path) -> Library {
+        impl $lib {
+            fn load(path: &Path) -> $lib {
                 let c_path = CString::new(path.to_str().unwrap()).unwrap();
                 // SAFETY: a NUL-terminated path; the library is never unloaded, so the
                 // function pointers stay valid.
                 let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
                 assert!(!handle.is_null(), "dlopen({}) failed: {}", path.display(), dl_error());
-                Library { path: path.to_owned(), $($field: symbol::<$ty>(handle, $name),)* }
+                $lib { path: path.to_owned(), $($field: symbol::<$ty>(handle, $name),)* }
+            }
+
+            /// The library at `path`, loaded once per process.
+            pub fn open(path: &Path) -> &'static $lib {
+                static LOADED: Mutex<Vec<&'static $lib>> = Mutex::new(Vec::new());
+                let mut loaded = LOADED.lock().unwrap_or_else(|p| p.into_inner());
+                if let Some(lib) = loaded.iter().find(|l| l.path == path) {
+                    return lib;
+                }
+                let lib: &'static $lib = Box::leak(Box::new($lib::load(path)));
+                loaded.push(lib);
+                lib
             }
         }
     };
 }
 
 library! {
+    /// Every fmi2* function of one loaded library.
+    Library {
     get_types_platform: fmi2GetTypesPlatformTYPE = "fmi2GetTypesPlatform";
     get_version: fmi2GetVersionTYPE = "fmi2GetVersion";
     set_debug_logging: fmi2SetDebugLoggingTYPE = "fmi2SetDebugLogging";
@@ -116,19 +133,88 @@ library! {
     get_event_indicators: fmi2GetEventIndicatorsTYPE = "fmi2GetEventIndicators";
     get_continuous_states: fmi2GetContinuousStatesTYPE = "fmi2GetContinuousStates";
     get_nominals_of_continuous_states: fmi2GetNominalsOfContinuousStatesTYPE = "fmi2GetNominalsOfContinuousStates";
+    }
 }
 
-impl Library {
-    /// The library at `path`, loaded once per process.
-    pub fn open(path: &Path) -> &'static Library {
-        static LOADED: Mutex<Vec<&'static Library>> = Mutex::new(Vec::new());
-        let mut loaded = LOADED.lock().unwrap_or_else(|p| p.into_inner());
-        if let Some(lib) = loaded.iter().find(|l| l.path == path) {
-            return lib;
-        }
-        let lib: &'static Library = Box::leak(Box::new(Library::load(path)));
-        loaded.push(lib);
-        lib
+library! {
+    /// Every fmi3* function of one loaded library, typed by fmi-sys's `fmi3*TYPE` aliases (the
+    /// FMI 3.0 header), loaded from the same library as its fmi2* functions.
+    Library3 {
+    get_version: fmi3GetVersionTYPE = "fmi3GetVersion";
+    set_debug_logging: fmi3SetDebugLoggingTYPE = "fmi3SetDebugLogging";
+    instantiate_model_exchange: fmi3InstantiateModelExchangeTYPE = "fmi3InstantiateModelExchange";
+    instantiate_co_simulation: fmi3InstantiateCoSimulationTYPE = "fmi3InstantiateCoSimulation";
+    instantiate_scheduled_execution: fmi3InstantiateScheduledExecutionTYPE = "fmi3InstantiateScheduledExecution";
+    free_instance: fmi3FreeInstanceTYPE = "fmi3FreeInstance";
+    enter_initialization_mode: fmi3EnterInitializationModeTYPE = "fmi3EnterInitializationMode";
+    exit_initialization_mode: fmi3ExitInitializationModeTYPE = "fmi3ExitInitializationMode";
+    enter_event_mode: fmi3EnterEventModeTYPE = "fmi3EnterEventMode";
+    terminate: fmi3TerminateTYPE = "fmi3Terminate";
+    reset: fmi3ResetTYPE = "fmi3Reset";
+    get_float32: fmi3GetFloat32TYPE = "fmi3GetFloat32";
+    get_float64: fmi3GetFloat64TYPE = "fmi3GetFloat64";
+    get_int8: fmi3GetInt8TYPE = "fmi3GetInt8";
+    get_uint8: fmi3GetUInt8TYPE = "fmi3GetUInt8";
+    get_int16: fmi3GetInt16TYPE = "fmi3GetInt16";
+    get_uint16: fmi3GetUInt16TYPE = "fmi3GetUInt16";
+    get_int32: fmi3GetInt32TYPE = "fmi3GetInt32";
+    get_uint32: fmi3GetUInt32TYPE = "fmi3GetUInt32";
+    get_int64: fmi3GetInt64TYPE = "fmi3GetInt64";
+    get_uint64: fmi3GetUInt64TYPE = "fmi3GetUInt64";
+    get_boolean: fmi3GetBooleanTYPE = "fmi3GetBoolean";
+    get_string: fmi3GetStringTYPE = "fmi3GetString";
+    get_binary: fmi3GetBinaryTYPE = "fmi3GetBinary";
+    get_clock: fmi3GetClockTYPE = "fmi3GetClock";
+    set_float32: fmi3SetFloat32TYPE = "fmi3SetFloat32";
+    set_float64: fmi3SetFloat64TYPE = "fmi3SetFloat64";
+    set_int8: fmi3SetInt8TYPE = "fmi3SetInt8";
+    set_uint8: fmi3SetUInt8TYPE = "fmi3SetUInt8";
+    set_int16: fmi3SetInt16TYPE = "fmi3SetInt16";
+    set_uint16: fmi3SetUInt16TYPE = "fmi3SetUInt16";
+    set_int32: fmi3SetInt32TYPE = "fmi3SetInt32";
+    set_uint32: fmi3SetUInt32TYPE = "fmi3SetUInt32";
+    set_int64: fmi3SetInt64TYPE = "fmi3SetInt64";
+    set_uint64: fmi3SetUInt64TYPE = "fmi3SetUInt64";
+    set_boolean: fmi3SetBooleanTYPE = "fmi3SetBoolean";
+    set_string: fmi3SetStringTYPE = "fmi3SetString";
+    set_binary: fmi3SetBinaryTYPE = "fmi3SetBinary";
+    set_clock: fmi3SetClockTYPE = "fmi3SetClock";
+    get_number_of_variable_dependencies: fmi3GetNumberOfVariableDependenciesTYPE = "fmi3GetNumberOfVariableDependencies";
+    get_variable_dependencies: fmi3GetVariableDependenciesTYPE = "fmi3GetVariableDependencies";
+    get_fmu_state: fmi3GetFMUStateTYPE = "fmi3GetFMUState";
+    set_fmu_state: fmi3SetFMUStateTYPE = "fmi3SetFMUState";
+    free_fmu_state: fmi3FreeFMUStateTYPE = "fmi3FreeFMUState";
+    serialized_fmu_state_size: fmi3SerializedFMUStateSizeTYPE = "fmi3SerializedFMUStateSize";
+    serialize_fmu_state: fmi3SerializeFMUStateTYPE = "fmi3SerializeFMUState";
+    deserialize_fmu_state: fmi3DeserializeFMUStateTYPE = "fmi3DeserializeFMUState";
+    get_directional_derivative: fmi3GetDirectionalDerivativeTYPE = "fmi3GetDirectionalDerivative";
+    get_adjoint_derivative: fmi3GetAdjointDerivativeTYPE = "fmi3GetAdjointDerivative";
+    enter_configuration_mode: fmi3EnterConfigurationModeTYPE = "fmi3EnterConfigurationMode";
+    exit_configuration_mode: fmi3ExitConfigurationModeTYPE = "fmi3ExitConfigurationMode";
+    get_interval_decimal: fmi3GetIntervalDecimalTYPE = "fmi3GetIntervalDecimal";
+    get_interval_fraction: fmi3GetIntervalFractionTYPE = "fmi3GetIntervalFraction";
+    get_shift_decimal: fmi3GetShiftDecimalTYPE = "fmi3GetShiftDecimal";
+    get_shift_fraction: fmi3GetShiftFractionTYPE = "fmi3GetShiftFraction";
+    set_interval_decimal: fmi3SetIntervalDecimalTYPE = "fmi3SetIntervalDecimal";
+    set_interval_fraction: fmi3SetIntervalFractionTYPE = "fmi3SetIntervalFraction";
+    set_shift_decimal: fmi3SetShiftDecimalTYPE = "fmi3SetShiftDecimal";
+    set_shift_fraction: fmi3SetShiftFractionTYPE = "fmi3SetShiftFraction";
+    evaluate_discrete_states: fmi3EvaluateDiscreteStatesTYPE = "fmi3EvaluateDiscreteStates";
+    update_discrete_states: fmi3UpdateDiscreteStatesTYPE = "fmi3UpdateDiscreteStates";
+    enter_continuous_time_mode: fmi3EnterContinuousTimeModeTYPE = "fmi3EnterContinuousTimeMode";
+    completed_integrator_step: fmi3CompletedIntegratorStepTYPE = "fmi3CompletedIntegratorStep";
+    set_time: fmi3SetTimeTYPE = "fmi3SetTime";
+    set_continuous_states: fmi3SetContinuousStatesTYPE = "fmi3SetContinuousStates";
+    get_continuous_state_derivatives: fmi3GetContinuousStateDerivativesTYPE = "fmi3GetContinuousStateDerivatives";
+    get_event_indicators: fmi3GetEventIndicatorsTYPE = "fmi3GetEventIndicators";
+    get_continuous_states: fmi3GetContinuousStatesTYPE = "fmi3GetContinuousStates";
+    get_nominals_of_continuous_states: fmi3GetNominalsOfContinuousStatesTYPE = "fmi3GetNominalsOfContinuousStates";
+    get_number_of_event_indicators: fmi3GetNumberOfEventIndicatorsTYPE = "fmi3GetNumberOfEventIndicators";
+    get_number_of_continuous_states: fmi3GetNumberOfContinuousStatesTYPE = "fmi3GetNumberOfContinuousStates";
+    enter_step_mode: fmi3EnterStepModeTYPE = "fmi3EnterStepMode";
+    get_output_derivatives: fmi3GetOutputDerivativesTYPE = "fmi3GetOutputDerivatives";
+    do_step: fmi3DoStepTYPE = "fmi3DoStep";
+    activate_model_partition: fmi3ActivateModelPartitionTYPE = "fmi3ActivateModelPartition";
     }
 }
 

@@ -27,6 +27,25 @@ pub struct LogBook {
 }
 
 impl LogBook {
+    /// Records one message (from either version's callback).
+    pub fn push(&self, message: Message) {
+        // A poisoned lock (a failed assertion elsewhere) must not unwind out of an extern "C" fn.
+        match self.messages.lock() {
+            Ok(mut messages) => messages.push(message),
+            Err(poisoned) => poisoned.into_inner().push(message),
+        }
+    }
+
+    /// The number of messages so far.
+    pub fn len(&self) -> usize {
+        self.messages.lock().map_or(0, |m| m.len())
+    }
+
+    /// Whether nothing was logged.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
     pub fn all(&self) -> Vec<Message> {
         self.messages.lock().unwrap().clone()
     }
@@ -150,11 +169,37 @@ unsafe extern "C" fn collect_message(
     // SAFETY: every environment we hand to fmi2Instantiate is a `&LogBook` that outlives the
     // instance (see `Instance`); it is shared, so a `&` is all that is created.
     let book = unsafe { &*environment.cast::<LogBook>() };
-    // A poisoned lock (a failed assertion elsewhere) must not unwind out of an extern "C" fn.
-    match book.messages.lock() {
-        Ok(mut messages) => messages.push(message),
-        Err(poisoned) => poisoned.into_inner().push(message),
+    book.push(message);
+}
+
+/// The FMI 3.0 logMessage callback (no varargs, no instance name: the message is passed as is),
+/// recording into the [`LogBook`] that is the instance's instanceEnvironment.
+///
+/// # Safety
+/// Called by the FMU with `environment` as given to fmi3Instantiate* (a live `&LogBook`) and
+/// strings that are NULL or NUL-terminated for the call.
+pub unsafe extern "C" fn log_message3(
+    environment: fmi_sys::fmi3::fmi3InstanceEnvironment,
+    status: fmi_sys::fmi3::fmi3Status,
+    category: fmi_sys::fmi3::fmi3String,
+    message: fmi_sys::fmi3::fmi3String,
+) {
+    let message = Message {
+        instance: String::new(),
+        status,
+        // SAFETY: the FMU passes NUL-terminated strings valid during the call.
+        category: unsafe { string(category) },
+        format: String::new(),
+        // SAFETY: as above.
+        text: unsafe { string(message) },
+    };
+    if environment.is_null() {
+        eprintln!("log message without instanceEnvironment: {message:?}");
+        return;
     }
+    // SAFETY: every environment handed to fmi3Instantiate* is a `&LogBook` that outlives the
+    // instance (see `fmi3::Instance3`).
+    unsafe { &*environment.cast::<LogBook>() }.push(message);
 }
 
 type PlainLogger = unsafe extern "C" fn(

@@ -5,150 +5,42 @@ use std::ptr;
 
 use fmi_sys::fmi2::*;
 
-use crate::{Fmu, Instance, Value, VariableType};
+use crate::{Fmu, Instance, Value, VariableType, common};
 
 const OK: fmi2Status = fmi2Status_fmi2OK;
 const ERROR: fmi2Status = fmi2Status_fmi2Error;
 
 /// The communication step of the suite's runs: the FMU's DefaultExperiment step (1 ms if none).
 pub fn step_size(fmu: &Fmu) -> f64 {
-    fmu.description.step_size.unwrap_or(1e-3)
+    common::step_size(&fmu.description)
 }
 
-/// Sets every input for communication step `k` to a value that varies from step to step
-/// (Reals around their start value, Booleans toggling every 10 steps), so that runs exercise the
-/// model's dynamics; the same `k` always gives the same inputs.
+/// [`common::drive`] on an FMI 2.0 instance.
 pub fn drive(instance: &mut Instance<'_>, k: u32) {
-    let inputs: Vec<_> = instance
-        .fmu
-        .description
-        .variables
-        .iter()
-        .filter(|v| v.causality == "input")
-        .cloned()
-        .collect();
-    for v in inputs {
-        let status = match v.kind {
-            VariableType::Real => {
-                let start: f64 = v.start.as_deref().map_or(0.0, |s| s.parse().unwrap());
-                let scale = if start == 0.0 { 1.0 } else { start };
-                let value = scale * (1.0 + 0.5 * (f64::from(k) / 7.0).sin());
-                instance.set_real(v.value_reference, value)
-            }
-            VariableType::Boolean => {
-                instance.set_boolean(v.value_reference, fmi2Boolean::from((k / 10) % 2 == 1))
-            }
-            _ => OK,
-        };
-        assert_eq!(
-            status,
-            OK,
-            "drive {} at step {k}: {}",
-            v.name,
-            instance.log.dump()
-        );
-    }
+    common::drive(instance, k)
 }
 
-/// Steps `instance` from step `k0` (at `t`, the FMU's time) for `n` steps with [`drive`];
-/// returns the time reached and every variable after each step.
-pub fn run(instance: &mut Instance<'_>, k0: u32, mut t: f64, n: u32) -> (f64, Vec<Vec<u64>>) {
-    let h = step_size(instance.fmu);
-    let mut trajectory = Vec::new();
-    for k in k0..k0 + n {
-        drive(instance, k);
-        let status = instance.do_step(t, h);
-        assert!(
-            status <= fmi2Status_fmi2Warning,
-            "step {k} at t = {t}: {}",
-            instance.log.dump()
-        );
-        t += h;
-        trajectory.push(instance.all_values());
-    }
-    (t, trajectory)
+/// [`common::run`] on an FMI 2.0 instance.
+pub fn run(instance: &mut Instance<'_>, k0: u32, t: f64, n: u32) -> (f64, Vec<Vec<u64>>) {
+    common::run(instance, k0, t, n)
 }
 
 /// Every value inside a variable's declared [min, max] is accepted by its setter before
 /// initialization, and the next value outside is refused (the XML and the binary agree); NaN and
 /// infinities are refused with a message naming the variable and its rule.
 pub fn declared_bounds_are_accepted(fmu: &Fmu) {
-    let d = &fmu.description;
-    for v in d.variables.iter().filter(|v| v.settable()) {
-        let vr = v.value_reference;
-        let mut inside: Vec<Value> = Vec::new();
-        let mut outside: Vec<Value> = Vec::new();
-        match v.kind {
-            VariableType::Real => {
-                for bound in [v.min, v.max].into_iter().flatten() {
-                    inside.push(Value::Real(bound));
-                }
-                if let Some(min) = v.min {
-                    outside.push(Value::Real(min.next_down()));
-                }
-                if let Some(max) = v.max {
-                    outside.push(Value::Real(max.next_up()));
-                }
-                if let (Some(min), Some(max)) = (v.min, v.max) {
-                    inside.push(Value::Real(min + (max - min) / 3.0));
-                }
-            }
-            VariableType::Integer => {
-                let (min, max) = (v.min.map(|m| m as i32), v.max.map(|m| m as i32));
-                inside.extend(min.into_iter().chain(max).map(Value::Integer));
-                outside.extend(min.and_then(|m| m.checked_sub(1)).map(Value::Integer));
-                outside.extend(max.and_then(|m| m.checked_add(1)).map(Value::Integer));
-            }
-            VariableType::Enumeration => {
-                let n = d.items(v) as i32;
-                inside.extend((1..=n).map(Value::Integer));
-                outside.extend([Value::Integer(0), Value::Integer(n + 1)]);
-            }
-            VariableType::Boolean => {
-                inside.extend([Value::Boolean(false), Value::Boolean(true)]);
-            }
-            VariableType::String => {}
-        }
-        for (value, expected) in inside
-            .iter()
-            .map(|x| (x, OK))
-            .chain(outside.iter().map(|x| (x, ERROR)))
-        {
-            let mut i = fmu.instance("bounds", fmi2Type_fmi2CoSimulation);
-            let status = match *value {
-                Value::Real(x) => i.set_real(vr, x),
-                Value::Integer(x) => i.set_integer(vr, x),
-                Value::Boolean(x) => i.set_boolean(vr, fmi2Boolean::from(x)),
-            };
-            assert_eq!(
-                status,
-                expected,
-                "{} = {value:?} (declared min {:?}, max {:?}); log:\n{}",
-                v.name,
-                v.min,
-                v.max,
-                i.log.dump()
-            );
-        }
+    common::declared_bounds_are_accepted(fmu);
+    for v in fmu.description.variables.iter().filter(|v| v.settable()) {
         if v.kind == VariableType::Boolean {
             let mut i = fmu.instance("bounds", fmi2Type_fmi2CoSimulation);
             assert_eq!(
-                i.set_boolean(vr, 2),
+                i.set_boolean(v.value_reference, 2),
                 ERROR,
                 "{} = 2 is no fmi2Boolean",
                 v.name
             );
             let rule = "fmi2True (1) or fmi2False (0)";
             i.log.assert_logged(ERROR, &[&v.name, "rejected", rule]);
-        }
-        if v.kind == VariableType::Real {
-            // Never a NaN or an infinity, and the refusal names the variable and the rule.
-            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-                let mut i = fmu.instance("bounds", fmi2Type_fmi2CoSimulation);
-                assert_eq!(i.set_real(vr, bad), ERROR, "{} = {bad}", v.name);
-                let needle = format!("{} = {bad} rejected", v.name);
-                i.log.assert_logged(ERROR, &[&needle, "finite"]);
-            }
         }
     }
 }
@@ -235,13 +127,13 @@ pub fn instantiate_refuses_bad_arguments(fmu: &Fmu) {
 
 /// Two pages, the second inaccessible: a pointer to the last `len` bytes of the first page is a
 /// "handle" whose every byte beyond `len` faults when read.
-struct GuardedBytes {
+pub(crate) struct GuardedBytes {
     base: *mut libc::c_void,
     page: usize,
 }
 
 impl GuardedBytes {
-    fn new() -> GuardedBytes {
+    pub(crate) fn new() -> GuardedBytes {
         // SAFETY: sysconf has no preconditions.
         let page = unsafe { libc::sysconf(libc::_SC_PAGESIZE) } as usize;
         // SAFETY: an anonymous private mapping of two pages; checked below.
@@ -263,7 +155,7 @@ impl GuardedBytes {
     }
 
     /// A pointer to the last 8 bytes before the guard page, holding `tag`.
-    fn last_word(&self, tag: u64) -> *mut libc::c_void {
+    pub(crate) fn last_word(&self, tag: u64) -> *mut libc::c_void {
         // SAFETY: page - 8 .. page lies in the accessible first page.
         unsafe {
             let p = self.base.cast::<u8>().add(self.page - 8);
@@ -491,229 +383,31 @@ pub fn foreign_and_stray_handles_are_refused(fmu: &Fmu, other: &Fmu) {
 /// outputs bit for bit then and over the 50 following steps as the uninterrupted run; restoring
 /// the unserialized state into the original instance does too.
 pub fn fmu_state_round_trip(fmu: &Fmu, parameters: &[(&str, Value)]) {
-    if !fmu.description.can_serialize_state {
-        return;
-    }
-    let mut a = fmu.initialized("original", parameters);
-    let (t_mid, _) = run(&mut a, 0, 0.0, 200);
-    let (status, mut state) = a.get_state();
-    assert_eq!(status, OK, "{}", a.log.dump());
-    let bytes = a.serialize(state);
-    let now = a.all_values();
-    let (_, later) = run(&mut a, 200, t_mid, 50);
-
-    let mut b = fmu.instance("fresh", fmi2Type_fmi2CoSimulation);
-    let (status, mut restored) = b.deserialize(&bytes);
-    assert_eq!(status, OK, "{}", b.log.dump());
-    assert_eq!(b.set_state(restored), OK, "{}", b.log.dump());
-    assert_eq!(
-        b.all_values(),
-        now,
-        "every variable right after the restore"
-    );
-    let (_, b_later) = run(&mut b, 200, t_mid, 50);
-    assert_eq!(
-        b_later, later,
-        "every variable over the 50 steps after the restore"
-    );
-
-    assert_eq!(a.set_state(state), OK);
-    assert_eq!(a.all_values(), now);
-    let (_, again) = run(&mut a, 200, t_mid, 50);
-    assert_eq!(
-        again, later,
-        "after fmi2SetFMUstate into the original instance"
-    );
-    assert_eq!(a.free_state(&mut state), OK);
-    assert_eq!(b.free_state(&mut restored), OK);
-    assert!(state.is_null() && restored.is_null());
+    common::fmu_state_round_trip(fmu, parameters)
 }
 
-/// Hosts that start at a large time (a Unix-epoch start time, 1.7e9 s, or 1e12 s) and compute
-/// each communication point as t0 + n·h, passing the fixed step size h = 1 ms, step 1000 times
-/// up to a stopTime of t0 + 1000·h: the FMU's time check allows for the rounding of
-/// an f64 at that magnitude. A step that starts 500 s away from the FMU's time at 1e12 s (issue
-/// 7's defect 4) is still refused and loses nothing.
+/// [`common::large_start_times_step_contiguously`] from a Unix-epoch start time, 1.7e9 s, and
+/// 1e12 s.
 pub fn large_start_times_step_contiguously(fmu: &Fmu, parameters: &[(&str, Value)]) {
-    let h = 1e-3;
-    for t0 in [1.7e9, 1e12] {
-        let n = 1000;
-        let mut i = fmu.instance("large start", fmi2Type_fmi2CoSimulation);
-        assert_eq!(
-            i.setup(t0, Some(t0 + f64::from(n) * h)),
-            OK,
-            "{}",
-            i.log.dump()
-        );
-        for (name, value) in parameters {
-            assert_eq!(i.set_value(name, *value), OK, "{}", i.log.dump());
-        }
-        assert_eq!(i.enter_init(), OK, "{}", i.log.dump());
-        assert!(i.exit_init() <= fmi2Status_fmi2Warning, "{}", i.log.dump());
-        for k in 0..n {
-            let t = t0 + f64::from(k) * h;
-            let status = i.do_step(t, h);
-            assert!(
-                status <= fmi2Status_fmi2Warning,
-                "t0 = {t0}: step {k} at {t} s refused: {}",
-                i.log.dump()
-            );
-        }
-        if t0 == 1e12 {
-            let before = i.all_values();
-            let t = t0 + f64::from(n) * h;
-            let mut j = fmu.instance("jump", fmi2Type_fmi2CoSimulation);
-            assert_eq!(j.setup(t0, None), OK);
-            assert_eq!(j.enter_init(), OK);
-            assert!(j.exit_init() <= fmi2Status_fmi2Warning);
-            assert_eq!(
-                j.do_step(t0 + 500.0, h),
-                ERROR,
-                "a step 500 s ahead at 1e12 s"
-            );
-            assert_eq!(
-                i.do_step(t + 500.0, h),
-                ERROR,
-                "a step 500 s ahead at 1e12 s"
-            );
-            assert_eq!(i.all_values(), before, "the refused step lost nothing");
-        }
-    }
+    common::large_start_times_step_contiguously(fmu, parameters, &[1.7e9, 1e12])
 }
 
-/// A huge communication step (1e4 s, 1e300 s) after a few ordinary steps returns within
-/// [`crate::random::CALL_LIMIT`] and is either refused or discarded with every variable kept, or
-/// accepted with every Real variable finite and within its declared [min, max] (a fixed-substep
-/// explicit method that returned fmi2OK with x = -19999 after DoStep(0, 1e4) is caught here).
+/// [`common::huge_steps_return_promptly_and_stay_bounded`].
 pub fn huge_steps_return_promptly_and_stay_bounded(
     fmu: &'static Fmu,
     parameters: &'static [(&'static str, Value)],
 ) {
-    for huge in [1e4, 1e300] {
-        let (sender, receiver) = std::sync::mpsc::channel();
-        std::thread::spawn(move || {
-            let mut i = fmu.initialized("huge step", parameters);
-            let (t, _) = run(&mut i, 0, 0.0, 5);
-            let before = i.all_values();
-            let status = i.do_step(t, huge);
-            let _ = sender.send((status, before, i.all_values(), i.log.dump()));
-        });
-        let (status, before, after, log) = receiver
-            .recv_timeout(crate::random::CALL_LIMIT)
-            .unwrap_or_else(|_| {
-                panic!(
-                    "fmi2DoStep(h = {huge:e}) did not return within {:?}",
-                    crate::random::CALL_LIMIT
-                )
-            });
-        if status > fmi2Status_fmi2Warning {
-            assert_eq!(
-                after, before,
-                "h = {huge:e}: status {status} changed the variables"
-            );
-            continue;
-        }
-        let variables = &fmu.description.variables;
-        for (v, bits) in variables.iter().zip(&after) {
-            if v.kind != VariableType::Real {
-                continue;
-            }
-            let x = f64::from_bits(*bits);
-            let inside = x.is_finite()
-                && v.min.is_none_or(|min| x >= min)
-                && v.max.is_none_or(|max| x <= max);
-            assert!(
-                inside,
-                "fmi2DoStep(h = {huge:e}) returned {status} with {} = {x} (declared [{:?}, {:?}]); \
-                 log:\n{log}",
-                v.name, v.min, v.max
-            );
-        }
-    }
+    common::huge_steps_return_promptly_and_stay_bounded(fmu, parameters)
 }
 
-/// Independent instances on four threads, each running the suite's drive, produce bit for bit
-/// the trajectory of the same run alone on this thread (no shared state between instances).
+/// [`common::independent_instances_on_threads`].
 pub fn independent_instances_on_threads(fmu: &Fmu, parameters: &[(&str, Value)]) {
-    let alone = run(&mut fmu.initialized("alone", parameters), 0, 0.0, 100).1;
-    std::thread::scope(|scope| {
-        let runs: Vec<_> = (0..4)
-            .map(|i| {
-                scope.spawn(move || {
-                    let mut instance = fmu.initialized(&format!("thread {i}"), parameters);
-                    run(&mut instance, 0, 0.0, 100).1
-                })
-            })
-            .collect();
-        for (i, handle) in runs.into_iter().enumerate() {
-            assert!(
-                handle.join().unwrap() == alone,
-                "thread {i} differs from the run alone"
-            );
-        }
-    });
+    common::independent_instances_on_threads(fmu, parameters)
 }
 
-/// Runs the ignored test `name` of this test executable in a process of its own (for
-/// measurements of the whole process, such as its resident memory).
-pub fn in_own_process(name: &str) {
-    let exe = std::env::current_exe().expect("current_exe");
-    let output = std::process::Command::new(exe)
-        .args([
-            name,
-            "--exact",
-            "--ignored",
-            "--test-threads=1",
-            "--nocapture",
-        ])
-        .output()
-        .expect("run the test executable");
-    let text = format!(
-        "{}{}",
-        String::from_utf8_lossy(&output.stdout),
-        String::from_utf8_lossy(&output.stderr)
-    );
-    println!("{text}");
-    assert!(
-        output.status.success(),
-        "{name} failed in its own process:\n{text}"
-    );
-    assert!(text.contains("1 passed"), "{name} did not run:\n{text}");
-}
+pub use common::{in_own_process, resident_bytes};
 
-/// Resident set size of this process, bytes (Linux /proc/self/statm).
-pub fn resident_bytes() -> u64 {
-    let statm = std::fs::read_to_string("/proc/self/statm").expect("/proc/self/statm");
-    let pages: u64 = statm.split_whitespace().nth(1).unwrap().parse().unwrap();
-    // SAFETY: sysconf has no preconditions.
-    pages * unsafe { libc::sysconf(libc::_SC_PAGESIZE) } as u64
-}
-
-/// fmi2FreeInstance frees the FMU states the host did not free (FMI 2.0 §2.1.5: it frees all
-/// the memory the instance allocated): 50,000 instances that each make two FMU states and are
-/// freed without fmi2FreeFMUstate leave the resident memory within 2 MiB (a leak of even 40
-/// bytes per state would add 4 MB). Meant to run in its own process ([`in_own_process`]).
+/// [`common::fmu_states_are_freed_with_their_instance`] over 50,000 instances.
 pub fn fmu_states_are_freed_with_their_instance(fmu: &Fmu) {
-    let churn = |n: u32| {
-        for _ in 0..n {
-            let i = fmu.instance("churn", fmi2Type_fmi2CoSimulation);
-            for _ in 0..2 {
-                let (status, _) = i.get_state();
-                assert_eq!(status, OK);
-            }
-        }
-    };
-    churn(2_000);
-    let before = resident_bytes();
-    churn(50_000);
-    let after = resident_bytes();
-    let growth = after.saturating_sub(before);
-    println!(
-        "{}: RSS {before} -> {after} bytes over 50,000 instances with 2 unfreed FMU states each",
-        fmu.description.model_identifier
-    );
-    assert!(
-        growth < 2 << 20,
-        "RSS grew by {growth} bytes: FMU states leak at fmi2FreeInstance"
-    );
+    common::fmu_states_are_freed_with_their_instance(fmu, 50_000)
 }

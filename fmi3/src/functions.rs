@@ -74,9 +74,9 @@ pub const ENTER_INITIALIZATION_MODE: Function =
 /// fmi3ExitInitializationMode.
 pub const EXIT_INITIALIZATION_MODE: Function =
     f("fmi3ExitInitializationMode", Both, &[InitializationMode]);
-/// fmi3EnterEventMode (Model Exchange; Co-Simulation has no event mode here).
-pub const ENTER_EVENT_MODE: Function =
-    f("fmi3EnterEventMode", Me, &[EventMode, ContinuousTimeMode]);
+/// fmi3EnterEventMode (Model Exchange, from Continuous-Time Mode only: FMI 3.0 §3.2, as the
+/// Reference-FMUs' mask; Co-Simulation has no event mode here).
+pub const ENTER_EVENT_MODE: Function = f("fmi3EnterEventMode", Me, &[ContinuousTimeMode]);
 /// fmi3Terminate.
 pub const TERMINATE: Function = f(
     "fmi3Terminate",

@@ -1,6 +1,6 @@
-//! The FMI 2.0 contract suite of the workspace (fmi-contract) on saccade_generator.fmu's
-//! library, with a 40 deg saccade and the antagonist floor on (the FMU state must keep the time
-//! and the Boolean).
+//! The FMI 2.0 and FMI 3.0 contract suites of the workspace (fmi-contract) on
+//! saccade_generator.fmu's library, with a 40 deg saccade and the antagonist floor on (the FMU
+//! state must keep the time and the Boolean).
 
 use fmi_contract::Value;
 
@@ -9,6 +9,14 @@ fmi_contract::contract_suite! {
     description: concat!(env!("CARGO_MANIFEST_DIR"), "/../modelDescription/saccade_generator.xml"),
     parameters: &[("amplitude", Value::Real(40.0)), ("antagonist_floor", Value::Boolean(true))],
     other_library: ("eye", concat!(env!("CARGO_MANIFEST_DIR"), "/../modelDescription/eye.xml")),
+}
+
+fmi_contract::contract_suite_fmi3! {
+    library: "saccade_generator",
+    description: concat!(env!("CARGO_MANIFEST_DIR"), "/../modelDescription/fmi3/saccade_generator.xml"),
+    fmi2_description: concat!(env!("CARGO_MANIFEST_DIR"), "/../modelDescription/saccade_generator.xml"),
+    parameters: &[("amplitude", Value::Real(40.0)), ("antagonist_floor", Value::Boolean(true))],
+    other_library: ("eye", concat!(env!("CARGO_MANIFEST_DIR"), "/../modelDescription/fmi3/eye.xml")),
 }
 
 /// Defect 8 of issue 7, as reported: a 40 deg saccade with the antagonist floor, stepped to
