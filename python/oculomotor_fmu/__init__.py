@@ -7,6 +7,13 @@ modelDescription.xml declares them), ``master`` (the in-process coupling master)
 (``cli``): ``saccade`` (one saccade: CSV, PNG, printed metrics), ``figures`` (the seed's
 figures and the main sequence), ``sweep`` (parameter grids on Dask), ``ssp_command`` (an SSP
 with one saccade's parameters bound).
+
+``fmu_path("eye", fmi=2)`` is the path of an FMU packaged in the wheel
+(scripts/build-wheel.sh), ``packaged_fmu_dir()`` the directory of them all.
 """
 
 __version__ = "0.1.0"
+
+from .fmus import fmu_path, packaged_fmu_dir  # noqa: E402  (the packaged FMUs of a wheel)
+
+__all__ = ["fmu_path", "packaged_fmu_dir", "__version__"]

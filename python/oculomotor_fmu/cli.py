@@ -13,7 +13,8 @@ from pathlib import Path
 
 from . import figures, fit, saccade, scanpath, ssp_command, sweep
 from .errors import CommandError
-from .fmus import DEFAULT_FMU_DIR, MissingFmuError
+from .fmus import MissingFmuError, resolve_fmu_dir
+from .master import FmuError
 from .parameters import ParameterError
 
 #: The subcommands, in the order of --help.
@@ -31,10 +32,11 @@ def parser() -> argparse.ArgumentParser:
     for module in COMMANDS:
         p = sub.add_parser(module.NAME, help=module.HELP, description=module.__doc__,
                            formatter_class=argparse.RawDescriptionHelpFormatter)
-        p.add_argument("--fmu-dir", type=Path, default=DEFAULT_FMU_DIR,
-                       help="directory with eye.fmu, saccade_generator.fmu and saccade.ssp "
-                            f"(default {DEFAULT_FMU_DIR}, as `cargo run --release -p "
-                            "fmu-build` writes it)")
+        p.add_argument("--fmu-dir", type=Path, default=None,
+                       help="directory with eye.fmu, saccade_generator.fmu, saccade.ssp and "
+                            "fmi3/, as `cargo run --release -p fmu-build` writes it (default: "
+                            "target/fmu when the working directory has one, else the FMUs "
+                            "packaged in the wheel)")
         module.add_arguments(p)
         p.set_defaults(run=module.run)
     return top
@@ -42,9 +44,14 @@ def parser() -> argparse.ArgumentParser:
 
 def main(argv=None) -> int:
     args = parser().parse_args(argv)
+    args.fmu_dir, why = resolve_fmu_dir(args.fmu_dir)
+    if why != "default":
+        from .fmus import fmu_directory
+        used = fmu_directory(args.fmu_dir, getattr(args, "fmi", 2))
+        print(f"FMUs: {used.resolve()} ({why})")
     try:
         return args.run(args)
-    except (MissingFmuError, ParameterError, CommandError) as e:
+    except (MissingFmuError, ParameterError, CommandError, FmuError) as e:
         print(f"oculomotor-fmu {args.command}: error: {e}", file=sys.stderr)
         return 2
 

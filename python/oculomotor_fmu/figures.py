@@ -192,7 +192,7 @@ def plot(numbers: dict, traces: dict, out_dir: Path) -> list[Path]:
         m = traces[("fig6", -a)]
         ax.plot(r["theta"], r["theta_dot"], color=color, label=f"{a:g}°")
         ax.plot(-m["theta"], -m["theta_dot"], color="k", ls=":", lw=1,
-                label=f"−{a:g}°, mirrored" if a == 10.0 else None)
+                label=f"−{a:g}°, mirrored (−θ, −θ̇)")
     ax.set_xlabel("θ (deg)")
     ax.set_ylabel("θ̇ (deg/s)")
     ax.set_title("Seed Fig. 6: phase portraits of 10° and 30° saccades")
@@ -202,8 +202,10 @@ def plot(numbers: dict, traces: dict, out_dir: Path) -> list[Path]:
 
     # Fig. 7
     fig, ax = plt.subplots(2, 1, sharex=True, figsize=(7, 7))
-    for name, style, label in (("nominal", dict(color="k"), "nominal (B_m = 0.02, B = 0.06)"),
-                               ("Bm0_B0.006", dict(color="C3"), "B_m = 0, B = 0.006")):
+    for name, style, label in (("nominal", dict(color="k"),
+                                "nominal (B_m = 0.02, B = 0.06 gf·s/deg)"),
+                               ("Bm0_B0.006", dict(color="C3"),
+                                "B_m = 0, B = 0.006 gf·s/deg")):
         r = traces[("fig7", name)]
         ax[0].plot(r["time"] * 1e3, r["theta"], label=label, **style)
         ax[1].plot(r["time"] * 1e3, r["theta_dot"], **style)
@@ -267,9 +269,11 @@ def make_figures(fmus: FmuFiles, out_dir: Path, step: float = 1e-4) -> dict:
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--out-dir", type=Path, default=Path("target") / "figures")
+    p.add_argument("--out-dir", type=Path, default=Path("target") / "figures",
+                   help="where the PNGs and figures.json go (default target/figures)")
     p.add_argument("--step", type=float, default=1e-4,
-                   help="communication step of the coupled system, s (default 1e-4)")
+                   help="communication step of the coupled system, s (default 1e-4, as "
+                        "saccade and sweep)")
 
 
 def run(args) -> int:
@@ -281,12 +285,21 @@ def run(args) -> int:
         print(f"  {w:>2} ms: peak {n['peak_velocity']:6.1f} deg/s, fast phase ends at "
               f"{n['theta_fast_phase_end']:6.3f} deg, final {n['theta_final']:.3f} deg, "
               f"undershoot {n['undershoot']:+.3f}, overshoot {n['overshoot']:.3f} deg")
-    print("Fig. 6:")
+    print("Fig. 6 (phase portraits; mirror error = max |theta(A) + theta(-A)|, "
+          "|F_t1(A) - F_t2(-A)|):")
     for k, n in numbers["fig6"].items():
-        print(f"  {k}: {n}")
-    print("Fig. 7:")
+        if k.startswith("mirror_error_"):
+            print(f"  mirror error {k.split('_')[-1]:>3} deg: {n:.3g}")
+        else:
+            print(f"  {k:>3} deg: peak {n['peak_velocity']:7.1f} deg/s, duration "
+                  f"{n['duration_ms']:5.1f} ms, theta {n['theta_0.3s']:7.3f} deg at 0.3 s")
+    print("Fig. 7 (10 deg; B_m, B in gf.s/deg):")
     for k, n in numbers["fig7"].items():
-        print(f"  {k}: {n}")
+        name = "nominal (B_m = 0.02, B = 0.06)" if k == "nominal" else "B_m = 0, B = 0.006"
+        hz = f", about {n['frequency_hz']:.0f} Hz" if n["frequency_hz"] else ""
+        print(f"  {name}: peak {n['peak_velocity']:.1f} deg/s, min {n['min_velocity']:.1f} "
+              f"deg/s, max theta {n['max_theta']:.3f} deg, {n['velocity_reversals']} "
+              f"velocity reversals{hz}")
     ms = numbers["main_sequence"]
     print("Main sequence (amplitude: peak velocity deg/s, duration ms; seed | cap):")
     for seed, cap in zip(ms["seed"], ms["cap250"]):

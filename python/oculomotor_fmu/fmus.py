@@ -1,7 +1,12 @@
 """Where the FMUs are: the directory that `cargo run --release -p fmu-build` writes
 (``target/fmu`` of the repository) holds the FMI 2.0 ``eye.fmu``, ``saccade_generator.fmu``
 and ``saccade.ssp``, and its subdirectory ``fmi3`` the FMI 3.0 ``eye.fmu`` and
-``saccade_generator.fmu`` (the same binaries, which export both APIs)."""
+``saccade_generator.fmu`` (the same binaries, which export both APIs).
+
+A wheel built by ``scripts/build-wheel.sh`` carries a copy of that directory as package data
+(``oculomotor_fmu/fmu``): ``fmu_path("eye", fmi=2)`` and ``packaged_fmu_dir()`` return its
+files. The subcommands take, in this order: ``--fmu-dir`` when given, ``target/fmu`` in the
+working directory when it holds eye.fmu, the packaged FMUs (``resolve_fmu_dir``)."""
 
 from __future__ import annotations
 
@@ -10,6 +15,12 @@ from pathlib import Path
 
 #: The default of every subcommand's --fmu-dir (relative to the working directory).
 DEFAULT_FMU_DIR = Path("target") / "fmu"
+
+#: Where a wheel keeps its copy of fmu-build's output, inside the package.
+PACKAGED_FMU_DIR = Path(__file__).resolve().parent / "fmu"
+
+#: The FMUs a wheel carries (both FMI versions) and the SSP (FMI 2.0).
+PACKAGED_FMUS = ("eye", "saccade_generator")
 
 #: The FMI versions the tools run (--fmi), and the subdirectory of --fmu-dir of each.
 FMI_VERSIONS = (2, 3)
@@ -71,6 +82,49 @@ def fmu_directory(directory: Path | str = DEFAULT_FMU_DIR, fmi: int = 2) -> Path
     if fmi not in FMI_SUBDIRECTORY:
         raise ValueError(f"FMI version {fmi!r}: the FMUs are FMI 2.0 or 3.0 (2 or 3)")
     return Path(directory) / FMI_SUBDIRECTORY[fmi]
+
+
+def packaged_fmu_dir() -> Path | None:
+    """The FMUs packaged with this installation of oculomotor_fmu (a wheel built by
+    scripts/build-wheel.sh), or None (an editable install from the checkout has none)."""
+    return PACKAGED_FMU_DIR if (PACKAGED_FMU_DIR / "eye.fmu").is_file() else None
+
+
+def fmu_path(name: str = "eye", fmi: int = 2) -> Path:
+    """The path of a packaged FMU: ``name`` "eye" or "saccade_generator" (or "saccade.ssp"
+    / "ssp" for the SSP, FMI 2.0 only) of FMI version ``fmi`` (2 or 3), e.g.
+    ``fmu_path("eye", fmi=3)``. MissingFmuError when this installation has no packaged FMUs
+    (an editable install: use the checkout's target/fmu)."""
+    directory = packaged_fmu_dir()
+    if directory is None:
+        raise MissingFmuError(
+            f"this installation of oculomotor_fmu has no packaged FMUs ({PACKAGED_FMU_DIR} "
+            "is empty): install the wheel of scripts/build-wheel.sh, or use the checkout's "
+            f"target/fmu (`{BUILD_COMMAND}`)")
+    if name in ("ssp", "saccade.ssp"):
+        if fmi != 2:
+            raise ValueError("saccade.ssp holds the FMI 2.0 FMUs only (fmi=2)")
+        return require(directory / "saccade.ssp")
+    name = name[:-4] if name.endswith(".fmu") else name
+    if name not in PACKAGED_FMUS:
+        raise ValueError(f"FMU {name!r}: the packaged FMUs are {', '.join(PACKAGED_FMUS)}")
+    return require(fmu_directory(directory, fmi) / f"{name}.fmu")
+
+
+def resolve_fmu_dir(explicit: Path | str | None) -> tuple[Path, str]:
+    """The fmu-build output directory a subcommand uses and why: ``explicit`` (--fmu-dir)
+    when given; else ``target/fmu`` of the working directory when it holds eye.fmu; else
+    the packaged FMUs; else ``target/fmu`` (whose absence FmuFiles.at reports, naming the
+    build command)."""
+    if explicit is not None:
+        return Path(explicit), "--fmu-dir"
+    if (DEFAULT_FMU_DIR / "eye.fmu").is_file():
+        return DEFAULT_FMU_DIR, "target/fmu in the working directory"
+    packaged = packaged_fmu_dir()
+    if packaged is not None:
+        from . import __version__
+        return packaged, f"packaged with oculomotor_fmu {__version__}"
+    return DEFAULT_FMU_DIR, "default"
 
 
 def add_fmi_argument(p) -> None:

@@ -283,6 +283,12 @@ def read_main_sequence(path: Path) -> MainSequenceData:
     rows = list(csv.reader([line for _, line in lines]))
     header = [h.strip() for h in rows[0]]
     missing = [c for c in REQUIRED_COLUMNS if c not in header]
+    if missing and len(header) == 1 and any(d in header[0] for d in ";\t|"):
+        delimiter = next(d for d in ";\t|" if d in header[0])
+        raise MainSequenceError(
+            f"{path}: the header {header[0]!r} is separated by {delimiter!r}; write the file "
+            "with commas (CSV, e.g. a spreadsheet's 'CSV (comma delimited)'), the decimal "
+            "point a '.'")
     if missing:
         raise MainSequenceError(
             f"{path}: missing column(s) {', '.join(missing)} (the header has "
@@ -315,11 +321,13 @@ def read_main_sequence(path: Path) -> MainSequenceData:
     if bad.size:
         raise MainSequenceError(f"{path}: amplitude {bad[0]:g} deg is outside (0, 50] deg "
                                 "(the generator's range; a negative saccade is the mirror)")
-    for c in ("peak_velocity_sd", "duration_sd", "peak_velocity", "duration_ms"):
-        if c in data and np.any(data[c] <= 0):
-            raise MainSequenceError(f"{path}: {c} must be positive")
     # one row per amplitude: rows repeating one are not independent points of the fit
     numbers = [n for n, _ in lines[1:]]
+    for c in ("peak_velocity_sd", "duration_sd", "peak_velocity", "duration_ms"):
+        if c in data and np.any(data[c] <= 0):
+            k = int(np.flatnonzero(data[c] <= 0)[0])
+            raise MainSequenceError(f"{path}, line {numbers[k]}: {c} = {data[c][k]:g} must "
+                                    "be positive")
     for a in np.unique(data["amplitude"]):
         on = [numbers[k] for k in np.flatnonzero(data["amplitude"] == a)]
         if len(on) > 1:
@@ -669,13 +677,16 @@ def draw_literature(ax, points: list[LiteraturePoint]) -> None:
 def draw_data(ax, data: MainSequenceData) -> None:
     """The measured means +- SD of a fit's data file on the peak-velocity (ax[0]) and duration
     (ax[1]) axes."""
+    name = Path(data.source).name
     ax[0].errorbar(data.amplitude, data.peak_velocity,
                    yerr=data.peak_velocity_sd, fmt="o", color="C2", capsize=4,
-                   label="data mean ± SD, deg/s" if data.peak_velocity_sd is not None
-                   else "data, deg/s")
+                   label=f"{name}: mean ± SD, deg/s" if data.peak_velocity_sd is not None
+                   else f"{name}, deg/s")
     if data.duration_ms is not None:
         ax[1].errorbar(data.amplitude, data.duration_ms, yerr=data.duration_sd, fmt="o",
-                       color="C2", capsize=4, label="data mean ± SD, ms")
+                       color="C2", capsize=4,
+                       label=f"{name}: mean ± SD, ms" if data.duration_sd is not None
+                       else f"{name}, ms")
     else:
         amps = np.linspace(1, 50, 50)
         ax[1].fill_between(amps, 2.2 * amps + 21, 2.7 * amps + 23, color="C2", alpha=0.25,

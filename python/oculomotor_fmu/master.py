@@ -28,6 +28,13 @@ class FmuError(RuntimeError):
     """An FMU refused a call or discarded a step; the message holds what the FMU logged."""
 
 
+def refusal(error: Exception, *slaves: "Slave") -> FmuError:
+    """An FmuError whose message is the FMUs' own reason (what ``slaves`` logged, warnings
+    and errors, whitespace collapsed) followed by the call that failed."""
+    logged = [" ".join(m.split()) for s in slaves for m in s.logged()]
+    return FmuError("; ".join([*logged, f"({error})"]) if logged else str(error))
+
+
 STATUS_LABELS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
 
 
@@ -252,7 +259,10 @@ def generator_values(generator_fmu: Path, amplitude: float, names: Iterable[str]
     parameter), read after its initialization with ``amplitude`` and ``options``."""
     generator = _generator(generator_fmu)
     names = list(names) if names is not None else generator.names("calculatedParameter", "Real")
-    generator.start({"amplitude": amplitude, **options})
+    try:
+        generator.start({"amplitude": amplitude, **options})
+    except Exception as e:
+        raise refusal(e, generator) from e
     values = dict(zip(names, generator.get(names)))
     generator.fmu.terminate()
     return values
@@ -367,8 +377,7 @@ class CoupledSaccade:
             schedule = self._schedule(targets, step_size) if targets is not None else None
             return self._simulate(stop_time, step_size, schedule, generator_outputs)
         except Exception as e:
-            logged = self.generator.logged() + self.eye.logged()
-            raise FmuError("; ".join([str(e), *logged])) from e
+            raise refusal(e, self.generator, self.eye) from e
 
     def _schedule(self, targets, step_size: float) -> dict[int, float]:
         """{communication point index: target value}: each (time, value) at the first point

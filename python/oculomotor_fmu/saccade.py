@@ -6,10 +6,13 @@ The generator runs law = human (the burst generator, docs/human-saccades.md) unl
 `--set law=seed` asks for the paper's pulse-step (the FMU's own start value). libcosim cannot
 set FMI 2.0 Enumerations such as `law`, so `--tool libcosim` runs only with `--set law=seed`.
 
-Writes OUT_DIR/saccade_<A>deg_<LAW>.csv (time, theta, theta_dot, F_t1, F_t2, a1, a2, N1, N2)
-and OUT_DIR/saccade_<A>deg_<LAW>.png (angle, velocity and tendon forces against time), then
-prints the law, the time constants, peak velocity, duration (5 % of peak velocity) and final
-angle.
+Writes OUT_DIR/saccade_<A>deg_<LAW>_<TOOL>[_fmi3].csv (time, theta, theta_dot, F_t1, F_t2,
+a1, a2, N1, N2; 10 significant digits) and the .png of the same name (angle, velocity and
+tendon forces against time), so that runs of other laws, tools or FMI versions never
+overwrite each other, then prints the FMUs it used, the law, the time constants, peak
+velocity, duration (5 % of peak velocity) and final angle. An amplitude of 0 is refused (no
+saccade: `oculomotor-fmu scanpath` holds a fixation). A value the FMUs refuse (e.g.
+`--set law=seed --set pulse_max=30`) is their reason on one line, exit status 2.
 
   oculomotor-fmu saccade --amplitude 20                        # human law
   oculomotor-fmu saccade --amplitude -25 --set law=seed --set pulse_max=250 --set eye.B=0.05
@@ -39,6 +42,11 @@ HELP = "one coupled saccade through saccade.ssp (fmpy or libcosim): CSV, PNG and
 
 OUTPUTS = ["theta", "theta_dot", "F_t1", "F_t2", "a1", "a2"]
 
+#: The communication step of every subcommand unless told otherwise, s (saccade, sweep,
+#: figures, scanpath): 0.1 ms divides the seed law's switch times (onset, pulse and pause
+#: ends, whole milliseconds by default).
+DEFAULT_STEP = 1e-4
+
 #: The generator's law that the tools run unless told otherwise (the FMU's start value is seed).
 DEFAULT_LAW = "human"
 
@@ -59,7 +67,8 @@ def with_default_law(options: dict) -> dict:
 def add_saccade_arguments(p: argparse.ArgumentParser) -> None:
     """The options that choose one saccade (also those of the `ssp` subcommand)."""
     p.add_argument("--amplitude", type=float, default=10.0,
-                   help="saccade amplitude, deg (default 10; negative: towards muscle 2)")
+                   help="saccade amplitude, deg (default 10; negative: towards muscle 2; "
+                        "not 0)")
     p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                    help="any parameter of either FMU (eye.NAME / generator.NAME where both "
                         "have it), checked against its modelDescription.xml; repeatable")
@@ -85,11 +94,61 @@ def saccade_settings(fmus: FmuFiles, args) -> tuple[float, dict, dict]:
         assignments[space.resolve("generator.antagonist_floor")] = True
     amplitude_parameter = space.resolve("generator.amplitude")
     amplitude_parameter.check(args.amplitude)
+    if args.amplitude == 0:
+        raise ParameterError("--amplitude 0 is no saccade (nothing to measure): give a "
+                             "non-zero amplitude, deg (`oculomotor-fmu scanpath` moves the "
+                             "eye between targets)")
     if amplitude_parameter in assignments:
         raise ParameterError("give the amplitude with --amplitude")
     check_with_fmus(fmus, assignments.items())
     options, plant = split_by_element(assignments)
     return args.amplitude, options, plant
+
+
+def tidy(x: float) -> str:
+    """A number for a CSV: 10 significant digits, no -0 (66.6, not 66.60000000000001)."""
+    return f"{float(x) + 0.0:.10g}"
+
+
+def switch_times(fmus: FmuFiles, amplitude: float, options: dict) -> dict[str, float]:
+    """The times, s, at which the generator's drive switches for one saccade: its onset and,
+    for the seed law, the ends of the agonist pulse and of the antagonist pause (the human
+    law's burst is continuous after the onset)."""
+    from .master import generator_values
+
+    space = ParameterSpace.of(fmus)
+    onset = float(options.get("onset", space.resolve("generator.onset").start))
+    times = {"onset": onset}
+    if options.get("law", DEFAULT_LAW) == "seed":
+        d = generator_values(fmus.generator, amplitude, ["pulse_duration", "pause_duration"],
+                             **options)
+        times["pulse end"] = onset + d["pulse_duration"]
+        times["pause end"] = onset + d["pause_duration"]
+    return times
+
+
+def step_warning(step: float, times: dict[str, float]) -> str | None:
+    """A warning when ``step`` does not divide every switch time (None when it does)."""
+    off = {k: t for k, t in times.items()
+           if abs(t / step - round(t / step)) > 1e-6 * max(1.0, t / step)}
+    if not off:
+        return None
+    return (f"warning: --step {step:g} s does not divide the generator's switch times ("
+            + ", ".join(f"{k} {t * 1e3:g} ms" for k, t in off.items())
+            + "): the drive switches at the next communication point instead, up to one "
+            f"step late; use a step that divides them (the default {DEFAULT_STEP:g} s does)")
+
+
+def warn_step(fmus: FmuFiles, step: float, saccades) -> None:
+    """Prints step_warning (stderr) for the first (amplitude, options) of ``saccades`` whose
+    switch times ``step`` does not divide."""
+    import sys
+
+    for amplitude, options in saccades:
+        warning = step_warning(step, switch_times(fmus, amplitude, options))
+        if warning:
+            print(warning, file=sys.stderr)
+            return
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -99,13 +158,17 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="fmpy's SSP runner (default; with --fmi 3 fmpy's FMU3Slave under the "
                         "package's master) or libcosim (the SSP's own fixed step, 1 ms; FMI "
                         "2.0 only)")
-    p.add_argument("--step", type=float, default=1e-3, help="communication step of fmpy's "
-                   "runner, s (default 1e-3; use a step that divides the switch times)")
+    p.add_argument("--step", type=float, default=DEFAULT_STEP,
+                   help=f"communication step, s (default {DEFAULT_STEP:g}, as sweep and "
+                        "figures; a step that does not divide the generator's switch times "
+                        "is warned about)")
     p.add_argument("--stop-time", type=float, default=None,
                    help="s (default: the FMUs' DefaultExperiment stopTime)")
     p.add_argument("--ssp", type=Path, default=None,
                    help="the SSP to run (default FMU_DIR/saccade.ssp)")
-    p.add_argument("--out-dir", type=Path, default=Path("target") / "saccade")
+    p.add_argument("--out-dir", type=Path, default=Path("target") / "saccade",
+                   help="where saccade_<A>deg_<LAW>_<TOOL>[_fmi3].csv and .png go "
+                        "(default target/saccade)")
 
 
 def run(args) -> int:
@@ -125,6 +188,10 @@ def run(args) -> int:
     options = with_default_law(options)
     law = options["law"]
     stop_time = args.stop_time if args.stop_time is not None else default_stop_time(fmus.eye)
+    if not (args.step > 0 and stop_time > 0):
+        raise CommandError("--step and --stop-time must be positive")
+    if args.tool != "libcosim":
+        warn_step(fmus, args.step, [(amplitude, options)])
 
     import numpy as np
 
@@ -161,7 +228,7 @@ def run(args) -> int:
             if k.startswith("eye.")}
     taus.update({k: v for k, v in plant.items() if k in taus})
 
-    label = f"{amplitude:g}deg_{law}" + ("_fmi3" if fmi == 3 else "")
+    label = f"{amplitude:g}deg_{law}_{args.tool}" + ("_fmi3" if fmi == 3 else "")
     args.out_dir.mkdir(parents=True, exist_ok=True)
     csv_path = args.out_dir / f"saccade_{label}.csv"
     # N1/N2: the drive the plant receives on the step that starts at each row's time
@@ -170,7 +237,7 @@ def run(args) -> int:
     with open(csv_path, "w") as f:          # shortest round-trip float repr
         f.write(",".join(["time"] + columns) + "\n")
         for row in data:
-            f.write(",".join(repr(float(x)) for x in row) + "\n")
+            f.write(",".join(tidy(x) for x in row) + "\n")
 
     m = saccade_metrics(t, r["theta"], r["theta_dot"])
     png_path = args.out_dir / f"saccade_{label}.png"
@@ -220,18 +287,21 @@ def plot(r, m: dict, amplitude: float, path: Path, tool: str = "fmpy",
     ms = r["time"] * 1e3
     fig, ax = plt.subplots(3, 1, sharex=True, figsize=(7, 8))
     ax[0].plot(ms, r["theta"], "k")
-    ax[0].axhline(amplitude, color="0.6", ls=":", lw=1)
+    ax[0].axhline(amplitude, color="0.6", ls=":", lw=1, label=f"target {amplitude:g}°")
+    ax[0].legend(loc="lower right" if amplitude > 0 else "upper right")
     ax[0].set_ylabel("eye angle θ (deg)")
     ax[0].set_title(f"{amplitude:g}° coupled saccade, law = {law}: saccade_generator.fmu → "
                     f"eye.fmu (saccade.ssp, {tool})")
     ax[1].plot(ms, r["theta_dot"], "k")
-    ax[1].axvspan(m["t_start"] * 1e3, m["t_end"] * 1e3, color="0.9")
+    ax[1].axvspan(m["t_start"] * 1e3, m["t_end"] * 1e3, color="0.9",
+                  label="duration (5 % of peak velocity)")
+    ax[1].legend(loc="upper left")
     ax[1].set_ylabel("velocity θ̇ (deg/s)")
     ax[1].annotate(f"peak {m['peak_velocity']:.1f} deg/s\nduration {m['duration'] * 1e3:.1f} ms",
                    xy=(0.98, 0.95), xycoords="axes fraction", ha="right", va="top")
     ax[2].plot(ms, r["F_t1"], label="F_t1 (muscle 1)")
     ax[2].plot(ms, r["F_t2"], label="F_t2 (muscle 2)")
-    ax[2].set_ylabel("tendon force (g)")
+    ax[2].set_ylabel("tendon force (gf)")
     ax[2].set_xlabel("time (ms)")
     ax[2].legend(loc="upper right")
     for a in ax:

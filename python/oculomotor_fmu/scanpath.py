@@ -137,7 +137,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--stop-time", type=float, default=None,
                    help="s (default: len(targets) INTERVAL + 0.4)")
     p.add_argument("--step", type=float, default=1e-4,
-                   help="communication step, s (default 1e-4)")
+                   help="communication step, s (default 1e-4, as saccade, sweep and figures)")
     p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                    help="any parameter of either FMU (eye.NAME / generator.NAME where both "
                         "have it, e.g. human_burst_max=500), checked against its "

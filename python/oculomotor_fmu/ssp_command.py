@@ -23,7 +23,9 @@ HELP = "write saccade.ssp with one saccade's parameters bound, for any SSP tool"
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     add_saccade_arguments(p)
-    p.add_argument("--output", type=Path, required=True, metavar="FILE.ssp")
+    p.add_argument("--output", type=Path, required=True, metavar="FILE.ssp",
+                   help="the SSP to write: a copy of FMU_DIR/saccade.ssp (its FMUs inside) "
+                        "with this saccade's parameters bound")
 
 
 def run(args) -> int:

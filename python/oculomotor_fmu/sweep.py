@@ -46,6 +46,7 @@ from .fmus import FmuFiles, add_fmi_argument, default_stop_time
 from .master import CoupledSaccade, FmuError, check_with_fmus
 from .metrics import saccade_metrics
 from .parameters import Parameter, ParameterError, ParameterSpace, parse_assignment
+from .saccade import DEFAULT_STEP, warn_step
 
 NAME = "sweep"
 HELP = "a grid of coupled saccades on Dask (local cluster or --scheduler), one row per run"
@@ -322,12 +323,13 @@ def _text(value) -> str:
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, float):
-        return repr(value) if math.isfinite(value) else str(value)
+        from .saccade import tidy
+        return tidy(value) if math.isfinite(value) else str(value)
     return str(value)
 
 
 def write_rows(path: Path, columns: list[str], rows: list[dict]) -> None:
-    """CSV (shortest round-trip floats, empty cells for missing values) or, for a .parquet
+    """CSV (10 significant digits, empty cells for missing values) or, for a .parquet
     path, Parquet (pyarrow; missing values are nulls)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -358,9 +360,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                         "cluster of processes on this machine)")
     p.add_argument("--workers", type=int, default=None,
                    help="worker processes of the local cluster (default: one per core)")
-    p.add_argument("--step", type=float, default=1e-4,
-                   help="communication step, s (default 1e-4; it should divide the switch "
-                        "times of the pulse-step)")
+    p.add_argument("--step", type=float, default=DEFAULT_STEP,
+                   help=f"communication step, s (default {DEFAULT_STEP:g}, as saccade and "
+                        "figures; a step that does not divide the generator's switch times "
+                        "is warned about)")
     p.add_argument("--stop-time", type=float, default=None,
                    help="s (default: the FMUs' DefaultExperiment stopTime)")
     p.add_argument("--timeout", type=float, default=DEFAULT_CONNECT_TIMEOUT,
@@ -396,6 +399,14 @@ def run(args) -> int:
     n = round(stop_time / args.step)
     if n < 1 or abs(n * args.step - stop_time) > 1e-9 * stop_time:
         raise CommandError(f"--step {args.step:g} does not divide --stop-time {stop_time:g}")
+    distinct = {}
+    for r in grid.runs():
+        distinct.setdefault((r["amplitude"], repr(sorted(r["generator"].items()))),
+                            (r["amplitude"], r["generator"]))
+    try:
+        warn_step(fmus, args.step, distinct.values())
+    except FmuError:
+        pass                                # the run's row will carry the FMU's reason
     rows = run_sweep(fmus, grid, stop_time, args.step, args.scheduler, args.workers,
                      progress=not args.no_progress, timeout=args.timeout)
     write_rows(args.output, grid.columns, rows)

@@ -226,7 +226,8 @@ def _saccade_report(capsys, tmp_path, version: int) -> dict:
     from oculomotor_fmu import cli
 
     assert cli.main(["saccade", "--fmu-dir", str(FMU_DIR), "--fmi", str(version),
-                     "--amplitude", "10", "--out-dir", str(tmp_path / f"fmi{version}")]) == 0
+                     "--amplitude", "10", "--step", "1e-3",
+                     "--out-dir", str(tmp_path / f"fmi{version}")]) == 0
     lines = capsys.readouterr().out.splitlines()
     report = {}
     for line in lines:
@@ -247,7 +248,7 @@ def test_saccade_command_same_through_both_versions(capsys, tmp_path):
     r3 = _saccade_report(capsys, tmp_path, 3)
     assert r3 == r2
     assert 300.0 < float(r2["peak velocity"]) < 500.0, r2
-    assert (tmp_path / "fmi3" / "saccade_10deg_human_fmi3.csv").is_file()
+    assert (tmp_path / "fmi3" / "saccade_10deg_human_fmpy_fmi3.csv").is_file()
 
 
 @pytest.mark.parametrize("extra", [["--tool", "libcosim", "--set", "law=seed"],

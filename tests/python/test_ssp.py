@@ -278,20 +278,21 @@ def test_demo_runs_the_coupled_saccade(fmus, tmp_path, capsys, direct, tool, law
     """`saccade` runs the human law unless --set law=seed; the files are named after the
     law. The seed law's saccade is the directly driven plant's; the human law's is the
     in-process master's (which runs the same FMUs)."""
-    assert cli.main(["saccade", "--amplitude", "-20", "--stop-time", "0.3", "--out-dir",
-                     str(tmp_path), "--fmu-dir", str(fmus.directory), "--tool", tool,
+    assert cli.main(["saccade", "--amplitude", "-20", "--stop-time", "0.3", "--step", "1e-3",
+                     "--out-dir", str(tmp_path), "--fmu-dir", str(fmus.directory), "--tool", tool,
                      *(["--set", f"law={law}"] if law else [])]) == 0
     printed = capsys.readouterr().out
     assert "peak velocity" in printed and "final angle" in printed
     ran = law or "human"
-    assert printed.splitlines()[0].startswith(f"law: {ran} ")
+    assert printed.splitlines()[0] == f"FMUs: {fmus.directory.resolve()} (--fmu-dir)"
+    assert printed.splitlines()[1].startswith(f"law: {ran} ")
     if ran == "human":
         assert "--set law=seed gives the paper's pulse-step saccade" in printed
-    assert sorted(p.name for p in tmp_path.iterdir()) == [f"saccade_-20deg_{ran}.csv",
-                                                         f"saccade_-20deg_{ran}.png"]
-    assert (tmp_path / f"saccade_-20deg_{ran}.png").stat().st_size > 10_000
+    name = f"saccade_-20deg_{ran}_{tool}"
+    assert sorted(p.name for p in tmp_path.iterdir()) == [f"{name}.csv", f"{name}.png"]
+    assert (tmp_path / f"{name}.png").stat().st_size > 10_000
     from fmpy.util import read_csv
-    csv = read_csv(str(tmp_path / f"saccade_-20deg_{ran}.csv"))
+    csv = read_csv(str(tmp_path / f"{name}.csv"))
     assert csv.dtype.names == ("time", "theta", "theta_dot", "F_t1", "F_t2", "a1", "a2",
                                "N1", "N2")
     if ran == "seed":
@@ -311,13 +312,14 @@ def test_demo_runs_the_coupled_saccade(fmus, tmp_path, capsys, direct, tool, law
 
 def test_the_two_laws_do_not_overwrite_each_other(fmus, tmp_path, capsys):
     for extra in ([], ["--set", "generator.law=seed"]):
-        assert cli.main(["saccade", "--amplitude", "10", "--stop-time", "0.2", "--out-dir",
-                         str(tmp_path), "--fmu-dir", str(fmus.directory), *extra]) == 0
+        assert cli.main(["saccade", "--amplitude", "10", "--stop-time", "0.2", "--step",
+                         "1e-3", "--out-dir", str(tmp_path), "--fmu-dir",
+                         str(fmus.directory), *extra]) == 0
     assert sorted(p.name for p in tmp_path.iterdir()) == [
-        "saccade_10deg_human.csv", "saccade_10deg_human.png", "saccade_10deg_seed.csv",
-        "saccade_10deg_seed.png"]
-    assert (tmp_path / "saccade_10deg_human.csv").read_text() != \
-        (tmp_path / "saccade_10deg_seed.csv").read_text()
+        "saccade_10deg_human_fmpy.csv", "saccade_10deg_human_fmpy.png",
+        "saccade_10deg_seed_fmpy.csv", "saccade_10deg_seed_fmpy.png"]
+    assert (tmp_path / "saccade_10deg_human_fmpy.csv").read_text() != \
+        (tmp_path / "saccade_10deg_seed_fmpy.csv").read_text()
 
 
 def test_a_bound_boolean_reaches_libcosim(fmus, tmp_path):
