@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job: build the FMUs and the coupled system target/fmu/saccade.ssp, then run a coupled
 # saccade (saccade_generator.fmu driving eye.fmu) with fmpy's SSP runner, write
-# target/saccade/saccade_<A>deg_<LAW>.{csv,png} and print the law, peak velocity, duration,
+# target/saccade/saccade_<A>deg_<LAW>_fmpy.{csv,png} and print the law, peak velocity, duration,
 # final angle. The generator runs law=human (the burst generator, docs/human-saccades.md) unless
 # --set law=seed (the paper's pulse-step) is given.
 #   scripts/demo.sh            10 deg, human law

@@ -7,3 +7,4 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 scripts/setup-system.sh
 cargo run --release -q -p fmu-build
 scripts/setup-venv.sh >/dev/null
+echo "console script: .venv/bin/oculomotor-fmu (or 'source .venv/bin/activate', then oculomotor-fmu --help)" >&2

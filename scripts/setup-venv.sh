@@ -20,7 +20,7 @@ hash_req() { cat "$REQ" "$PROJECT" | sha256sum | cut -d' ' -f1; }
 
 if [ -x "$VENV/bin/python" ] && [ -f "$STAMP" ] && [ "$(cat "$STAMP")" = "$(hash_req)" ] \
    && "$VENV/bin/python" -c "$CHECK" 2>/dev/null; then
-    echo "venv up to date: $VENV"
+    echo "venv up to date: $VENV  (run: $VENV/bin/oculomotor-fmu --help, or source $VENV/bin/activate)"
     exit 0
 fi
 

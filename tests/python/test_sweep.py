@@ -227,10 +227,11 @@ def test_the_sweep_runs_the_human_law_unless_told(fmus, tmp_path):
             for law in ("human", "seed"):
                 r = master.run(float(row["amplitude"]), stop_time=STOP, step_size=STEP, law=law)
                 expected[law] = saccade_metrics(r["time"], r["theta"], r["theta_dot"])
+            # the CSV carries 10 significant digits
             assert float(row["peak_velocity"]) == pytest.approx(
-                expected["human"]["peak_velocity"], rel=1e-12)
+                expected["human"]["peak_velocity"], rel=1e-9)
             assert float(row["duration_ms"]) == pytest.approx(
-                expected["human"]["duration"] * 1e3, rel=1e-12)
+                expected["human"]["duration"] * 1e3, rel=1e-9)
             assert abs(float(row["peak_velocity"]) - expected["seed"]["peak_velocity"]) > 1.0
     finally:
         master.close()
