@@ -105,6 +105,9 @@ def parse_grid(space: ParameterSpace, amplitudes: str, assignments: list[str]) -
         else ()
     if not values:
         raise ParameterError("--amplitudes needs at least one value")
+    if 0.0 in values:
+        raise ParameterError("--amplitudes: 0 is no saccade (nothing to measure); give "
+                             "non-zero amplitudes, deg")
     axes, seen = [], {amplitude}
     for text in assignments:
         parameter, parsed = parse_assignment(space, text)

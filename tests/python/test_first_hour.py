@@ -46,6 +46,13 @@ def test_amplitude_zero_is_refused(tmp_path, capsys):
     assert not list(tmp_path.iterdir())
 
 
+def test_a_sweep_with_amplitude_zero_is_refused(tmp_path, capsys):
+    assert cli.main(["sweep", "--fmu-dir", str(FMU_DIR), "--amplitudes", "5,0", "--output",
+                     str(tmp_path / "s.csv")]) == 2
+    assert "--amplitudes: 0 is no saccade" in capsys.readouterr().err
+    assert not (tmp_path / "s.csv").exists()
+
+
 def test_one_default_step_for_every_subcommand():
     top = cli.parser()
     steps = {}

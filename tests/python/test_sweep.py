@@ -256,9 +256,10 @@ def test_parquet_holds_the_same_rows(fmus, dask_cluster, local_csv, tmp_path):
                 assert got[column] == text
             elif text == "":
                 assert got[column] is None
-            else:
-                assert got[column] == (int(text) if column == "n_velocity_peaks"
-                                       else float(text)), column
+            elif column == "n_velocity_peaks":
+                assert got[column] == int(text), column
+            else:                       # Parquet: full doubles; the CSV: 10 digits of them
+                assert f"{got[column] + 0.0:.10g}" == text, column
 
 
 @pytest.mark.parametrize("setting,message", [
