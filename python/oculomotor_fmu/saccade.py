@@ -241,7 +241,8 @@ def run(args) -> int:
 
     m = saccade_metrics(t, r["theta"], r["theta_dot"])
     png_path = args.out_dir / f"saccade_{label}.png"
-    plot(r, m, amplitude, png_path, args.tool if fmi == 2 else "FMI 3.0, fmpy", law)
+    plot(r, m, amplitude, png_path, f"saccade.ssp, {args.tool}" if fmi == 2
+         else "FMI 3.0, the package's master through fmpy", law)
 
     print(LAW_LINES.get(law, f"law: {law}"))
     if fmi == 3:
@@ -290,12 +291,12 @@ def plot(r, m: dict, amplitude: float, path: Path, tool: str = "fmpy",
     ax[0].axhline(amplitude, color="0.6", ls=":", lw=1, label=f"target {amplitude:g}°")
     ax[0].legend(loc="lower right" if amplitude > 0 else "upper right")
     ax[0].set_ylabel("eye angle θ (deg)")
-    ax[0].set_title(f"{amplitude:g}° coupled saccade, law = {law}: saccade_generator.fmu → "
-                    f"eye.fmu (saccade.ssp, {tool})")
+    ax[0].set_title(f"{amplitude:g}° coupled saccade, law = {law}\n"
+                    f"saccade_generator.fmu → eye.fmu ({tool})")
     ax[1].plot(ms, r["theta_dot"], "k")
     ax[1].axvspan(m["t_start"] * 1e3, m["t_end"] * 1e3, color="0.9",
                   label="duration (5 % of peak velocity)")
-    ax[1].legend(loc="upper left")
+    ax[1].legend(loc="upper left" if amplitude > 0 else "lower right")
     ax[1].set_ylabel("velocity θ̇ (deg/s)")
     ax[1].annotate(f"peak {m['peak_velocity']:.1f} deg/s\nduration {m['duration'] * 1e3:.1f} ms",
                    xy=(0.98, 0.95), xycoords="axes fraction", ha="right", va="top")
