@@ -7,6 +7,13 @@ mod common;
 use std::ptr;
 
 use common::*;
+use fmi_contract::fmi2Status;
+use fmi_sys::fmi2::*;
+
+/// The value reference of `name` in the FMI 2.0 modelDescription.xml.
+fn vr(name: &str) -> u32 {
+    fmu2().description.vr(name)
+}
 
 const OK: fmi2Status = fmi2Status_fmi2OK;
 const WARNING: fmi2Status = fmi2Status_fmi2Warning;
@@ -52,64 +59,77 @@ mod format {
 // ----- small wrappers of the FMU-state functions ---------------------------------------------
 
 /// fmi2GetFMUstate into `*state` (NULL: a new state; else overwritten).
-fn get_state_into(inst: &Instance, state: &mut fmi2FMUstate) -> fmi2Status {
+fn get_state_into(inst: &Instance<'static>, state: &mut fmi2FMUstate) -> fmi2Status {
     // SAFETY: live instance; `state` is writable and NULL or a live state of this FMU.
-    unsafe { (api().get_fmu_state)(inst.c, state) }
+    unsafe { (fmu2().lib.get_fmu_state)(inst.c, state) }
 }
 
-fn get_state(inst: &Instance) -> fmi2FMUstate {
+fn get_state(inst: &Instance<'static>) -> fmi2FMUstate {
     let mut state: fmi2FMUstate = ptr::null_mut();
-    assert_eq!(get_state_into(inst, &mut state), OK, "{}", inst.log.dump());
+    assert_eq!(
+        get_state_into(inst, &mut state),
+        OK,
+        "{}",
+        inst.book().dump()
+    );
     assert!(!state.is_null());
     state
 }
 
-fn set_state(inst: &mut Instance, state: fmi2FMUstate) -> fmi2Status {
+fn set_state(inst: &mut Instance<'static>, state: fmi2FMUstate) -> fmi2Status {
     // SAFETY: live instance; `state` is NULL or a live state of this FMU.
-    unsafe { (api().set_fmu_state)(inst.c, state) }
+    unsafe { (fmu2().lib.set_fmu_state)(inst.c, state) }
 }
 
-fn free_state(inst: &Instance, state: &mut fmi2FMUstate) {
+fn free_state(inst: &Instance<'static>, state: &mut fmi2FMUstate) {
     // SAFETY: live instance; `state` is NULL or a live state of this FMU, freed once.
-    let status = unsafe { (api().free_fmu_state)(inst.c, state) };
-    assert_eq!(status, OK, "{}", inst.log.dump());
+    let status = unsafe { (fmu2().lib.free_fmu_state)(inst.c, state) };
+    assert_eq!(status, OK, "{}", inst.book().dump());
     assert!(
         state.is_null(),
         "fmi2FreeFMUstate must set *FMUstate = NULL"
     );
 }
 
-fn serialized_size(inst: &Instance, state: fmi2FMUstate) -> usize {
+fn serialized_size(inst: &Instance<'static>, state: fmi2FMUstate) -> usize {
     let mut size = 0usize;
     // SAFETY: live instance and state; size is writable.
-    let status = unsafe { (api().serialized_fmu_state_size)(inst.c, state, &mut size) };
-    assert_eq!(status, OK, "{}", inst.log.dump());
+    let status = unsafe { (fmu2().lib.serialized_fmu_state_size)(inst.c, state, &mut size) };
+    assert_eq!(status, OK, "{}", inst.book().dump());
     size
 }
 
 /// fmi2SerializeFMUstate into a buffer of `len` bytes pre-filled with 0xA5.
-fn serialize_into(inst: &Instance, state: fmi2FMUstate, len: usize) -> (fmi2Status, Vec<u8>) {
+fn serialize_into(
+    inst: &Instance<'static>,
+    state: fmi2FMUstate,
+    len: usize,
+) -> (fmi2Status, Vec<u8>) {
     let mut buffer = vec![0xA5u8; len];
     // SAFETY: live instance and state; the buffer holds `len` bytes.
     let status = unsafe {
-        (api().serialize_fmu_state)(inst.c, state, buffer.as_mut_ptr().cast::<fmi2Byte>(), len)
+        (fmu2().lib.serialize_fmu_state)(inst.c, state, buffer.as_mut_ptr().cast::<fmi2Byte>(), len)
     };
     (status, buffer)
 }
 
-fn serialize(inst: &Instance, state: fmi2FMUstate) -> Vec<u8> {
+fn serialize(inst: &Instance<'static>, state: fmi2FMUstate) -> Vec<u8> {
     let size = serialized_size(inst, state);
     let (status, bytes) = serialize_into(inst, state, size);
-    assert_eq!(status, OK, "{}", inst.log.dump());
+    assert_eq!(status, OK, "{}", inst.book().dump());
     bytes
 }
 
 /// fmi2DeSerializeFMUstate of `bytes` into `*state`.
-fn deserialize_into(inst: &Instance, bytes: &[u8], state: &mut fmi2FMUstate) -> fmi2Status {
+fn deserialize_into(
+    inst: &Instance<'static>,
+    bytes: &[u8],
+    state: &mut fmi2FMUstate,
+) -> fmi2Status {
     // SAFETY: live instance; the buffer holds bytes.len() bytes; `state` is writable and NULL
     // or a live state of this FMU.
     unsafe {
-        (api().de_serialize_fmu_state)(
+        (fmu2().lib.de_serialize_fmu_state)(
             inst.c,
             bytes.as_ptr().cast::<fmi2Byte>(),
             bytes.len(),
@@ -119,7 +139,7 @@ fn deserialize_into(inst: &Instance, bytes: &[u8], state: &mut fmi2FMUstate) -> 
 }
 
 /// Serialized state of `inst` now.
-fn serialized_now(inst: &Instance) -> Vec<u8> {
+fn serialized_now(inst: &Instance<'static>) -> Vec<u8> {
     let mut state = get_state(inst);
     let bytes = serialize(inst, state);
     free_state(inst, &mut state);
@@ -130,32 +150,32 @@ fn serialized_now(inst: &Instance) -> Vec<u8> {
 
 /// Sets the 10 deg pulse-step drive of the interval starting at `ms` and steps 1 ms from the
 /// FMU's own time; returns every variable after the step.
-fn step(inst: &mut Instance, ms: u32) -> Vec<f64> {
+fn step(inst: &mut Instance<'static>, ms: u32) -> Vec<f64> {
     let (n1, n2) = pulse_step(10.0, ms);
-    assert_eq!(inst.set(&[(vr::N1, n1), (vr::N2, n2)]), OK);
+    assert_eq!(inst.set_reals(&[(vr("N1"), n1), (vr("N2"), n2)]), OK);
     let now = time(inst);
     assert!(
         (now - f64::from(ms) * H).abs() < 1e-12,
         "FMU at {now} s, step {ms}"
     );
-    assert_eq!(inst.do_step(now, H), OK, "step {ms}: {}", inst.log.dump());
+    assert_eq!(inst.step(now, H), OK, "step {ms}: {}", inst.book().dump());
     inst.snapshot()
 }
 
-fn time(inst: &Instance) -> f64 {
+fn time(inst: &Instance<'static>) -> f64 {
     let (status, now) = inst.real_status(fmi2StatusKind_fmi2LastSuccessfulTime);
-    assert_eq!(status, OK, "{}", inst.log.dump());
+    assert_eq!(status, OK, "{}", inst.book().dump());
     now
 }
 
 /// Steps `ms` in `range`, returning the variables after each step.
-fn run(inst: &mut Instance, range: std::ops::Range<u32>) -> Vec<Vec<f64>> {
+fn run(inst: &mut Instance<'static>, range: std::ops::Range<u32>) -> Vec<Vec<f64>> {
     range.map(|ms| step(inst, ms)).collect()
 }
 
 /// The uninterrupted reference: every variable after each of the first `steps` steps.
 fn reference(steps: u32) -> Vec<Vec<f64>> {
-    let mut inst = Instance::initialized("reference", 10.0, &[]);
+    let mut inst = initialized(fmu2(), "reference", 10.0, &[]);
     run(&mut inst, 0..steps)
 }
 
@@ -172,8 +192,9 @@ fn assert_same_trajectory(a: &[Vec<f64>], b: &[Vec<f64>], what: &str) {
 
 #[test]
 fn get_and_set_fmu_state_round_trip_bit_for_bit() {
+    let fmu = fmu2();
     let full = reference(100);
-    let mut inst = Instance::initialized("round-trip", 10.0, &[]);
+    let mut inst = initialized(fmu, "round-trip", 10.0, &[]);
     run(&mut inst, 0..30);
     let at30 = inst.snapshot();
     assert_bits_eq(&at30, &full[29], "before saving");
@@ -181,9 +202,9 @@ fn get_and_set_fmu_state_round_trip_bit_for_bit() {
     let mut state = get_state(&inst);
     let after = run(&mut inst, 30..50);
     assert_same_trajectory(&after, &full[30..50], "stepping on after fmi2GetFMUstate");
-    assert_ne!(inst.get1(vr::THETA), at30[0]);
+    assert_ne!(inst.get1(vr("theta")), at30[0]);
 
-    assert_eq!(set_state(&mut inst, state), OK, "{}", inst.log.dump());
+    assert_eq!(set_state(&mut inst, state), OK, "{}", inst.book().dump());
     assert_bits_eq(&inst.snapshot(), &at30, "restored");
     assert_eq!(time(&inst).to_bits(), t30.to_bits());
     let again = run(&mut inst, 30..100);
@@ -195,13 +216,13 @@ fn get_and_set_fmu_state_round_trip_bit_for_bit() {
     assert_same_trajectory(&run(&mut inst, 30..40), &full[30..40], "second replay");
 
     // Across instances: a stepped instance and one merely instantiated both continue exactly.
-    let mut other = Instance::initialized("other", 10.0, &[(vr::TAU1_ACT, 5e-3)]);
+    let mut other = initialized(fmu, "other", 10.0, &[(vr("tau1_act"), 5e-3)]);
     run(&mut other, 0..7);
-    assert_eq!(set_state(&mut other, state), OK, "{}", other.log.dump());
+    assert_eq!(set_state(&mut other, state), OK, "{}", other.book().dump());
     assert_bits_eq(&other.snapshot(), &at30, "other instance restored");
     assert_same_trajectory(&run(&mut other, 30..100), &full[30..], "other instance");
-    let mut fresh = Instance::new("fresh", false);
-    assert_eq!(set_state(&mut fresh, state), OK, "{}", fresh.log.dump());
+    let mut fresh = fmu.fresh("fresh");
+    assert_eq!(set_state(&mut fresh, state), OK, "{}", fresh.book().dump());
     assert_bits_eq(&fresh.snapshot(), &at30, "instantiated instance restored");
     assert_same_trajectory(&run(&mut fresh, 30..60), &full[30..60], "fresh instance");
 
@@ -227,18 +248,19 @@ fn get_and_set_fmu_state_round_trip_bit_for_bit() {
     free_state(&inst, &mut state);
     // SAFETY: live instance; a NULL FMUstate pointer is ignored (FMI 2.0 §2.1.8).
     assert_eq!(
-        unsafe { (api().free_fmu_state)(inst.c, ptr::null_mut()) },
+        unsafe { (fmu2().lib.free_fmu_state)(inst.c, ptr::null_mut()) },
         OK
     );
     for i in [&inst, &other, &fresh] {
-        i.log.assert_no_problems();
+        i.book().assert_no_problems();
     }
 }
 
 #[test]
 fn a_state_belongs_to_the_instance_that_made_it() {
-    let inst = Instance::initialized("maker", 1.0, &[]);
-    let mut other = Instance::initialized("freer", 1.0, &[]);
+    let fmu = fmu2();
+    let inst = initialized(fmu, "maker", 1.0, &[]);
+    let mut other = initialized(fmu, "freer", 1.0, &[]);
     let mut state = get_state(&inst);
     // Another instance of the FMU may read it (serialize, restore) ...
     let bytes = serialize(&other, state);
@@ -247,35 +269,37 @@ fn a_state_belongs_to_the_instance_that_made_it() {
     // ... but not free it: fmi2FreeInstance of its maker frees it (FMI 2.0 §2.1.5).
     let mut copy = state;
     // SAFETY: live instance; `copy` points to a live state of another instance.
-    let status = unsafe { (api().free_fmu_state)(other.c, &mut copy) };
+    let status = unsafe { (fmu2().lib.free_fmu_state)(other.c, &mut copy) };
     assert_eq!(status, ERROR);
     assert_eq!(copy, state, "a refused free leaves the pointer");
     other
-        .log
+        .book()
         .assert_logged(ERROR, &["fmi2FreeFMUstate", "made by another instance"]);
     free_state(&inst, &mut state);
 }
 
 #[test]
 fn the_warn_once_flag_is_part_of_the_fmu_state() {
+    let fmu = fmu2();
     // The negative tendon force of tests/abi.rs (30 deg, all drive cut at 150 ms).
     let amplitude = 30.0;
-    let mut inst = Instance::initialized(
+    let mut inst = initialized(
+        fmu,
         "warn-once",
         1.0,
-        &[(vr::TAU1_ACT, (11.7 - 0.2 * amplitude) * 1e-3)],
+        &[(vr("tau1_act"), (11.7 - 0.2 * amplitude) * 1e-3)],
     );
     let drive = |ms: u32| pulse_step_then_drive_cut(amplitude, ms);
-    let go = |inst: &mut Instance, range: std::ops::Range<u32>| -> (Vec<f64>, Vec<u32>) {
+    let go = |inst: &mut Instance<'static>, range: std::ops::Range<u32>| -> (Vec<f64>, Vec<u32>) {
         let mut warned = Vec::new();
         for ms in range {
             let (n1, n2) = drive(ms);
-            assert_eq!(inst.set(&[(vr::N1, n1), (vr::N2, n2)]), OK);
+            assert_eq!(inst.set_reals(&[(vr("N1"), n1), (vr("N2"), n2)]), OK);
             let now = time(inst);
-            match inst.do_step(now, H) {
+            match inst.step(now, H) {
                 OK => {}
                 WARNING => warned.push(ms),
-                other => panic!("step {ms}: {other}; {}", inst.log.dump()),
+                other => panic!("step {ms}: {other}; {}", inst.book().dump()),
             }
         }
         (inst.snapshot(), warned)
@@ -283,7 +307,7 @@ fn the_warn_once_flag_is_part_of_the_fmu_state() {
     go(&mut inst, 0..140);
     let mut before_warning = get_state(&inst);
     let (end, warned) = go(&mut inst, 140..300);
-    assert_eq!(warned.len(), 1, "{}", inst.log.dump());
+    assert_eq!(warned.len(), 1, "{}", inst.book().dump());
     let mut after_warning = get_state(&inst);
 
     // Restored to before the warning: it comes again, at the same step, with the same end.
@@ -291,7 +315,7 @@ fn the_warn_once_flag_is_part_of_the_fmu_state() {
     assert_eq!(go(&mut inst, 140..300), (end.clone(), warned.clone()));
     // The same through a serialized copy in a fresh instance.
     let bytes = serialize(&inst, before_warning);
-    let mut copy = Instance::new("warn-once-copy", false);
+    let mut copy = fmu.fresh("warn-once-copy");
     let mut state: fmi2FMUstate = ptr::null_mut();
     assert_eq!(deserialize_into(&copy, &bytes, &mut state), OK);
     assert_eq!(set_state(&mut copy, state), OK);
@@ -301,7 +325,7 @@ fn the_warn_once_flag_is_part_of_the_fmu_state() {
     let (_, again) = go(&mut inst, 300..400);
     assert!(again.is_empty(), "warned again at {again:?}");
     assert_eq!(
-        inst.log
+        inst.book()
             .find(WARNING, &["tendon force went negative"])
             .len(),
         2
@@ -313,43 +337,44 @@ fn the_warn_once_flag_is_part_of_the_fmu_state() {
 
 #[test]
 fn model_exchange_fmu_state_restores_states_time_and_mode() {
-    let mut inst = initialized_me("me-state", 1.0, &[]);
+    let fmu = fmu2();
+    let mut inst = initialized_me(fmu, "me-state", 1.0, &[]);
     // SAFETY: live instance.
-    assert_eq!(unsafe { (me_api().enter_continuous_time_mode)(inst.c) }, OK);
+    assert_eq!(
+        unsafe { (fmu2().lib.enter_continuous_time_mode)(inst.c) },
+        OK
+    );
     let x: Vec<f64> = (0..10).map(|i| 1.0 + 0.25 * f64::from(i)).collect();
-    assert_eq!(me_set_states(&mut inst, &x), OK);
-    assert_eq!(inst.set(&[(vr::N1, 70.0)]), OK);
+    assert_eq!(inst.set_states(&x), OK);
+    assert_eq!(inst.set_reals(&[(vr("N1"), 70.0)]), OK);
     // SAFETY: live instance.
-    assert_eq!(unsafe { (me_api().set_time)(inst.c, 0.125) }, OK);
+    assert_eq!(unsafe { (fmu2().lib.set_time)(inst.c, 0.125) }, OK);
     let saved = inst.snapshot();
     let mut state = get_state(&inst);
     let bytes = serialize(&inst, state);
 
     let y: Vec<f64> = x.iter().map(|v| -v).collect();
-    assert_eq!(me_set_states(&mut inst, &y), OK);
-    assert_eq!(inst.set(&[(vr::N1, 1.0)]), OK);
+    assert_eq!(inst.set_states(&y), OK);
+    assert_eq!(inst.set_reals(&[(vr("N1"), 1.0)]), OK);
     // SAFETY: live instance.
-    assert_eq!(unsafe { (me_api().enter_event_mode)(inst.c) }, OK);
-    assert_eq!(set_state(&mut inst, state), OK, "{}", inst.log.dump());
+    assert_eq!(unsafe { (fmu2().lib.enter_event_mode)(inst.c) }, OK);
+    assert_eq!(set_state(&mut inst, state), OK, "{}", inst.book().dump());
     assert_bits_eq(&inst.snapshot(), &saved, "ME variables restored");
-    assert_eq!(me_get_states(&inst, 10), (OK, x.clone()));
+    assert_eq!(inst.get_states(10), (OK, x.clone()));
     // Back in continuous-time mode: the states may be set again.
-    assert_eq!(me_set_states(&mut inst, &x), OK, "{}", inst.log.dump());
+    assert_eq!(inst.set_states(&x), OK, "{}", inst.book().dump());
 
     // Into another ME instance via the serialized bytes.
-    let mut other = instance_me("me-state-other");
+    let mut other = fmu.fresh_me("me-state-other");
     let mut copy: fmi2FMUstate = ptr::null_mut();
     assert_eq!(deserialize_into(&other, &bytes, &mut copy), OK);
     assert_eq!(set_state(&mut other, copy), OK);
     assert_bits_eq(&other.snapshot(), &saved, "ME copy");
-    assert_eq!(
-        me_get_derivatives(&other, 10),
-        me_get_derivatives(&inst, 10)
-    );
+    assert_eq!(other.get_derivatives(10), inst.get_derivatives(10));
     free_state(&inst, &mut state);
     free_state(&other, &mut copy);
-    inst.log.assert_no_problems();
-    other.log.assert_no_problems();
+    inst.book().assert_no_problems();
+    other.book().assert_no_problems();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -358,8 +383,9 @@ fn model_exchange_fmu_state_restores_states_time_and_mode() {
 
 #[test]
 fn serialization_round_trip_and_format() {
+    let fmu = fmu2();
     let full = reference(80);
-    let mut inst = Instance::initialized("serialize", 10.0, &[]);
+    let mut inst = initialized(fmu, "serialize", 10.0, &[]);
     run(&mut inst, 0..30);
     let at30 = inst.snapshot();
     let t30 = time(&inst);
@@ -374,7 +400,7 @@ fn serialization_round_trip_and_format() {
             buffer.iter().all(|b| *b == 0xA5),
             "written into a too small buffer"
         );
-        inst.log.assert_logged(
+        inst.book().assert_logged(
             ERROR,
             &[
                 "fmi2SerializeFMUstate",
@@ -408,7 +434,7 @@ fn serialization_round_trip_and_format() {
         2,
         "written by an FMI 2.0 instance"
     );
-    let guid = guid().as_bytes();
+    let guid = fmu2().description.guid.as_bytes();
     let codes = format::codes_at(&bytes);
     assert_eq!(&bytes[format::GUID_AT..codes], guid);
     assert_eq!(bytes[codes], 1, "interface code of co-simulation");
@@ -421,13 +447,13 @@ fn serialization_round_trip_and_format() {
     );
 
     // Deserialized into a fresh instance: a bit-exact continuation.
-    let mut target = Instance::new("deserialized", false);
+    let mut target = fmu.fresh("deserialized");
     let mut copy: fmi2FMUstate = ptr::null_mut();
     assert_eq!(
         deserialize_into(&target, &bytes, &mut copy),
         OK,
         "{}",
-        target.log.dump()
+        target.book().dump()
     );
     assert!(!copy.is_null());
     assert_eq!(serialize(&target, copy), bytes, "re-serialized copy");
@@ -447,12 +473,12 @@ fn serialization_round_trip_and_format() {
 
     free_state(&target, &mut copy);
     free_state(&inst, &mut state);
-    target.log.assert_no_problems();
+    target.book().assert_no_problems();
 }
 
 /// One instance that must stay untouched by refused deserializations.
 struct Target {
-    inst: Instance,
+    inst: Instance<'static>,
     /// Its variables before the attempts.
     variables: Vec<f64>,
     /// An FMU state of its own, passed in as `*state` to some attempts; must stay unchanged.
@@ -462,7 +488,7 @@ struct Target {
 
 impl Target {
     fn new(name: &str) -> Target {
-        let mut inst = Instance::initialized(name, 10.0, &[]);
+        let mut inst = initialized(fmu2(), name, 10.0, &[]);
         run(&mut inst, 0..12);
         let existing = get_state(&inst);
         let existing_bytes = serialize(&inst, existing);
@@ -478,7 +504,7 @@ impl Target {
     /// Deserializes `bytes`, expecting a logged refusal that changes nothing; `needle` must be
     /// in the message.
     fn refuse(&mut self, bytes: &[u8], needle: &str, what: &str) {
-        self.inst.log.clear();
+        self.inst.book().clear();
         let mut state: fmi2FMUstate = ptr::null_mut();
         assert_eq!(
             deserialize_into(&self.inst, bytes, &mut state),
@@ -487,7 +513,7 @@ impl Target {
         );
         assert!(state.is_null(), "{what}: a state was returned");
         self.inst
-            .log
+            .book()
             .assert_logged(ERROR, &["fmi2DeSerializeFMUstate", needle]);
         // Into an existing state: refused, and that state is unchanged.
         let mut existing = self.existing;
@@ -502,18 +528,19 @@ impl Target {
 
     /// Checks the existing state and that the instance still steps like the reference.
     fn finish(mut self, reference: &[Vec<f64>]) {
-        self.inst.log.clear();
+        self.inst.book().clear();
         assert_eq!(serialize(&self.inst, self.existing), self.existing_bytes);
         assert_same_trajectory(&run(&mut self.inst, 12..40), &reference[12..40], "target");
         free_state(&self.inst, &mut self.existing);
-        self.inst.log.assert_no_problems();
+        self.inst.book().assert_no_problems();
     }
 }
 
 #[test]
 fn truncated_and_corrupted_buffers_are_refused() {
+    let fmu = fmu2();
     let full = reference(40);
-    let mut source = Instance::initialized("source", 10.0, &[]);
+    let mut source = initialized(fmu, "source", 10.0, &[]);
     run(&mut source, 0..25);
     let bytes = serialized_now(&source);
     let size = bytes.len();
@@ -558,8 +585,9 @@ fn truncated_and_corrupted_buffers_are_refused() {
 
 #[test]
 fn foreign_buffers_with_a_valid_checksum_are_refused() {
+    let fmu = fmu2();
     let full = reference(40);
-    let mut source = Instance::initialized("source", 10.0, &[]);
+    let mut source = initialized(fmu, "source", 10.0, &[]);
     run(&mut source, 0..25);
     let bytes = serialized_now(&source);
     let codes = format::codes_at(&bytes);
@@ -674,21 +702,22 @@ fn foreign_buffers_with_a_valid_checksum_are_refused() {
 
 #[test]
 fn model_exchange_states_beyond_theta_max_are_refused_when_deserialized() {
+    let fmu = fmu2();
     // fmi2SetContinuousStates refuses |theta| > theta_max, so no Model Exchange instance is
     // ever there: a resealed buffer that says otherwise is forged.
-    let mut source = initialized_me("me-source", 1.0, &[]);
+    let mut source = initialized_me(fmu, "me-source", 1.0, &[]);
     // SAFETY: live instance.
     assert_eq!(
-        unsafe { (me_api().enter_continuous_time_mode)(source.c) },
+        unsafe { (fmu2().lib.enter_continuous_time_mode)(source.c) },
         OK
     );
     let theta = 45.125;
-    let (status, mut x) = me_get_states(&source, 10);
+    let (status, mut x) = source.get_states(10);
     assert_eq!(status, OK);
     x[0] = theta;
-    assert_eq!(me_set_states(&mut source, &x), OK);
+    assert_eq!(source.set_states(&x), OK);
     let bytes = serialized_now(&source);
-    let target = initialized_me("me-target", 1.0, &[]);
+    let target = initialized_me(fmu, "me-target", 1.0, &[]);
     let before = target.snapshot();
     let at = (0..bytes.len() - 8)
         .rfind(|i| bytes[*i..*i + 8] == theta.to_le_bytes())
@@ -704,7 +733,7 @@ fn model_exchange_states_beyond_theta_max_are_refused_when_deserialized() {
             "theta = {forged}"
         );
         assert!(out.is_null());
-        target.log.assert_logged(
+        target.book().assert_logged(
             ERROR,
             &[
                 "fmi2DeSerializeFMUstate",
@@ -721,9 +750,10 @@ fn model_exchange_states_beyond_theta_max_are_refused_when_deserialized() {
 
 #[test]
 fn states_of_the_other_interface_are_refused() {
-    let mut cs = Instance::initialized("cs", 1.0, &[]);
+    let fmu = fmu2();
+    let mut cs = initialized(fmu, "cs", 1.0, &[]);
     run(&mut cs, 0..5);
-    let mut me = initialized_me("me", 1.0, &[]);
+    let mut me = initialized_me(fmu, "me", 1.0, &[]);
     let cs_before = cs.snapshot();
     let me_before = me.snapshot();
     let mut cs_state = get_state(&cs);
@@ -732,7 +762,7 @@ fn states_of_the_other_interface_are_refused() {
     let me_bytes = serialize(&me, me_state);
 
     assert_eq!(set_state(&mut me, cs_state), ERROR);
-    me.log.assert_logged(
+    me.book().assert_logged(
         ERROR,
         &[
             "fmi2SetFMUstate",
@@ -740,7 +770,7 @@ fn states_of_the_other_interface_are_refused() {
         ],
     );
     assert_eq!(set_state(&mut cs, me_state), ERROR);
-    cs.log.assert_logged(
+    cs.book().assert_logged(
         ERROR,
         &[
             "fmi2SetFMUstate",
@@ -749,7 +779,7 @@ fn states_of_the_other_interface_are_refused() {
     );
     let mut out: fmi2FMUstate = ptr::null_mut();
     assert_eq!(deserialize_into(&me, &cs_bytes, &mut out), ERROR);
-    me.log.assert_logged(
+    me.book().assert_logged(
         ERROR,
         &[
             "fmi2DeSerializeFMUstate",
@@ -757,7 +787,7 @@ fn states_of_the_other_interface_are_refused() {
         ],
     );
     assert_eq!(deserialize_into(&cs, &me_bytes, &mut out), ERROR);
-    cs.log.assert_logged(
+    cs.book().assert_logged(
         ERROR,
         &[
             "fmi2DeSerializeFMUstate",
@@ -776,17 +806,18 @@ fn states_of_the_other_interface_are_refused() {
 
     assert_bits_eq(&cs.snapshot(), &cs_before, "CS instance");
     assert_bits_eq(&me.snapshot(), &me_before, "ME instance");
-    assert_eq!(cs.do_step(5.0 * H, H), OK);
+    assert_eq!(cs.step(5.0 * H, H), OK);
     // SAFETY: live instance.
-    assert_eq!(unsafe { (me_api().enter_continuous_time_mode)(me.c) }, OK);
+    assert_eq!(unsafe { (fmu2().lib.enter_continuous_time_mode)(me.c) }, OK);
     free_state(&cs, &mut cs_state);
     free_state(&me, &mut me_state);
 }
 
 #[test]
 fn null_pointers_to_the_fmu_state_functions_are_refused() {
-    let api = api();
-    let mut inst = Instance::initialized("null-state", 1.0, &[]);
+    let fmu = fmu2();
+    let api = fmu2().lib;
+    let mut inst = initialized(fmu, "null-state", 1.0, &[]);
     run(&mut inst, 0..3);
     let before = inst.snapshot();
     let mut state = get_state(&inst);
@@ -798,16 +829,16 @@ fn null_pointers_to_the_fmu_state_functions_are_refused() {
     // SAFETY (all calls): live instance; every non-NULL pointer is valid for its size.
     unsafe {
         assert_eq!((api.get_fmu_state)(c, ptr::null_mut()), ERROR);
-        inst.log
+        inst.book()
             .assert_logged(ERROR, &["fmi2GetFMUstate", "argument FMUstate is NULL"]);
         assert_eq!((api.set_fmu_state)(c, null_state), ERROR);
-        inst.log
+        inst.book()
             .assert_logged(ERROR, &["fmi2SetFMUstate", "the FMU state pointer is NULL"]);
         assert_eq!(
             (api.serialized_fmu_state_size)(c, null_state, &mut size),
             ERROR
         );
-        inst.log.assert_logged(
+        inst.book().assert_logged(
             ERROR,
             &[
                 "fmi2SerializedFMUstateSize",
@@ -818,7 +849,7 @@ fn null_pointers_to_the_fmu_state_functions_are_refused() {
             (api.serialized_fmu_state_size)(c, state, ptr::null_mut()),
             ERROR
         );
-        inst.log.assert_logged(
+        inst.book().assert_logged(
             ERROR,
             &["fmi2SerializedFMUstateSize", "argument size is NULL"],
         );
@@ -828,7 +859,7 @@ fn null_pointers_to_the_fmu_state_functions_are_refused() {
             (api.serialize_fmu_state)(c, null_state, b, buffer.len()),
             ERROR
         );
-        inst.log.assert_logged(
+        inst.book().assert_logged(
             ERROR,
             &["fmi2SerializeFMUstate", "the FMU state pointer is NULL"],
         );
@@ -836,7 +867,7 @@ fn null_pointers_to_the_fmu_state_functions_are_refused() {
             (api.serialize_fmu_state)(c, state, ptr::null_mut(), bytes.len()),
             ERROR
         );
-        inst.log.assert_logged(
+        inst.book().assert_logged(
             ERROR,
             &["fmi2SerializeFMUstate", "argument serializedState is NULL"],
         );
@@ -846,7 +877,7 @@ fn null_pointers_to_the_fmu_state_functions_are_refused() {
             (api.de_serialize_fmu_state)(c, ptr::null(), bytes.len(), &mut out),
             ERROR
         );
-        inst.log.assert_logged(
+        inst.book().assert_logged(
             ERROR,
             &[
                 "fmi2DeSerializeFMUstate",
@@ -859,7 +890,7 @@ fn null_pointers_to_the_fmu_state_functions_are_refused() {
             (api.de_serialize_fmu_state)(c, p, bytes.len(), ptr::null_mut()),
             ERROR
         );
-        inst.log.assert_logged(
+        inst.book().assert_logged(
             ERROR,
             &["fmi2DeSerializeFMUstate", "argument FMUstate is NULL"],
         );
@@ -869,7 +900,7 @@ fn null_pointers_to_the_fmu_state_functions_are_refused() {
     assert_bits_eq(&inst.snapshot(), &before, "instance after the NULL calls");
     assert_eq!(serialize(&inst, state), bytes, "state after the NULL calls");
     assert_eq!(set_state(&mut inst, state), OK);
-    assert_eq!(inst.do_step(3.0 * H, H), OK);
+    assert_eq!(inst.step(3.0 * H, H), OK);
     free_state(&inst, &mut state);
 }
 
@@ -879,19 +910,23 @@ fn null_pointers_to_the_fmu_state_functions_are_refused() {
 
 #[test]
 fn reset_returns_to_the_instantiated_state_and_its_fmu_state_works() {
+    let fmu = fmu2();
     let full = reference(60);
-    let mut inst = Instance::initialized("reset", 10.0, &[]);
+    let mut inst = initialized(fmu, "reset", 10.0, &[]);
     run(&mut inst, 0..40);
     let mut at40 = get_state(&inst);
     let variables_at40 = inst.snapshot();
-    assert_eq!(inst.set(&[(vr::TAU2_DEACT, 5e-3), (vr::N2, 3.0)]), OK);
-    assert_eq!(inst.reset(), OK, "{}", inst.log.dump());
+    assert_eq!(
+        inst.set_reals(&[(vr("tau2_deact"), 5e-3), (vr("N2"), 3.0)]),
+        OK
+    );
+    assert_eq!(inst.reset_instance(), OK, "{}", inst.book().dump());
 
     // Instantiated again: no reads, no steps, initialization required.
-    assert_eq!(inst.get_real(&[vr::THETA]).0, ERROR);
-    assert_eq!(inst.do_step(40.0 * H, H), ERROR);
-    assert_eq!(inst.exit_init(), ERROR);
-    inst.log.assert_logged(
+    assert_eq!(inst.get_real(&[vr("theta")]).0, ERROR);
+    assert_eq!(inst.step(40.0 * H, H), ERROR);
+    assert_eq!(inst.exit_initialization(), ERROR);
+    inst.book().assert_logged(
         ERROR,
         &[
             "fmi2ExitInitializationMode",
@@ -902,14 +937,14 @@ fn reset_returns_to_the_instantiated_state_and_its_fmu_state_works() {
     // The FMU state of the reset instance: round trip and serialization.
     let mut reset_state = get_state(&inst);
     let reset_bytes = serialize(&inst, reset_state);
-    let mut other = Instance::initialized("reset-other", 10.0, &[]);
+    let mut other = initialized(fmu, "reset-other", 10.0, &[]);
     run(&mut other, 0..10);
     let mut copy: fmi2FMUstate = ptr::null_mut();
     assert_eq!(deserialize_into(&other, &reset_bytes, &mut copy), OK);
     assert_eq!(set_state(&mut other, copy), OK);
     // `other` is now instantiated too: reads refused, setup legal.
-    assert_eq!(other.get_real(&[vr::THETA]).0, ERROR);
-    other.log.assert_logged(
+    assert_eq!(other.get_real(&[vr("theta")]).0, ERROR);
+    other.book().assert_logged(
         ERROR,
         &["fmi2GetReal", "may not be called in state instantiated"],
     );
@@ -917,24 +952,29 @@ fn reset_returns_to_the_instantiated_state_and_its_fmu_state_works() {
     for i in [&mut inst, &mut other] {
         assert_eq!(i.setup(0.0, Some(10.0)), OK);
         assert_eq!(i.enter_init(), OK);
-        let all = all_value_references();
+        let all = fmu2().description.real_vrs();
         let values = i.get(&all);
-        for (v, value) in eye::variables::VARIABLES.iter().zip(&values) {
-            if let Some(start) = real_start(v) {
-                assert_eq!(value.to_bits(), start.to_bits(), "{} after reset", v.name);
+        for (&vr, value) in all.iter().zip(&values) {
+            if let Some(start) = fmu2().description.real_start(vr) {
+                let name = &fmu2().description.by_vr(vr).unwrap().name;
+                assert_eq!(value.to_bits(), start.to_bits(), "{name} after reset");
             }
         }
         let equilibrium = eye::model::Parameters::ADOPTED
             .primary_equilibrium()
             .to_array();
-        assert_bits_eq(&i.get(&vr::STATES), &equilibrium, "states after reset");
-        assert_eq!(i.exit_init(), OK);
+        assert_bits_eq(
+            &i.get(&fmu2().description.state_vrs()),
+            &equilibrium,
+            "states after reset",
+        );
+        assert_eq!(i.exit_initialization(), OK);
         assert_same_trajectory(&run(i, 0..60), &full, "after reset");
     }
 
     // Restoring the reset state into the stepped instance resets it as well.
     assert_eq!(set_state(&mut inst, reset_state), OK);
-    assert_eq!(inst.get_real(&[vr::THETA]).0, ERROR);
+    assert_eq!(inst.get_real(&[vr("theta")]).0, ERROR);
     // And the state taken before the reset still restores the 40 ms moment.
     assert_eq!(set_state(&mut inst, at40), OK);
     assert_bits_eq(&inst.snapshot(), &variables_at40, "40 ms state after reset");
@@ -960,8 +1000,9 @@ fn reset_returns_to_the_instantiated_state_and_its_fmu_state_works() {
 /// variable table.
 #[test]
 fn crafted_buffers_with_impossible_contents_are_refused() {
+    let fmu = fmu2();
     let full = reference(40);
-    let mut source = Instance::initialized("source", 10.0, &[]);
+    let mut source = initialized(fmu, "source", 10.0, &[]);
     run(&mut source, 0..25);
     let bytes = serialized_now(&source);
     let codes = format::codes_at(&bytes);
@@ -987,7 +1028,7 @@ fn crafted_buffers_with_impossible_contents_are_refused() {
     }
     // A state beyond theta_max, which no step of this co-simulation instance can end in (each
     // is discarded), however valid its checksum (defect 5 of issue 7).
-    let theta = source.get1(vr::THETA);
+    let theta = source.get1(vr("theta"));
     for forged in [1000.0, -90.5, f64::INFINITY] {
         let mut c = bytes.clone();
         let at = position(theta);
@@ -998,15 +1039,15 @@ fn crafted_buffers_with_impossible_contents_are_refused() {
     // States the physics rules out (model::unreachable_state): speeds beyond the limit, tendon
     // forces that break the tendon invariants, negative activations (the review's forgeries).
     for (vr, name, forged, needle) in [
-        (vr::THETA_DOT, "theta_dot", 1e30, "theta_dot"),
-        (vr::THETA_DOT, "theta_dot", -1e30, "theta_dot"),
-        (vr::S2_DOT, "s2_dot", 1e6, "s2_dot"),
-        (vr::F_T1, "F_t1", 1e30, "tendon 1"),
-        (vr::F_T2, "F_t2", 1e6, "tendon 2"),
-        (vr::F_T1, "F_t1", -1e6, "tendon 1"),
-        (vr::S1, "s1", 1e6, "tendon 1"),
-        (vr::A1, "a1", -1.0, "activation a1"),
-        (vr::A2, "a2", -1e6, "activation a2"),
+        (vr("theta_dot"), "theta_dot", 1e30, "theta_dot"),
+        (vr("theta_dot"), "theta_dot", -1e30, "theta_dot"),
+        (vr("s2_dot"), "s2_dot", 1e6, "s2_dot"),
+        (vr("F_t1"), "F_t1", 1e30, "tendon 1"),
+        (vr("F_t2"), "F_t2", 1e6, "tendon 2"),
+        (vr("F_t1"), "F_t1", -1e6, "tendon 1"),
+        (vr("s1"), "s1", 1e6, "tendon 1"),
+        (vr("a1"), "a1", -1.0, "activation a1"),
+        (vr("a2"), "a2", -1e6, "activation a2"),
     ] {
         let mut c = bytes.clone();
         let at = position(source.get1(vr));

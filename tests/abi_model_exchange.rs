@@ -7,6 +7,13 @@ mod common;
 use std::ptr;
 
 use common::*;
+use fmi_contract::fmi2Status;
+use fmi_sys::fmi2::*;
+
+/// The value reference of `name` in the FMI 2.0 modelDescription.xml.
+fn vr(name: &str) -> u32 {
+    fmu2().description.vr(name)
+}
 
 const OK: fmi2Status = fmi2Status_fmi2OK;
 const ERROR: fmi2Status = fmi2Status_fmi2Error;
@@ -14,37 +21,45 @@ const DISCARD: fmi2Status = fmi2Status_fmi2Discard;
 
 /// Number of continuous states (model.md §2).
 const NX: usize = 10;
-/// The der(...) variables, in state order z1..z10.
-const DERIVATIVES: [u32; NX] = [40, 41, 42, 43, 44, 45, 46, 47, 48, 49];
+/// The der(...) variables, in state order z1..z10 (ModelStructure/Derivatives).
+fn derivatives_vrs() -> Vec<u32> {
+    fmu2().description.derivatives.clone()
+}
 /// The outputs θ, θ̇, F_t1, F_t2, a1, a2.
-const OUTPUTS: [u32; 6] = [vr::THETA, vr::THETA_DOT, vr::F_T1, vr::F_T2, vr::A1, vr::A2];
+fn outputs() -> Vec<u32> {
+    fmu2()
+        .description
+        .vrs(&["theta", "theta_dot", "F_t1", "F_t2", "a1", "a2"])
+}
 /// The inputs.
-const INPUTS: [u32; 2] = [vr::N1, vr::N2];
+fn inputs() -> Vec<u32> {
+    fmu2().description.vrs(&["N1", "N2"])
+}
 /// Communication step of the co-simulation reference and hold interval of the inputs, s.
 const H: f64 = 1e-3;
 /// RK4 substeps per communication step (10 µs, the default rk4_substep).
 const SUBSTEPS: u32 = 100;
 
-fn set_time(inst: &mut Instance, t: f64) -> fmi2Status {
+fn set_time(inst: &mut Instance<'static>, t: f64) -> fmi2Status {
     // SAFETY: live instance.
-    unsafe { (me_api().set_time)(inst.c, t) }
+    unsafe { (fmu2().lib.set_time)(inst.c, t) }
 }
 
-fn enter_event_mode(inst: &mut Instance) -> fmi2Status {
+fn enter_event_mode(inst: &mut Instance<'static>) -> fmi2Status {
     // SAFETY: live instance.
-    unsafe { (me_api().enter_event_mode)(inst.c) }
+    unsafe { (fmu2().lib.enter_event_mode)(inst.c) }
 }
 
-fn enter_continuous_time_mode(inst: &mut Instance) -> fmi2Status {
+fn enter_continuous_time_mode(inst: &mut Instance<'static>) -> fmi2Status {
     // SAFETY: live instance.
-    unsafe { (me_api().enter_continuous_time_mode)(inst.c) }
+    unsafe { (fmu2().lib.enter_continuous_time_mode)(inst.c) }
 }
 
 /// fmi2NewDiscreteStates into an event info filled with garbage beforehand.
-fn new_discrete_states(inst: &mut Instance) -> (fmi2Status, fmi2EventInfo) {
+fn new_discrete_states(inst: &mut Instance<'static>) -> (fmi2Status, fmi2EventInfo) {
     let mut info = garbage_event_info();
     // SAFETY: live instance; info is writable.
-    let status = unsafe { (me_api().new_discrete_states)(inst.c, &mut info) };
+    let status = unsafe { (fmu2().lib.new_discrete_states)(inst.c, &mut info) };
     (status, info)
 }
 
@@ -70,40 +85,43 @@ fn event_info_fields(info: &fmi2EventInfo) -> [fmi2Boolean; 5] {
 }
 
 /// fmi2CompletedIntegratorStep; returns the status and (enterEventMode, terminateSimulation).
-fn completed_integrator_step(inst: &mut Instance) -> (fmi2Status, fmi2Boolean, fmi2Boolean) {
+fn completed_integrator_step(
+    inst: &mut Instance<'static>,
+) -> (fmi2Status, fmi2Boolean, fmi2Boolean) {
     let (mut enter, mut terminate) = (7, 7);
     // SAFETY: live instance; both flags are writable.
     let status =
-        unsafe { (me_api().completed_integrator_step)(inst.c, 1, &mut enter, &mut terminate) };
+        unsafe { (fmu2().lib.completed_integrator_step)(inst.c, 1, &mut enter, &mut terminate) };
     (status, enter, terminate)
 }
 
-fn nominals(inst: &Instance, n: usize) -> Values {
+fn nominals(inst: &Instance<'static>, n: usize) -> (Status, Vec<f64>) {
     let mut x = vec![UNWRITTEN; n];
     // SAFETY: live instance; x holds n values.
-    let status = unsafe { (me_api().get_nominals_of_continuous_states)(inst.c, x.as_mut_ptr(), n) };
+    let status =
+        unsafe { (fmu2().lib.get_nominals_of_continuous_states)(inst.c, x.as_mut_ptr(), n) };
     (status, x)
 }
 
-fn states(inst: &Instance) -> Vec<f64> {
-    let (status, x) = me_get_states(inst, NX);
-    assert_eq!(status, OK, "{}", inst.log.dump());
+fn states(inst: &Instance<'static>) -> Vec<f64> {
+    let (status, x) = inst.get_states(NX);
+    assert_eq!(status, OK, "{}", inst.book().dump());
     x
 }
 
-fn derivatives(inst: &Instance) -> Vec<f64> {
-    let (status, dx) = me_get_derivatives(inst, NX);
-    assert_eq!(status, OK, "{}", inst.log.dump());
+fn derivatives(inst: &Instance<'static>) -> Vec<f64> {
+    let (status, dx) = inst.get_derivatives(NX);
+    assert_eq!(status, OK, "{}", inst.book().dump());
     dx
 }
 
-fn set_states(inst: &mut Instance, x: &[f64]) {
-    assert_eq!(me_set_states(inst, x), OK, "{}", inst.log.dump());
+fn set_states(inst: &mut Instance<'static>, x: &[f64]) {
+    assert_eq!(inst.set_states(x), OK, "{}", inst.book().dump());
 }
 
 /// A Model Exchange instance initialized with defaults and in continuous-time mode.
-fn continuous_time_instance(name: &str) -> Instance {
-    let mut inst = initialized_me(name, 10.0, &[]);
+fn continuous_time_instance(name: &str) -> Instance<'static> {
+    let mut inst = initialized_me(fmu2(), name, 10.0, &[]);
     let (status, _) = new_discrete_states(&mut inst);
     assert_eq!(status, OK);
     assert_eq!(enter_continuous_time_mode(&mut inst), OK);
@@ -119,7 +137,7 @@ fn equilibrium() -> Vec<f64> {
 }
 
 /// The derivatives at the ME instance's current state, `time` and inputs.
-fn rate(inst: &mut Instance, time: f64, x: &[f64]) -> Vec<f64> {
+fn rate(inst: &mut Instance<'static>, time: f64, x: &[f64]) -> Vec<f64> {
     assert_eq!(set_time(inst, time), OK);
     set_states(inst, x);
     derivatives(inst)
@@ -130,7 +148,7 @@ fn axpy(z: &[f64], k: &[f64], a: f64) -> Vec<f64> {
 }
 
 /// One classical RK4 step of length `h` from `z` at `t`, through the ME interface only.
-fn rk4(inst: &mut Instance, t: f64, z: &[f64], h: f64) -> Vec<f64> {
+fn rk4(inst: &mut Instance<'static>, t: f64, z: &[f64], h: f64) -> Vec<f64> {
     let k1 = rate(inst, t, z);
     let k2 = rate(inst, t + h / 2.0, &axpy(z, &k1, h / 2.0));
     let k3 = rate(inst, t + h / 2.0, &axpy(z, &k2, h / 2.0));
@@ -142,8 +160,11 @@ fn rk4(inst: &mut Instance, t: f64, z: &[f64], h: f64) -> Vec<f64> {
 
 /// Integrates the ME instance over the 1 ms interval from `t` with the inputs held; leaves the
 /// instance at the end state and returns it.
-fn integrate_interval(inst: &mut Instance, t: f64, drive: (f64, f64)) -> Vec<f64> {
-    assert_eq!(inst.set(&[(vr::N1, drive.0), (vr::N2, drive.1)]), OK);
+fn integrate_interval(inst: &mut Instance<'static>, t: f64, drive: (f64, f64)) -> Vec<f64> {
+    assert_eq!(
+        inst.set_reals(&[(vr("N1"), drive.0), (vr("N2"), drive.1)]),
+        OK
+    );
     let h = H / f64::from(SUBSTEPS);
     let mut z = states(inst);
     for k in 0..SUBSTEPS {
@@ -156,7 +177,7 @@ fn integrate_interval(inst: &mut Instance, t: f64, drive: (f64, f64)) -> Vec<f64
         (status, enter, terminate),
         (OK, 0, 0),
         "{}",
-        inst.log.dump()
+        inst.book().dump()
     );
     z
 }
@@ -167,18 +188,19 @@ fn integrate_interval(inst: &mut Instance, t: f64, drive: (f64, f64)) -> Vec<f64
 
 #[test]
 fn model_exchange_call_sequence() {
+    let fmu = fmu2();
     assert!(
-        has_model_exchange(),
+        fmu2().description.model_exchange,
         "modelDescription.xml has no ModelExchange element"
     );
-    let mut inst = instance_me("me-sequence");
+    let mut inst = fmu.fresh_me("me-sequence");
     assert_eq!(inst.setup(0.0, Some(1.0)), OK);
     assert_eq!(inst.enter_init(), OK);
-    assert_eq!(inst.exit_init(), OK, "{}", inst.log.dump());
+    assert_eq!(inst.exit_initialization(), OK, "{}", inst.book().dump());
 
     // Event mode: no discrete states, no time events.
     let (status, info) = new_discrete_states(&mut inst);
-    assert_eq!(status, OK, "{}", inst.log.dump());
+    assert_eq!(status, OK, "{}", inst.book().dump());
     assert_eq!(event_info_fields(&info), [0; 5], "{info:?}");
     assert_eq!(enter_continuous_time_mode(&mut inst), OK);
 
@@ -187,7 +209,7 @@ fn model_exchange_call_sequence() {
     assert_bits_eq(&x, &equilibrium(), "continuous states vs model equilibrium");
     assert_bits_eq(
         &x,
-        &inst.get(&vr::STATES),
+        &inst.get(&fmu2().description.state_vrs()),
         "continuous states vs fmi2GetReal",
     );
     assert_eq!(x[0], 0.0);
@@ -197,9 +219,12 @@ fn model_exchange_call_sequence() {
 
     let (status, nominal) = nominals(&inst, NX);
     assert_eq!(status, OK);
-    let expected: Vec<f64> = eye::variables::CONTINUOUS_STATES
+    // The states' nominal attributes in modelDescription.xml (1 where none is declared).
+    let expected: Vec<f64> = fmu2()
+        .description
+        .state_variables()
         .iter()
-        .map(|s| s.nominal)
+        .map(|s| s.nominal.unwrap_or(1.0))
         .collect();
     assert_bits_eq(&nominal, &expected, "nominals");
     assert!(nominal.iter().all(|n| n.is_finite() && *n > 0.0));
@@ -207,17 +232,17 @@ fn model_exchange_call_sequence() {
     // At rest every derivative is exactly 0.
     let dx = derivatives(&inst);
     assert!(dx.iter().all(|d| *d == 0.0), "derivatives at rest: {dx:?}");
-    assert!(inst.get(&DERIVATIVES).iter().all(|d| *d == 0.0));
+    assert!(inst.get(&derivatives_vrs()).iter().all(|d| *d == 0.0));
 
     // No event indicators: ni = 0 is fine (NULL array), ni = 1 an error.
     // SAFETY: live instance; with ni = 0 nothing is written.
-    let status = unsafe { (me_api().get_event_indicators)(inst.c, ptr::null_mut(), 0) };
+    let status = unsafe { (fmu2().lib.get_event_indicators)(inst.c, ptr::null_mut(), 0) };
     assert_eq!(status, OK);
     let mut z = [UNWRITTEN];
     // SAFETY: live instance; z holds one value.
-    let status = unsafe { (me_api().get_event_indicators)(inst.c, z.as_mut_ptr(), 1) };
+    let status = unsafe { (fmu2().lib.get_event_indicators)(inst.c, z.as_mut_ptr(), 1) };
     assert_eq!(status, ERROR);
-    inst.log
+    inst.book()
         .assert_logged(ERROR, &["fmi2GetEventIndicators", "ni = 1"]);
     assert_eq!(z, [UNWRITTEN]);
 
@@ -230,13 +255,13 @@ fn model_exchange_call_sequence() {
     assert_eq!(enter_event_mode(&mut inst), OK);
     let (status, info) = new_discrete_states(&mut inst);
     assert_eq!((status, event_info_fields(&info)), (OK, [0; 5]));
-    assert_eq!(inst.terminate(), OK);
+    assert_eq!(inst.terminate_instance(), OK);
     // Reads stay legal after fmi2Terminate.
     assert_bits_eq(&states(&inst), &x, "states after terminate");
     assert_bits_eq(&derivatives(&inst), &dx, "derivatives after terminate");
 
     let problems: Vec<_> = inst
-        .log
+        .book()
         .all()
         .into_iter()
         .filter(|m| m.status != OK)
@@ -251,8 +276,9 @@ fn model_exchange_call_sequence() {
 
 #[test]
 fn model_exchange_rk4_reproduces_co_simulation() {
+    let fmu = fmu2();
     let mut me = continuous_time_instance("me-rk4");
-    let mut cs = Instance::initialized("cs-reference", 10.0, &[]);
+    let mut cs = initialized(fmu, "cs-reference", 10.0, &[]);
     let mut worst = [0.0f64; NX];
     let mut bit_identical = true;
     let mut peak: f64 = 0.0;
@@ -261,10 +287,13 @@ fn model_exchange_rk4_reproduces_co_simulation() {
         let drive = pulse_step(10.0, ms);
         let z = integrate_interval(&mut me, t, drive);
 
-        assert_eq!(cs.set(&[(vr::N1, drive.0), (vr::N2, drive.1)]), OK);
+        assert_eq!(
+            cs.set_reals(&[(vr("N1"), drive.0), (vr("N2"), drive.1)]),
+            OK
+        );
         let (_, now) = cs.real_status(fmi2StatusKind_fmi2LastSuccessfulTime);
-        assert_eq!(cs.do_step(now, H), OK, "{}", cs.log.dump());
-        let reference = cs.get(&vr::STATES);
+        assert_eq!(cs.step(now, H), OK, "{}", cs.book().dump());
+        let reference = cs.get(&fmu2().description.state_vrs());
 
         for i in 0..NX {
             let diff = (z[i] - reference[i]).abs();
@@ -278,9 +307,10 @@ fn model_exchange_rk4_reproduces_co_simulation() {
             reference[0]
         );
         // The other states to round-off of their own magnitude.
-        for (i, nominal) in eye::variables::CONTINUOUS_STATES.iter().enumerate() {
+        for (i, state) in fmu2().description.state_variables().iter().enumerate() {
+            let nominal = state.nominal.unwrap_or(1.0);
             assert!(
-                (z[i] - reference[i]).abs() <= 1e-10 * nominal.nominal,
+                (z[i] - reference[i]).abs() <= 1e-10 * nominal,
                 "z{} after {ms} ms: ME {} vs CS {}",
                 i + 1,
                 z[i],
@@ -289,14 +319,18 @@ fn model_exchange_rk4_reproduces_co_simulation() {
         }
         // The der(...) variables are the ME derivatives, bit for bit, mid-saccade too.
         let dx = derivatives(&me);
-        assert_bits_eq(&me.get(&DERIVATIVES), &dx, &format!("der(...) at {ms} ms"));
+        assert_bits_eq(
+            &me.get(&derivatives_vrs()),
+            &dx,
+            &format!("der(...) at {ms} ms"),
+        );
         assert!(dx.iter().all(|d| d.is_finite()));
         peak = peak.max(z[1]);
     }
     assert!((395.0..=410.0).contains(&peak), "peak velocity {peak}");
     eprintln!("largest |ME - CS| per state: {worst:?}; bit-identical: {bit_identical}");
-    me.log.assert_no_problems();
-    cs.log.assert_no_problems();
+    me.book().assert_no_problems();
+    cs.book().assert_no_problems();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -305,9 +339,10 @@ fn model_exchange_rk4_reproduces_co_simulation() {
 
 #[test]
 fn co_simulation_functions_are_refused_on_a_model_exchange_instance() {
-    let mut me = initialized_me("me-wrong-interface", 1.0, &[]);
-    assert_eq!(me.do_step(0.0, H), ERROR);
-    me.log.assert_logged(
+    let fmu = fmu2();
+    let mut me = initialized_me(fmu, "me-wrong-interface", 1.0, &[]);
+    assert_eq!(me.step(0.0, H), ERROR);
+    me.book().assert_logged(
         ERROR,
         &["fmi2DoStep does not belong to the ModelExchange interface"],
     );
@@ -315,7 +350,7 @@ fn co_simulation_functions_are_refused_on_a_model_exchange_instance() {
         me.real_status(fmi2StatusKind_fmi2LastSuccessfulTime).0,
         ERROR
     );
-    me.log
+    me.book()
         .assert_logged(ERROR, &["fmi2GetRealStatus", "ModelExchange"]);
     // Unharmed.
     assert_eq!(enter_continuous_time_mode(&mut me), OK);
@@ -324,16 +359,17 @@ fn co_simulation_functions_are_refused_on_a_model_exchange_instance() {
 
 #[test]
 fn model_exchange_functions_are_refused_on_a_co_simulation_instance() {
-    let mut cs = Instance::initialized("cs-wrong-interface", 1.0, &[]);
+    let fmu = fmu2();
+    let mut cs = initialized(fmu, "cs-wrong-interface", 1.0, &[]);
     let x = equilibrium();
     let moved: Vec<f64> = x.iter().map(|v| v + 1.0).collect();
-    assert_eq!(me_set_states(&mut cs, &moved), ERROR);
-    cs.log.assert_logged(
+    assert_eq!(cs.set_states(&moved), ERROR);
+    cs.book().assert_logged(
         ERROR,
         &["fmi2SetContinuousStates does not belong to the CoSimulation interface"],
     );
-    assert_eq!(me_get_states(&cs, NX), (ERROR, vec![UNWRITTEN; NX]));
-    assert_eq!(me_get_derivatives(&cs, NX), (ERROR, vec![UNWRITTEN; NX]));
+    assert_eq!(cs.get_states(NX), (ERROR, vec![UNWRITTEN; NX]));
+    assert_eq!(cs.get_derivatives(NX), (ERROR, vec![UNWRITTEN; NX]));
     assert_eq!(set_time(&mut cs, 0.5), ERROR);
     assert_eq!(enter_event_mode(&mut cs), ERROR);
     assert_eq!(new_discrete_states(&mut cs).0, ERROR);
@@ -346,46 +382,47 @@ fn model_exchange_functions_are_refused_on_a_co_simulation_instance() {
         "fmi2NewDiscreteStates",
         "fmi2CompletedIntegratorStep",
     ] {
-        cs.log
+        cs.book()
             .assert_logged(ERROR, &[function, "does not belong to the CoSimulation"]);
     }
     // Nothing changed: the states and time are those of the initialized instance.
-    assert_bits_eq(&cs.get(&vr::STATES), &x, "CS states");
-    assert_eq!(cs.do_step(0.0, H), OK, "{}", cs.log.dump());
+    assert_bits_eq(&cs.get(&fmu2().description.state_vrs()), &x, "CS states");
+    assert_eq!(cs.step(0.0, H), OK, "{}", cs.book().dump());
 }
 
 #[test]
 fn model_exchange_calls_in_the_wrong_state_are_refused() {
-    let mut inst = instance_me("me-wrong-state");
+    let fmu = fmu2();
+    let mut inst = fmu.fresh_me("me-wrong-state");
     // Instantiated: nothing to read yet, no time to set.
-    assert_eq!(me_get_derivatives(&inst, NX), (ERROR, vec![UNWRITTEN; NX]));
-    inst.log.assert_logged(
+    assert_eq!(inst.get_derivatives(NX), (ERROR, vec![UNWRITTEN; NX]));
+    inst.book().assert_logged(
         ERROR,
         &[
             "fmi2GetDerivatives",
             "may not be called in state instantiated",
         ],
     );
-    assert_eq!(me_get_states(&inst, NX).0, ERROR);
+    assert_eq!(inst.get_states(NX).0, ERROR);
     assert_eq!(set_time(&mut inst, 0.1), ERROR);
     assert_eq!(enter_continuous_time_mode(&mut inst), ERROR);
     assert_eq!(new_discrete_states(&mut inst).0, ERROR);
     assert_eq!(inst.setup(0.0, Some(1.0)), OK);
     assert_eq!(inst.enter_init(), OK);
-    assert_eq!(me_set_states(&mut inst, &equilibrium()), ERROR);
-    inst.log.assert_logged(
+    assert_eq!(inst.set_states(&equilibrium()), ERROR);
+    inst.book().assert_logged(
         ERROR,
         &[
             "fmi2SetContinuousStates",
             "may not be called in state initializationMode",
         ],
     );
-    assert_eq!(inst.exit_init(), OK);
+    assert_eq!(inst.exit_initialization(), OK);
 
     // Event mode: the states may not be set (FMI 2.0 §3.2.3: continuous-time mode only).
     let moved: Vec<f64> = equilibrium().iter().map(|v| v + 0.5).collect();
-    assert_eq!(me_set_states(&mut inst, &moved), ERROR);
-    inst.log.assert_logged(
+    assert_eq!(inst.set_states(&moved), ERROR);
+    inst.book().assert_logged(
         ERROR,
         &[
             "fmi2SetContinuousStates",
@@ -393,7 +430,7 @@ fn model_exchange_calls_in_the_wrong_state_are_refused() {
         ],
     );
     assert_eq!(completed_integrator_step(&mut inst), (ERROR, 7, 7));
-    inst.log
+    inst.book()
         .assert_logged(ERROR, &["fmi2CompletedIntegratorStep", "eventMode"]);
     assert_bits_eq(&states(&inst), &equilibrium(), "states after the refusals");
 
@@ -401,7 +438,7 @@ fn model_exchange_calls_in_the_wrong_state_are_refused() {
     assert_eq!(enter_continuous_time_mode(&mut inst), OK);
     let (status, info) = new_discrete_states(&mut inst);
     assert_eq!(status, ERROR);
-    inst.log.assert_logged(
+    inst.book().assert_logged(
         ERROR,
         &[
             "fmi2NewDiscreteStates",
@@ -414,7 +451,7 @@ fn model_exchange_calls_in_the_wrong_state_are_refused() {
         "event info written on refusal"
     );
     assert_eq!(enter_continuous_time_mode(&mut inst), ERROR);
-    inst.log.assert_logged(
+    inst.book().assert_logged(
         ERROR,
         &["fmi2EnterContinuousTimeMode", "continuousTimeMode"],
     );
@@ -423,8 +460,8 @@ fn model_exchange_calls_in_the_wrong_state_are_refused() {
     assert_bits_eq(&states(&inst), &moved, "states set in continuous-time mode");
 
     // After fmi2Terminate the states are frozen.
-    assert_eq!(inst.terminate(), OK);
-    assert_eq!(me_set_states(&mut inst, &equilibrium()), ERROR);
+    assert_eq!(inst.terminate_instance(), OK);
+    assert_eq!(inst.set_states(&equilibrium()), ERROR);
     assert_eq!(set_time(&mut inst, 1.0), ERROR);
     assert_eq!(enter_event_mode(&mut inst), ERROR);
     assert_bits_eq(&states(&inst), &moved, "states after terminate");
@@ -439,8 +476,8 @@ fn states_beyond_theta_max_are_discarded_and_the_states_kept() {
     for theta in [90.0 + 1e-9, -95.0, 2.7e48] {
         let mut x = equilibrium();
         x[0] = theta;
-        assert_eq!(me_set_states(&mut inst, &x), DISCARD, "theta = {theta}");
-        inst.log.assert_logged(
+        assert_eq!(inst.set_states(&x), DISCARD, "theta = {theta}");
+        inst.book().assert_logged(
             DISCARD,
             &[
                 "fmi2SetContinuousStates",
@@ -462,8 +499,8 @@ fn wrong_nx_is_refused_and_nothing_is_written() {
     let x = equilibrium();
     for n in [0usize, 9, 11] {
         let bad: Vec<f64> = (0..n).map(|i| i as f64).collect();
-        assert_eq!(me_set_states(&mut inst, &bad), ERROR, "set nx = {n}");
-        inst.log.assert_logged(
+        assert_eq!(inst.set_states(&bad), ERROR, "set nx = {n}");
+        inst.book().assert_logged(
             ERROR,
             &[
                 "fmi2SetContinuousStates",
@@ -471,32 +508,32 @@ fn wrong_nx_is_refused_and_nothing_is_written() {
             ],
         );
         assert_eq!(
-            me_get_states(&inst, n),
+            inst.get_states(n),
             (ERROR, vec![UNWRITTEN; n]),
             "get nx = {n}"
         );
-        assert_eq!(me_get_derivatives(&inst, n), (ERROR, vec![UNWRITTEN; n]));
+        assert_eq!(inst.get_derivatives(n), (ERROR, vec![UNWRITTEN; n]));
         assert_eq!(nominals(&inst, n), (ERROR, vec![UNWRITTEN; n]));
         for function in [
             "fmi2GetContinuousStates",
             "fmi2GetDerivatives",
             "fmi2GetNominalsOfContinuousStates",
         ] {
-            inst.log
+            inst.book()
                 .assert_logged(ERROR, &[function, &format!("nx = {n}")]);
         }
         assert_bits_eq(&states(&inst), &x, "states after wrong nx");
     }
     // A NULL array with nx = 10.
     // SAFETY: live instance; NULL must be refused before any access.
-    let status = unsafe { (me_api().set_continuous_states)(inst.c, ptr::null(), NX) };
+    let status = unsafe { (fmu2().lib.set_continuous_states)(inst.c, ptr::null(), NX) };
     assert_eq!(status, ERROR);
-    inst.log
+    inst.book()
         .assert_logged(ERROR, &["fmi2SetContinuousStates", "argument x is NULL"]);
     // SAFETY: as above.
-    let status = unsafe { (me_api().get_derivatives)(inst.c, ptr::null_mut(), NX) };
+    let status = unsafe { (fmu2().lib.get_derivatives)(inst.c, ptr::null_mut(), NX) };
     assert_eq!(status, ERROR);
-    inst.log
+    inst.book()
         .assert_logged(ERROR, &["fmi2GetDerivatives", "is NULL"]);
     assert_bits_eq(&states(&inst), &x, "states after NULL arrays");
 }
@@ -524,40 +561,48 @@ fn non_finite_continuous_states_are_refused_and_change_nothing() {
         for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
             let mut y: Vec<f64> = x.iter().map(|v| v * 1.01 + 0.1).collect();
             y[i] = bad;
-            assert_eq!(me_set_states(&mut inst, &y), ERROR, "{name} = {bad}");
-            inst.log
+            assert_eq!(inst.set_states(&y), ERROR, "{name} = {bad}");
+            inst.book()
                 .assert_logged(ERROR, &[&format!("{name} = {bad} rejected")]);
             assert_bits_eq(&inst.snapshot(), &before, &format!("after {name} = {bad}"));
         }
     }
     assert_bits_eq(&states(&inst), &x, "states");
     assert_eq!(set_time(&mut inst, f64::NAN), ERROR);
-    inst.log
+    inst.book()
         .assert_logged(ERROR, &["fmi2SetTime", "time = NaN is not finite"]);
 }
 
 #[test]
 fn in_continuous_time_mode_only_inputs_may_be_set() {
     let mut inst = continuous_time_instance("me-parameters");
-    let tau = inst.get1(vr::TAU1_ACT);
-    assert_eq!(inst.set(&[(vr::TAU1_ACT, 5e-3)]), ERROR);
-    inst.log.assert_logged(
+    let tau = inst.get1(vr("tau1_act"));
+    assert_eq!(inst.set_reals(&[(vr("tau1_act"), 5e-3)]), ERROR);
+    inst.book().assert_logged(
         ERROR,
         &["tau1_act", "may not be set in state continuousTimeMode"],
     );
     // A batch mixing an input and the tunable parameter is refused as a whole.
-    assert_eq!(inst.set(&[(vr::N1, 50.0), (vr::TAU1_ACT, 5e-3)]), ERROR);
-    assert_eq!(inst.get(&[vr::N1, vr::TAU1_ACT]), vec![20.6, tau]);
+    assert_eq!(
+        inst.set_reals(&[(vr("N1"), 50.0), (vr("tau1_act"), 5e-3)]),
+        ERROR
+    );
+    assert_eq!(inst.get(&[vr("N1"), vr("tau1_act")]), vec![20.6, tau]);
     // Inputs alone are fine (they are continuous inputs).
-    assert_eq!(inst.set(&[(vr::N1, 50.0), (vr::N2, 3.0)]), OK);
-    assert_eq!(inst.get(&[vr::N1, vr::N2]), vec![50.0, 3.0]);
+    assert_eq!(inst.set_reals(&[(vr("N1"), 50.0), (vr("N2"), 3.0)]), OK);
+    assert_eq!(inst.get(&[vr("N1"), vr("N2")]), vec![50.0, 3.0]);
 
     // In event mode the tunable parameter may be set; fixed ones still not.
     assert_eq!(enter_event_mode(&mut inst), OK);
-    assert_eq!(inst.set(&[(vr::TAU1_ACT, 5e-3)]), OK, "{}", inst.log.dump());
-    assert_eq!(inst.get1(vr::TAU1_ACT), 5e-3);
-    assert_eq!(inst.set(&[(vr::M, 1e-3)]), ERROR);
-    inst.log
+    assert_eq!(
+        inst.set_reals(&[(vr("tau1_act"), 5e-3)]),
+        OK,
+        "{}",
+        inst.book().dump()
+    );
+    assert_eq!(inst.get1(vr("tau1_act")), 5e-3);
+    assert_eq!(inst.set_reals(&[(vr("M"), 1e-3)]), ERROR);
+    inst.book()
         .assert_logged(ERROR, &["variable M", "may not be set in state eventMode"]);
     // And the new time constant is in force: a1 rises as (N1 - a1)/tau1_act.
     let dx = derivatives(&inst);
@@ -572,18 +617,21 @@ fn in_continuous_time_mode_only_inputs_may_be_set() {
 /// States (and the inputs in force) of the 10 deg saccade at the given times, from a
 /// co-simulation run.
 fn saccade_points(times_ms: &[u32]) -> Vec<(Vec<f64>, (f64, f64))> {
-    let mut cs = Instance::initialized("cs-points", 10.0, &[]);
+    let mut cs = initialized(fmu2(), "cs-points", 10.0, &[]);
     let mut points = Vec::new();
     let last = *times_ms.iter().max().unwrap();
     for ms in 0..=last {
         // The state at `ms` milliseconds, with the drive of the interval starting there.
         let drive = pulse_step(10.0, ms);
         if times_ms.contains(&ms) {
-            points.push((cs.get(&vr::STATES), drive));
+            points.push((cs.get(&fmu2().description.state_vrs()), drive));
         }
-        assert_eq!(cs.set(&[(vr::N1, drive.0), (vr::N2, drive.1)]), OK);
+        assert_eq!(
+            cs.set_reals(&[(vr("N1"), drive.0), (vr("N2"), drive.1)]),
+            OK
+        );
         let (_, now) = cs.real_status(fmi2StatusKind_fmi2LastSuccessfulTime);
-        assert_eq!(cs.do_step(now, H), OK);
+        assert_eq!(cs.step(now, H), OK);
     }
     points
 }
@@ -601,18 +649,21 @@ fn kink_margins(x: &[f64], drive: (f64, f64)) -> [f64; 6] {
     ]
 }
 
-fn set_point(inst: &mut Instance, x: &[f64], drive: (f64, f64)) {
+fn set_point(inst: &mut Instance<'static>, x: &[f64], drive: (f64, f64)) {
     set_states(inst, x);
-    assert_eq!(inst.set(&[(vr::N1, drive.0), (vr::N2, drive.1)]), OK);
+    assert_eq!(
+        inst.set_reals(&[(vr("N1"), drive.0), (vr("N2"), drive.1)]),
+        OK
+    );
 }
 
 #[test]
 fn model_exchange_directional_derivatives_match_central_differences() {
     let mut inst = continuous_time_instance("me-jacobian");
-    let mut unknowns = DERIVATIVES.to_vec();
-    unknowns.extend_from_slice(&OUTPUTS);
-    let mut knowns = vr::STATES.to_vec();
-    knowns.extend_from_slice(&INPUTS);
+    let mut unknowns = derivatives_vrs().to_vec();
+    unknowns.extend_from_slice(&outputs());
+    let mut knowns = fmu2().description.state_vrs().to_vec();
+    knowns.extend_from_slice(&inputs());
     let (_, nominal) = nominals(&inst, NX);
     let mut worst: f64 = 0.0;
     for (x, drive) in saccade_points(&[3, 8, 28, 31]) {
@@ -626,8 +677,8 @@ fn model_exchange_directional_derivatives_match_central_differences() {
         let f0 = derivatives(&inst);
         let mut columns = Vec::new();
         for (j, known) in knowns.iter().enumerate() {
-            let (status, dd) = directional_derivative(&inst, &unknowns, &[*known], &[1.0]);
-            assert_eq!(status, OK, "{}", inst.log.dump());
+            let (status, dd) = inst.directional_derivative(&unknowns, &[*known], &[1.0]);
+            assert_eq!(status, OK, "{}", inst.book().dump());
             // Central difference through the ME interface.
             let (plus, minus, delta) = if j < NX {
                 let delta = 1e-6 * nominal[j];
@@ -644,11 +695,11 @@ fn model_exchange_directional_derivatives_match_central_differences() {
             } else {
                 let delta = 1e-4;
                 let base = if j == NX { drive.0 } else { drive.1 };
-                assert_eq!(inst.set(&[(*known, base + delta)]), OK);
+                assert_eq!(inst.set_reals(&[(*known, base + delta)]), OK);
                 let plus = derivatives(&inst);
-                assert_eq!(inst.set(&[(*known, base - delta)]), OK);
+                assert_eq!(inst.set_reals(&[(*known, base - delta)]), OK);
                 let minus = derivatives(&inst);
-                assert_eq!(inst.set(&[(*known, base)]), OK);
+                assert_eq!(inst.set_reals(&[(*known, base)]), OK);
                 (plus, minus, 2.0 * delta)
             };
             assert_bits_eq(&derivatives(&inst), &f0, "derivatives restored");
@@ -669,7 +720,7 @@ fn model_exchange_directional_derivatives_match_central_differences() {
                 }
             }
             // Outputs are states: unit rows for states, zero for inputs (no feedthrough).
-            for (k, output) in OUTPUTS.iter().enumerate() {
+            for (k, output) in outputs().iter().enumerate() {
                 let expected = if known == output { 1.0 } else { 0.0 };
                 assert_eq!(dd[NX + k], expected, "d {output}/d {known}");
             }
@@ -679,7 +730,7 @@ fn model_exchange_directional_derivatives_match_central_differences() {
         let seed: Vec<f64> = (0..knowns.len())
             .map(|j| 0.3 + 0.17 * j as f64 - if j % 3 == 0 { 1.1 } else { 0.0 })
             .collect();
-        let (status, combined) = directional_derivative(&inst, &unknowns, &knowns, &seed);
+        let (status, combined) = inst.directional_derivative(&unknowns, &knowns, &seed);
         assert_eq!(status, OK);
         for i in 0..unknowns.len() {
             let sum: f64 = (0..knowns.len()).map(|j| seed[j] * columns[j][i]).sum();
@@ -694,10 +745,9 @@ fn model_exchange_directional_derivatives_match_central_differences() {
             );
         }
         // A subset of knowns in another order, and a repeated known: still linear.
-        let (status, two) = directional_derivative(
-            &inst,
+        let (status, two) = inst.directional_derivative(
             &unknowns,
-            &[vr::N1, vr::THETA, vr::N1],
+            &[vr("N1"), vr("theta"), vr("N1")],
             &[2.0, -0.5, 1.0],
         );
         assert_eq!(status, OK);
@@ -707,42 +757,46 @@ fn model_exchange_directional_derivatives_match_central_differences() {
         }
     }
     eprintln!("largest relative error of the analytic Jacobian vs central differences: {worst:e}");
-    inst.log.assert_no_problems();
+    inst.book().assert_no_problems();
 }
 
 #[test]
 fn co_simulation_directional_derivatives_have_no_feedthrough() {
-    let mut cs = Instance::initialized("cs-jacobian", 10.0, &[]);
+    let fmu = fmu2();
+    let mut cs = initialized(fmu, "cs-jacobian", 10.0, &[]);
     for ms in 0..14 {
         let drive = pulse_step(10.0, ms);
-        assert_eq!(cs.set(&[(vr::N1, drive.0), (vr::N2, drive.1)]), OK);
+        assert_eq!(
+            cs.set_reals(&[(vr("N1"), drive.0), (vr("N2"), drive.1)]),
+            OK
+        );
         let (_, now) = cs.real_status(fmi2StatusKind_fmi2LastSuccessfulTime);
-        assert_eq!(cs.do_step(now, H), OK);
+        assert_eq!(cs.step(now, H), OK);
     }
-    let mut knowns = vr::STATES.to_vec();
-    knowns.extend_from_slice(&INPUTS);
+    let mut knowns = fmu2().description.state_vrs().to_vec();
+    knowns.extend_from_slice(&inputs());
     for known in &knowns {
-        let (status, dd) = directional_derivative(&cs, &OUTPUTS, &[*known], &[1.0]);
-        assert_eq!(status, OK, "{}", cs.log.dump());
-        for (output, value) in OUTPUTS.iter().zip(&dd) {
+        let (status, dd) = cs.directional_derivative(&outputs(), &[*known], &[1.0]);
+        assert_eq!(status, OK, "{}", cs.book().dump());
+        for (output, value) in outputs().iter().zip(&dd) {
             let expected = if output == known { 1.0 } else { 0.0 };
             assert_eq!(*value, expected, "d {output}/d {known}");
         }
     }
     // Several knowns at once: each output picks the seed of its own state.
     let seed: Vec<f64> = (0..knowns.len()).map(|j| 1.5 + j as f64).collect();
-    let (status, dd) = directional_derivative(&cs, &OUTPUTS, &knowns, &seed);
+    let (status, dd) = cs.directional_derivative(&outputs(), &knowns, &seed);
     assert_eq!(status, OK);
-    let expected: Vec<f64> = OUTPUTS
+    let expected: Vec<f64> = outputs()
         .iter()
         .map(|o| seed[knowns.iter().position(|k| k == o).unwrap()])
         .collect();
     assert_eq!(dd, expected);
     // The call changed nothing.
     let before = cs.snapshot();
-    let _ = directional_derivative(&cs, &OUTPUTS, &knowns, &seed);
+    let _ = cs.directional_derivative(&outputs(), &knowns, &seed);
     assert_bits_eq(&cs.snapshot(), &before, "variables after the call");
-    cs.log.assert_no_problems();
+    cs.book().assert_no_problems();
 }
 
 /// unknowns, knowns, seed, and what the logged refusal must say.
@@ -750,67 +804,78 @@ type Case<'a> = (&'a [u32], &'a [u32], &'a [f64], &'a [&'a str]);
 
 #[test]
 fn invalid_directional_derivative_requests_are_refused() {
+    let fmu = fmu2();
     let me = continuous_time_instance("me-dd-invalid");
-    let cs = Instance::initialized("cs-dd-invalid", 1.0, &[]);
+    let cs = initialized(fmu, "cs-dd-invalid", 1.0, &[]);
     for inst in [&me, &cs] {
         let before = inst.snapshot();
         let cases: [Case; 10] = [
             (
-                &[vr::THETA, vr::N1],
-                &[vr::THETA],
+                &[vr("theta"), vr("N1")],
+                &[vr("theta")],
                 &[1.0],
                 &["unknown N1 is neither an output nor a state derivative"],
             ),
-            (&[vr::M], &[vr::THETA], &[1.0], &["unknown M is neither"]),
-            (&[vr::T0], &[vr::N2], &[1.0], &["unknown T0 is neither"]),
-            (&[vr::S1], &[vr::N2], &[1.0], &["unknown s1 is neither"]),
             (
-                &[vr::THETA],
-                &[vr::M],
+                &[vr("M")],
+                &[vr("theta")],
+                &[1.0],
+                &["unknown M is neither"],
+            ),
+            (&[vr("T0")], &[vr("N2")], &[1.0], &["unknown T0 is neither"]),
+            (&[vr("s1")], &[vr("N2")], &[1.0], &["unknown s1 is neither"]),
+            (
+                &[vr("theta")],
+                &[vr("M")],
                 &[1.0],
                 &["known M is neither an input nor a state"],
             ),
             (
-                &[vr::THETA],
-                &[vr::N1, 40],
+                &[vr("theta")],
+                &[vr("N1"), 40],
                 &[1.0, 1.0],
                 &["known der(theta) is neither"],
             ),
-            (&[999], &[vr::N1], &[1.0], &["unknown value reference 999"]),
             (
-                &[vr::THETA],
-                &[vr::N1, 7],
+                &[999],
+                &[vr("N1")],
+                &[1.0],
+                &["unknown value reference 999"],
+            ),
+            (
+                &[vr("theta")],
+                &[vr("N1"), 7],
                 &[1.0, 1.0],
                 &["unknown value reference 7"],
             ),
             (
-                &[vr::THETA, vr::A1],
-                &[vr::N1, vr::THETA],
+                &[vr("theta"), vr("a1")],
+                &[vr("N1"), vr("theta")],
                 &[1.0, f64::NAN],
                 &["seed value NaN is not finite"],
             ),
             (
-                &[vr::THETA],
-                &[vr::THETA],
+                &[vr("theta")],
+                &[vr("theta")],
                 &[f64::INFINITY],
                 &["seed value inf is not finite"],
             ),
         ];
         for (unknowns, knowns, seed, needles) in cases {
-            let (status, out) = directional_derivative(inst, unknowns, knowns, seed);
+            let (status, out) = inst.directional_derivative(unknowns, knowns, seed);
             assert_eq!(status, ERROR, "{unknowns:?} / {knowns:?} / {seed:?}");
             let mut expected = vec!["fmi2GetDirectionalDerivative"];
             expected.extend_from_slice(needles);
-            inst.log.assert_logged(ERROR, &expected);
+            inst.book().assert_logged(ERROR, &expected);
             assert_eq!(out, vec![UNWRITTEN; unknowns.len()], "written on refusal");
         }
         assert_bits_eq(&inst.snapshot(), &before, "variables after the refusals");
     }
     // Before initialization there is nothing to differentiate.
-    let fresh = instance_me("me-dd-fresh");
-    let (status, _) = directional_derivative(&fresh, &DERIVATIVES, &[vr::N1], &[1.0]);
+    let fresh = fmu.fresh_me("me-dd-fresh");
+    let (status, _) = fresh.directional_derivative(&derivatives_vrs(), &[vr("N1")], &[1.0]);
     assert_eq!(status, ERROR);
-    fresh.log.assert_logged(
+    fresh.book().assert_logged(
         ERROR,
         &[
             "fmi2GetDirectionalDerivative",
@@ -828,46 +893,50 @@ fn invalid_directional_derivative_requests_are_refused() {
 /// the step like the co-simulation warning does.
 #[test]
 fn model_exchange_negative_tendon_force_warns_once_with_the_time() {
+    let fmu = fmu2();
     // The scenario of tests/abi.rs: 30 deg, all drive cut at 150 ms; a CS run finds the state.
     let amplitude = 30.0;
-    let tau = [(vr::TAU1_ACT, (11.7 - 0.2 * amplitude) * 1e-3)];
-    let mut cs = Instance::initialized("cs-negative", 1.0, &tau);
+    let tau = [(vr("tau1_act"), (11.7 - 0.2 * amplitude) * 1e-3)];
+    let mut cs = initialized(fmu, "cs-negative", 1.0, &tau);
     let mut found = None;
     for ms in 0..400 {
         let (n1, n2) = pulse_step_then_drive_cut(amplitude, ms);
-        assert_eq!(cs.set(&[(vr::N1, n1), (vr::N2, n2)]), OK);
+        assert_eq!(cs.set_reals(&[(vr("N1"), n1), (vr("N2"), n2)]), OK);
         let (_, now) = cs.real_status(fmi2StatusKind_fmi2LastSuccessfulTime);
-        if cs.do_step(now, H) == fmi2Status_fmi2Warning {
-            found = Some((now + H, cs.get(&vr::STATES), (n1, n2)));
+        if cs.step(now, H) == fmi2Status_fmi2Warning {
+            found = Some((now + H, cs.get(&fmu2().description.state_vrs()), (n1, n2)));
             break;
         }
     }
     let (t, x, drive) = found.expect("no negative tendon force in the CS run");
     assert!(x[6].min(x[7]) < 0.0);
-    cs.log.assert_logged(
+    cs.book().assert_logged(
         fmi2Status_fmi2Warning,
         &[&format!("t = {t} s"), "tendon force went negative"],
     );
 
-    let mut me = initialized_me("me-negative", 1.0, &tau);
+    let mut me = initialized_me(fmu, "me-negative", 1.0, &tau);
     let (status, _) = new_discrete_states(&mut me);
     assert_eq!(status, OK);
     assert_eq!(enter_continuous_time_mode(&mut me), OK);
-    assert_eq!(me.set(&[(vr::N1, drive.0), (vr::N2, drive.1)]), OK);
+    assert_eq!(
+        me.set_reals(&[(vr("N1"), drive.0), (vr("N2"), drive.1)]),
+        OK
+    );
     assert_eq!(set_time(&mut me, t), OK);
     set_states(&mut me, &x);
     assert_eq!(
         completed_integrator_step(&mut me),
         (fmi2Status_fmi2Warning, 0, 0),
         "{}",
-        me.log.dump()
+        me.book().dump()
     );
     // Once per run.
     assert_eq!(completed_integrator_step(&mut me), (OK, 0, 0));
     let warnings = me
-        .log
+        .book()
         .find(fmi2Status_fmi2Warning, &["tendon force went negative"]);
-    assert_eq!(warnings.len(), 1, "{}", me.log.dump());
+    assert_eq!(warnings.len(), 1, "{}", me.book().dump());
     assert_eq!(warnings[0].category, "logStatusWarning");
     assert!(
         warnings[0].text.contains(&format!("t = {t} s")),
@@ -882,8 +951,8 @@ fn model_exchange_negative_tendon_force_warns_once_with_the_time() {
 #[test]
 fn only_set_real_is_legal_in_continuous_time_mode() {
     let mut inst = continuous_time_instance("ct-set");
-    let api = api();
-    let call = |inst: &Instance| {
+    let api = fmu2().lib;
+    let call = |inst: &Instance<'static>| {
         // SAFETY: live instance; nvr = 0 with NULL arrays.
         unsafe {
             [
@@ -907,11 +976,11 @@ fn only_set_real_is_legal_in_continuous_time_mode() {
             status, fmi2Status_fmi2Error,
             "{function} in continuous-time mode"
         );
-        inst.log
+        inst.book()
             .assert_logged(fmi2Status_fmi2Error, &[function, "continuousTimeMode"]);
     }
     assert_eq!(
-        inst.set(&[(vr::N1, 30.0)]),
+        inst.set_reals(&[(vr("N1"), 30.0)]),
         OK,
         "SetReal of an input stays legal"
     );

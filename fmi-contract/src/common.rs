@@ -28,6 +28,8 @@ pub trait Subject: Sync {
     fn prefix(&self) -> &'static str;
     /// A new Co-Simulation instance (not initialized); panics on NULL.
     fn fresh(&self, name: &str) -> Self::Slave<'_>;
+    /// A new Model Exchange instance (not initialized); panics on NULL.
+    fn fresh_me(&self, name: &str) -> Self::Slave<'_>;
     /// A Co-Simulation instance with the experiment from `start` (optional stop time),
     /// `parameters` set, initialized.
     fn started(
@@ -67,6 +69,82 @@ pub trait Slave: Send {
         let v = self.description().variable(name).clone();
         self.set(v.value_reference, v.kind, value)
     }
+
+    /// "fmi2" or "fmi3", for messages.
+    fn prefix(&self) -> &'static str;
+    /// The value reference of the variable `name` in this version's description.
+    fn vr(&self, name: &str) -> u32 {
+        self.description().vr(name)
+    }
+    /// fmi2GetReal / fmi3GetFloat64 of `vrs` (the array pre-filled with [`crate::UNWRITTEN`]).
+    fn get_real(&self, vrs: &[u32]) -> (Status, Vec<f64>);
+    /// fmi2SetReal / fmi3SetFloat64 of (vr, value) pairs in one call.
+    fn set_reals(&mut self, pairs: &[(u32, f64)]) -> Status;
+    /// The Real values of `vrs`, asserting OK.
+    fn get(&self, vrs: &[u32]) -> Vec<f64> {
+        let (status, values) = self.get_real(vrs);
+        assert_eq!(
+            status,
+            OK,
+            "{}Get of {vrs:?}; log:\n{}",
+            self.prefix(),
+            self.book().dump()
+        );
+        values
+    }
+    /// The Real value of `vr`, asserting OK.
+    fn get1(&self, vr: u32) -> f64 {
+        self.get(&[vr])[0]
+    }
+    /// Every Real variable but FMI 3.0's independent time, in document order (asserts OK).
+    fn snapshot(&self) -> Vec<f64> {
+        let vrs = self.description().real_vrs();
+        self.get(&vrs)
+    }
+    /// Enters Initialization Mode with the experiment from `start` (optional stop time and
+    /// tolerance): FMI 2.0 through fmi2SetupExperiment and fmi2EnterInitializationMode (the
+    /// worse of the two statuses), FMI 3.0 through fmi3EnterInitializationMode.
+    fn enter_initialization(
+        &mut self,
+        start: f64,
+        stop: Option<f64>,
+        tolerance: Option<f64>,
+    ) -> Status;
+    /// Exit*InitializationMode.
+    fn exit_initialization(&mut self) -> Status;
+    /// Terminate.
+    fn terminate_instance(&mut self) -> Status;
+    /// Reset.
+    fn reset_instance(&mut self) -> Status;
+    /// The FMU's time after its last successful step: fmi2GetRealStatus(fmi2LastSuccessfulTime),
+    /// FMI 3.0 the independent variable (asserts OK).
+    fn time(&self) -> f64;
+    /// Model Exchange: SetTime.
+    fn set_time(&mut self, t: f64) -> Status;
+    /// Model Exchange: SetContinuousStates of `x` (nx = its length).
+    fn set_states(&mut self, x: &[f64]) -> Status;
+    /// Model Exchange: GetContinuousStates with nx = `n` (pre-filled with UNWRITTEN).
+    fn get_states(&self, n: usize) -> (Status, Vec<f64>);
+    /// Model Exchange: GetDerivatives / GetContinuousStateDerivatives with nx = `n`.
+    fn get_derivatives(&self, n: usize) -> (Status, Vec<f64>);
+    /// Model Exchange: GetNominalsOfContinuousStates with nx = `n`.
+    fn get_nominals(&self, n: usize) -> (Status, Vec<f64>);
+    /// Model Exchange: EnterEventMode.
+    fn enter_event_mode(&mut self) -> Status;
+    /// Model Exchange: EnterContinuousTimeMode.
+    fn enter_continuous_time_mode(&mut self) -> Status;
+    /// Model Exchange: NewDiscreteStates / UpdateDiscreteStates (the flags dropped).
+    fn update_discrete_states(&mut self) -> Status;
+    /// Model Exchange: CompletedIntegratorStep (noSetFMUStatePriorToCurrentPoint true):
+    /// status, enterEventMode, terminateSimulation.
+    fn completed_integrator_step(&mut self) -> (Status, bool, bool);
+    /// GetDirectionalDerivative (the result pre-filled with UNWRITTEN).
+    fn directional_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+    ) -> (Status, Vec<f64>);
 }
 
 /// The communication step of the suite's runs: the FMU's DefaultExperiment step (1 ms if none).

@@ -40,6 +40,11 @@ pub struct ScalarVariable {
     pub max: Option<f64>,
     /// declaredType.
     pub declared_type: Option<String>,
+    /// nominal (Real/Float64).
+    pub nominal: Option<f64>,
+    /// derivative: FMI 2.0 the 1-based index of the state in ModelVariables, FMI 3.0 its value
+    /// reference.
+    pub derivative: Option<u32>,
 }
 
 impl ScalarVariable {
@@ -75,6 +80,12 @@ pub struct Description {
     pub states: usize,
     /// DefaultExperiment stepSize, if given.
     pub step_size: Option<f64>,
+    /// Value references of the state derivatives, in ModelStructure order (FMI 2.0: the
+    /// Derivatives Unknowns; FMI 3.0: the ContinuousStateDerivatives).
+    pub derivatives: Vec<u32>,
+    /// FMI 2.0: the 1-based ModelVariables indices of the Derivatives Unknowns (resolved into
+    /// `derivatives` at the end of parsing).
+    derivative_indices: Vec<usize>,
 }
 
 fn attribute(e: &BytesStart<'_>, name: &str) -> Option<String> {
@@ -162,6 +173,8 @@ impl Description {
                                 min: attribute(&e, "min").map(|s| s.parse().unwrap()),
                                 max: attribute(&e, "max").map(|s| s.parse().unwrap()),
                                 declared_type: attribute(&e, "declaredType"),
+                                nominal: attribute(&e, "nominal").map(|s| s.parse().unwrap()),
+                                derivative: attribute(&e, "derivative").map(|s| s.parse().unwrap()),
                             });
                         }
                         "Item" => {
@@ -187,6 +200,8 @@ impl Description {
                                 min: None,
                                 max: None,
                                 declared_type: None,
+                                nominal: None,
+                                derivative: None,
                             })
                         }
                         "Real" | "Integer" | "Boolean" | "Enumeration" | "String" => {
@@ -202,12 +217,23 @@ impl Description {
                                 v.min = attribute(&e, "min").map(|s| s.parse().unwrap());
                                 v.max = attribute(&e, "max").map(|s| s.parse().unwrap());
                                 v.declared_type = attribute(&e, "declaredType");
+                                v.nominal = attribute(&e, "nominal").map(|s| s.parse().unwrap());
+                                v.derivative =
+                                    attribute(&e, "derivative").map(|s| s.parse().unwrap());
                                 d.variables.push(v);
                             }
                         }
                         "Derivatives" => in_structure_derivatives = true,
-                        "Unknown" if in_structure_derivatives => d.states += 1,
-                        "ContinuousStateDerivative" => d.states += 1,
+                        "Unknown" if in_structure_derivatives => {
+                            d.states += 1;
+                            let index = attribute(&e, "index").expect("Unknown index");
+                            d.derivative_indices.push(index.parse().unwrap());
+                        }
+                        "ContinuousStateDerivative" => {
+                            d.states += 1;
+                            let vr = attribute(&e, "valueReference").expect("valueReference");
+                            d.derivatives.push(vr.parse().unwrap());
+                        }
                         _ => {}
                     }
                 }
@@ -217,7 +243,73 @@ impl Description {
                 _ => {}
             }
         }
+        let resolved: Vec<u32> = d
+            .derivative_indices
+            .iter()
+            .map(|&k| d.variables[k - 1].value_reference)
+            .collect();
+        d.derivatives.extend(resolved);
         d
+    }
+
+    /// The value reference of the variable named `name`; panics if there is none.
+    pub fn vr(&self, name: &str) -> u32 {
+        self.variable(name).value_reference
+    }
+
+    /// The value references of `names`, in that order.
+    pub fn vrs(&self, names: &[&str]) -> Vec<u32> {
+        names.iter().map(|n| self.vr(n)).collect()
+    }
+
+    /// The variable whose value reference is `vr`, if any.
+    pub fn by_vr(&self, vr: u32) -> Option<&ScalarVariable> {
+        self.variables.iter().find(|v| v.value_reference == vr)
+    }
+
+    /// The value references of the continuous states, in the order of [`Self::derivatives`]
+    /// (each derivative's `derivative` attribute, resolved as its version defines it).
+    pub fn state_vrs(&self) -> Vec<u32> {
+        self.derivatives
+            .iter()
+            .map(|&der| {
+                let v = self
+                    .by_vr(der)
+                    .expect("derivative declared in ModelVariables");
+                let of = v.derivative.expect("a derivative attribute");
+                if self.fmi_version.starts_with('3') {
+                    of
+                } else {
+                    self.variables[of as usize - 1].value_reference
+                }
+            })
+            .collect()
+    }
+
+    /// The state variables themselves, in the order of [`Self::state_vrs`].
+    pub fn state_variables(&self) -> Vec<&ScalarVariable> {
+        self.state_vrs()
+            .into_iter()
+            .map(|vr| self.by_vr(vr).unwrap())
+            .collect()
+    }
+
+    /// The Real (Float64) variables, without FMI 3.0's independent variable, in document order.
+    pub fn real_vrs(&self) -> Vec<u32> {
+        self.variables
+            .iter()
+            .filter(|v| v.kind == VariableType::Real && v.causality != "independent")
+            .map(|v| v.value_reference)
+            .collect()
+    }
+
+    /// The start value of a Real variable, if it declares one.
+    pub fn real_start(&self, vr: u32) -> Option<f64> {
+        let v = self.by_vr(vr)?;
+        if v.kind != VariableType::Real {
+            return None;
+        }
+        v.start.as_deref().map(|s| s.parse().unwrap())
     }
 
     /// The variable named `name`; panics if there is none.

@@ -355,6 +355,9 @@ impl common::Subject for Fmu {
     fn fresh(&self, name: &str) -> Instance<'_> {
         self.instance(name, fmi2Type_fmi2CoSimulation)
     }
+    fn fresh_me(&self, name: &str) -> Instance<'_> {
+        self.instance(name, fmi2Type_fmi2ModelExchange)
+    }
     fn started(
         &self,
         name: &str,
@@ -413,6 +416,226 @@ impl common::Slave for Instance<'_> {
     }
     fn book(&self) -> &LogBook {
         &self.log
+    }
+    fn prefix(&self) -> &'static str {
+        "fmi2"
+    }
+    fn get_real(&self, vrs: &[u32]) -> (common::Status, Vec<f64>) {
+        self.get_reals(vrs)
+    }
+    fn set_reals(&mut self, pairs: &[(u32, f64)]) -> common::Status {
+        let vrs: Vec<u32> = pairs.iter().map(|p| p.0).collect();
+        let values: Vec<f64> = pairs.iter().map(|p| p.1).collect();
+        // SAFETY: live instance; both arrays hold pairs.len() elements.
+        unsafe { (self.lib().set_real)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+    }
+    fn enter_initialization(
+        &mut self,
+        start: f64,
+        stop: Option<f64>,
+        tolerance: Option<f64>,
+    ) -> common::Status {
+        // SAFETY: live instance.
+        let setup = unsafe {
+            (self.lib().setup_experiment)(
+                self.c,
+                fmi2Boolean::from(tolerance.is_some()),
+                tolerance.unwrap_or(0.0),
+                start,
+                fmi2Boolean::from(stop.is_some()),
+                stop.unwrap_or(0.0),
+            )
+        };
+        if setup > fmi2Status_fmi2Warning {
+            return setup;
+        }
+        setup.max(self.enter_init())
+    }
+    fn exit_initialization(&mut self) -> common::Status {
+        self.exit_init()
+    }
+    fn terminate_instance(&mut self) -> common::Status {
+        self.terminate()
+    }
+    fn reset_instance(&mut self) -> common::Status {
+        self.reset()
+    }
+    fn time(&self) -> f64 {
+        let (status, t) = self.real_status(fmi2StatusKind_fmi2LastSuccessfulTime);
+        assert_eq!(status, fmi2Status_fmi2OK, "{}", self.log.dump());
+        t
+    }
+    fn set_time(&mut self, t: f64) -> common::Status {
+        // SAFETY: live instance.
+        unsafe { (self.lib().set_time)(self.c, t) }
+    }
+    fn set_states(&mut self, x: &[f64]) -> common::Status {
+        // SAFETY: live instance; x holds x.len() values.
+        unsafe { (self.lib().set_continuous_states)(self.c, x.as_ptr(), x.len()) }
+    }
+    fn get_states(&self, n: usize) -> (common::Status, Vec<f64>) {
+        let mut x = vec![UNWRITTEN; n];
+        // SAFETY: live instance; x holds n values.
+        let status = unsafe { (self.lib().get_continuous_states)(self.c, x.as_mut_ptr(), n) };
+        (status, x)
+    }
+    fn get_derivatives(&self, n: usize) -> (common::Status, Vec<f64>) {
+        let mut x = vec![UNWRITTEN; n];
+        // SAFETY: live instance; x holds n values.
+        let status = unsafe { (self.lib().get_derivatives)(self.c, x.as_mut_ptr(), n) };
+        (status, x)
+    }
+    fn get_nominals(&self, n: usize) -> (common::Status, Vec<f64>) {
+        let mut x = vec![UNWRITTEN; n];
+        // SAFETY: live instance; x holds n values.
+        let status =
+            unsafe { (self.lib().get_nominals_of_continuous_states)(self.c, x.as_mut_ptr(), n) };
+        (status, x)
+    }
+    fn enter_event_mode(&mut self) -> common::Status {
+        // SAFETY: live instance.
+        unsafe { (self.lib().enter_event_mode)(self.c) }
+    }
+    fn enter_continuous_time_mode(&mut self) -> common::Status {
+        // SAFETY: live instance.
+        unsafe { (self.lib().enter_continuous_time_mode)(self.c) }
+    }
+    fn update_discrete_states(&mut self) -> common::Status {
+        // SAFETY: all-zero is a valid fmi2EventInfo (plain integers and a double).
+        let mut info: fmi2EventInfo = unsafe { std::mem::zeroed() };
+        // SAFETY: live instance; `info` is writable.
+        unsafe { (self.lib().new_discrete_states)(self.c, &mut info) }
+    }
+    fn completed_integrator_step(&mut self) -> (common::Status, bool, bool) {
+        let (mut event, mut terminate) = (1, 1);
+        // SAFETY: live instance; both flags writable.
+        let status = unsafe {
+            (self.lib().completed_integrator_step)(self.c, 1, &mut event, &mut terminate)
+        };
+        (status, event != 0, terminate != 0)
+    }
+    fn directional_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+    ) -> (common::Status, Vec<f64>) {
+        assert_eq!(knowns.len(), seed.len());
+        let mut out = vec![UNWRITTEN; unknowns.len()];
+        // SAFETY: live instance; every array holds the number of elements passed with it.
+        let status = unsafe {
+            (self.lib().get_directional_derivative)(
+                self.c,
+                unknowns.as_ptr(),
+                unknowns.len(),
+                knowns.as_ptr(),
+                knowns.len(),
+                seed.as_ptr(),
+                out.as_mut_ptr(),
+            )
+        };
+        (status, out)
+    }
+}
+
+/// Arguments of fmi2Instantiate, to vary one at a time ([`Fmu::instantiate_with`]).
+#[derive(Debug, Clone)]
+pub struct InstantiateArgs<'a> {
+    /// instanceName (None: NULL).
+    pub name: Option<&'a str>,
+    /// fmuType.
+    pub fmu_type: fmi2Type,
+    /// fmuGUID (None: NULL).
+    pub guid: Option<&'a str>,
+    /// loggingOn.
+    pub logging_on: bool,
+    /// Pass a callback struct (false: functions = NULL).
+    pub with_functions: bool,
+    /// Install the logger in the callback struct (false: logger = NULL).
+    pub with_logger: bool,
+}
+
+impl Fmu {
+    /// The default fmi2Instantiate arguments: a Co-Simulation instance named `name` with the
+    /// description's GUID, a logger, logging off.
+    pub fn args<'a>(&'a self, name: &'a str) -> InstantiateArgs<'a> {
+        InstantiateArgs {
+            name: Some(name),
+            fmu_type: fmi2Type_fmi2CoSimulation,
+            guid: Some(&self.description.guid),
+            logging_on: false,
+            with_functions: true,
+            with_logger: true,
+        }
+    }
+
+    /// fmi2Instantiate with `args`; the instance may be NULL.
+    pub fn instantiate_with(&self, args: &InstantiateArgs<'_>) -> Instance<'_> {
+        let log = Box::<LogBook>::default();
+        let name = args.name.map(|n| CString::new(n).unwrap());
+        let guid = args.guid.map(|g| CString::new(g).unwrap());
+        let mut functions = log::callbacks(&log);
+        if !args.with_logger {
+            functions.logger = None;
+        }
+        let functions_ptr = if args.with_functions {
+            ptr::from_ref(&functions)
+        } else {
+            ptr::null()
+        };
+        // SAFETY: every pointer is NULL or valid for the call; the FMU copies what it keeps.
+        let c = unsafe {
+            (self.lib.instantiate)(
+                name.as_ref().map_or(ptr::null(), |n| n.as_ptr()),
+                args.fmu_type,
+                guid.as_ref().map_or(ptr::null(), |g| g.as_ptr()),
+                c"file:///tmp/".as_ptr(),
+                functions_ptr,
+                0,
+                fmi2Boolean::from(args.logging_on),
+            )
+        };
+        Instance { fmu: self, c, log }
+    }
+}
+
+impl Instance<'_> {
+    /// fmi2GetRealStatus.
+    pub fn real_status(&self, kind: fmi2StatusKind) -> (fmi2Status, f64) {
+        let mut value = UNWRITTEN;
+        // SAFETY: live instance; value is writable.
+        let status = unsafe { (self.lib().get_real_status)(self.c, kind, &mut value) };
+        (status, value)
+    }
+
+    /// fmi2GetBooleanStatus.
+    pub fn boolean_status(&self, kind: fmi2StatusKind) -> (fmi2Status, fmi2Boolean) {
+        let mut value: fmi2Boolean = -7;
+        // SAFETY: live instance; value is writable.
+        let status = unsafe { (self.lib().get_boolean_status)(self.c, kind, &mut value) };
+        (status, value)
+    }
+
+    /// fmi2SetDebugLogging with `categories`.
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> fmi2Status {
+        let owned: Vec<CString> = categories
+            .iter()
+            .map(|c| CString::new(*c).unwrap())
+            .collect();
+        let pointers: Vec<fmi2String> = owned.iter().map(|c| c.as_ptr()).collect();
+        // SAFETY: live instance; `pointers` holds `len` valid strings.
+        unsafe {
+            (self.lib().set_debug_logging)(
+                self.c,
+                fmi2Boolean::from(on),
+                pointers.len(),
+                if pointers.is_empty() {
+                    ptr::null()
+                } else {
+                    pointers.as_ptr()
+                },
+            )
+        }
     }
 }
 

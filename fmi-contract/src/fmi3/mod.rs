@@ -482,6 +482,9 @@ impl common::Subject for Fmu3 {
     fn fresh(&self, name: &str) -> Instance3<'_> {
         self.instance(name, Kind::CoSimulation)
     }
+    fn fresh_me(&self, name: &str) -> Instance3<'_> {
+        self.instance(name, Kind::ModelExchange)
+    }
     fn started(
         &self,
         name: &str,
@@ -531,5 +534,134 @@ impl common::Slave for Instance3<'_> {
     }
     fn book(&self) -> &LogBook {
         &self.log
+    }
+    fn prefix(&self) -> &'static str {
+        "fmi3"
+    }
+    fn get_real(&self, vrs: &[u32]) -> (Status, Vec<f64>) {
+        self.get_f64(vrs)
+    }
+    fn set_reals(&mut self, pairs: &[(u32, f64)]) -> Status {
+        let vrs: Vec<u32> = pairs.iter().map(|p| p.0).collect();
+        let values: Vec<f64> = pairs.iter().map(|p| p.1).collect();
+        self.set_f64(&vrs, &values)
+    }
+    fn enter_initialization(
+        &mut self,
+        start: f64,
+        stop: Option<f64>,
+        tolerance: Option<f64>,
+    ) -> Status {
+        // SAFETY: live instance.
+        unsafe {
+            (self.lib().enter_initialization_mode)(
+                self.c,
+                tolerance.is_some(),
+                tolerance.unwrap_or(0.0),
+                start,
+                stop.is_some(),
+                stop.unwrap_or(0.0),
+            )
+        }
+    }
+    fn exit_initialization(&mut self) -> Status {
+        self.exit_init()
+    }
+    fn terminate_instance(&mut self) -> Status {
+        self.terminate()
+    }
+    fn reset_instance(&mut self) -> Status {
+        self.reset()
+    }
+    fn time(&self) -> f64 {
+        let time = self
+            .fmu
+            .description
+            .variables
+            .iter()
+            .find(|v| v.causality == "independent")
+            .expect("an independent variable")
+            .value_reference;
+        let (status, t) = self.get_f64(&[time]);
+        assert_eq!(status, common::OK, "{}", self.log.dump());
+        t[0]
+    }
+    fn set_time(&mut self, t: f64) -> Status {
+        // SAFETY: live instance.
+        unsafe { (self.lib().set_time)(self.c, t) }
+    }
+    fn set_states(&mut self, x: &[f64]) -> Status {
+        // SAFETY: live instance; x holds x.len() values.
+        unsafe { (self.lib().set_continuous_states)(self.c, x.as_ptr(), x.len()) }
+    }
+    fn get_states(&self, n: usize) -> (Status, Vec<f64>) {
+        let mut x = vec![crate::UNWRITTEN; n];
+        // SAFETY: live instance; x holds n values.
+        let status = unsafe { (self.lib().get_continuous_states)(self.c, x.as_mut_ptr(), n) };
+        (status, x)
+    }
+    fn get_derivatives(&self, n: usize) -> (Status, Vec<f64>) {
+        let mut x = vec![crate::UNWRITTEN; n];
+        // SAFETY: live instance; x holds n values.
+        let status =
+            unsafe { (self.lib().get_continuous_state_derivatives)(self.c, x.as_mut_ptr(), n) };
+        (status, x)
+    }
+    fn get_nominals(&self, n: usize) -> (Status, Vec<f64>) {
+        let mut x = vec![crate::UNWRITTEN; n];
+        // SAFETY: live instance; x holds n values.
+        let status =
+            unsafe { (self.lib().get_nominals_of_continuous_states)(self.c, x.as_mut_ptr(), n) };
+        (status, x)
+    }
+    fn enter_event_mode(&mut self) -> Status {
+        // SAFETY: live instance.
+        unsafe { (self.lib().enter_event_mode)(self.c) }
+    }
+    fn enter_continuous_time_mode(&mut self) -> Status {
+        // SAFETY: live instance.
+        unsafe { (self.lib().enter_continuous_time_mode)(self.c) }
+    }
+    fn update_discrete_states(&mut self) -> Status {
+        let (mut a, mut b, mut c, mut d, mut e) = (false, false, false, false, false);
+        let mut next = 0.0;
+        // SAFETY: live instance; every out-pointer writable.
+        unsafe {
+            (self.lib().update_discrete_states)(
+                self.c, &mut a, &mut b, &mut c, &mut d, &mut e, &mut next,
+            )
+        }
+    }
+    fn completed_integrator_step(&mut self) -> (Status, bool, bool) {
+        let (mut event, mut terminate) = (true, true);
+        // SAFETY: live instance; both flags writable.
+        let status = unsafe {
+            (self.lib().completed_integrator_step)(self.c, true, &mut event, &mut terminate)
+        };
+        (status, event, terminate)
+    }
+    fn directional_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+    ) -> (Status, Vec<f64>) {
+        assert_eq!(knowns.len(), seed.len());
+        let mut out = vec![crate::UNWRITTEN; unknowns.len()];
+        // SAFETY: live instance; every array holds the number of elements passed with it.
+        let status = unsafe {
+            (self.lib().get_directional_derivative)(
+                self.c,
+                unknowns.as_ptr(),
+                unknowns.len(),
+                knowns.as_ptr(),
+                knowns.len(),
+                seed.as_ptr(),
+                seed.len(),
+                out.as_mut_ptr(),
+                out.len(),
+            )
+        };
+        (status, out)
     }
 }
