@@ -1,68 +1,42 @@
-//! The `solver` and `tolerance` parameters through the C ABI: rosenbrock against the independent
-//! reference, the tolerance of fmi2SetupExperiment (the stricter wins), the FMU state carrying
-//! the solver's step size, and a failed step ending in fmi2Discard with the state kept.
+//! The `solver` and `tolerance` parameters through the C ABI, on both versions (`name::fmi2`,
+//! `name::fmi3`, see [`both!`]): rosenbrock against the independent reference, the tolerance of
+//! the experiment (FMI 2.0 fmi2SetupExperiment, FMI 3.0 fmi3EnterInitializationMode; the
+//! stricter wins), the FMU state carrying the solver's step size, and a failed step ending in
+//! Discard with the state kept. The `solver` Enumeration is set with fmi2SetInteger /
+//! fmi3SetInt64.
 
 mod common;
 
-use std::ptr;
-
 use common::*;
-use fmi_contract::fmi2Status;
-use fmi_sys::fmi2::*;
 
-/// The value reference of `name` in the FMI 2.0 modelDescription.xml.
-fn vr(name: &str) -> u32 {
-    fmu2().description.vr(name)
-}
-
-const OK: fmi2Status = fmi2Status_fmi2OK;
-const WARNING: fmi2Status = fmi2Status_fmi2Warning;
-const DISCARD: fmi2Status = fmi2Status_fmi2Discard;
-const ERROR: fmi2Status = fmi2Status_fmi2Error;
-
-const SOLVER: u32 = 121;
-const TOLERANCE: u32 = 122;
-const ROSENBROCK: i32 = 2;
+const ROSENBROCK: i64 = 2;
 const H: f64 = 1e-3;
 
-fn set_integer(inst: &mut Instance<'static>, vr: u32, value: i32) -> fmi2Status {
-    // SAFETY: live instance; one value reference and one value.
-    unsafe { (fmu2().lib.set_integer)(inst.c, &vr, 1, &value) }
-}
-
-fn get_integer(inst: &Instance<'static>, vr: u32) -> i32 {
-    let mut value = -1;
-    // SAFETY: live instance; one value reference and one writable value.
-    let status = unsafe { (fmu2().lib.get_integer)(inst.c, &vr, 1, &mut value) };
-    assert_eq!(status, OK, "{}", inst.book().dump());
-    value
-}
-
-/// An initialized instance with `solver` = rosenbrock, parameter `tolerance` (None: default) and
-/// fmi2SetupExperiment's tolerance (None: undefined).
-fn rosenbrock(name: &str, tolerance: Option<f64>, experiment: Option<f64>) -> Instance<'static> {
-    let fmu = fmu2();
-    let mut inst = fmu.instantiate_with(&fmi_contract::InstantiateArgs {
-        logging_on: true,
-        ..fmu.args(name)
-    });
-    // SAFETY: live instance.
-    let status = unsafe {
-        (fmu2().lib.setup_experiment)(
-            inst.c,
-            fmi2Boolean::from(experiment.is_some()),
-            experiment.unwrap_or(0.0),
-            0.0,
-            0,
-            0.0,
-        )
-    };
-    assert_eq!(status, OK, "{}", inst.book().dump());
-    assert_eq!(set_integer(&mut inst, SOLVER, ROSENBROCK), OK);
+/// An initialized instance (loggingOn true) with `solver` = rosenbrock, parameter `tolerance`
+/// (None: default) and the experiment's tolerance (None: undefined).
+fn rosenbrock<'f, S: Subject>(
+    fmu: &'f S,
+    name: &str,
+    tolerance: Option<f64>,
+    experiment: Option<f64>,
+) -> S::Slave<'f> {
+    let mut inst = fmu.fresh_logged(name);
+    let (solver, tolerance_vr) = (inst.vr("solver"), inst.vr("tolerance"));
+    assert_eq!(
+        inst.set_enum(solver, ROSENBROCK),
+        OK,
+        "{}",
+        inst.book().dump()
+    );
     if let Some(tolerance) = tolerance {
-        assert_eq!(inst.set_reals(&[(TOLERANCE, tolerance)]), OK);
+        assert_eq!(inst.set_reals(&[(tolerance_vr, tolerance)]), OK);
     }
-    assert_eq!(inst.enter_init(), OK);
+    assert_eq!(
+        inst.enter_initialization(0.0, None, experiment),
+        OK,
+        "{}",
+        inst.book().dump()
+    );
     // Only a tolerance below what double precision can meet gets a warning.
     let expected = if experiment.is_some_and(|t| t < 1e-12) {
         WARNING
@@ -80,19 +54,19 @@ fn rosenbrock(name: &str, tolerance: Option<f64>, experiment: Option<f64>) -> In
 
 /// Steps `ms` 1 ms steps of the 40 deg pulse-step from the FMU's time `from_ms`, returning θ
 /// after each.
-fn saccade(inst: &mut Instance<'static>, from_ms: u32, ms: u32) -> Vec<f64> {
+fn saccade<I: Slave>(inst: &mut I, from_ms: u32, ms: u32) -> Vec<f64> {
+    let (n1_vr, n2_vr, theta) = (inst.vr("N1"), inst.vr("N2"), inst.vr("theta"));
     (from_ms..from_ms + ms)
         .map(|k| {
             let (n1, n2) = pulse_step(40.0, k);
-            assert_eq!(inst.set_reals(&[(vr("N1"), n1), (vr("N2"), n2)]), OK);
+            assert_eq!(inst.set_reals(&[(n1_vr, n1), (n2_vr, n2)]), OK);
             assert_eq!(inst.step(f64::from(k) * H, H), OK, "{}", inst.book().dump());
-            inst.get1(vr("theta"))
+            inst.get1(theta)
         })
         .collect()
 }
 
-#[test]
-fn rosenbrock_through_the_c_abi_matches_the_independent_reference() {
+fn rosenbrock_through_the_c_abi_matches_the_independent_reference<S: Subject>(fmu: &'static S) {
     // The `issue` scenario of tests/data/solver_reference.csv: rest, then pulse-steps to +10,
     // -20, +30, +40 deg (SciPy Radau at rtol 1e-12 on the Python equations).
     let path = concat!(
@@ -105,8 +79,9 @@ fn rosenbrock_through_the_c_abi_matches_the_independent_reference() {
         .filter(|l| l.starts_with("issue,"))
         .map(|l| l.split(',').skip(2).map(|x| x.parse().unwrap()).collect())
         .collect();
-    let mut inst = rosenbrock("rosenbrock-reference", None, None);
-    assert_eq!(get_integer(&inst, SOLVER), ROSENBROCK);
+    let mut inst = rosenbrock(fmu, "rosenbrock-reference", None, None);
+    let vr = |n: &str| fmu.description().vr(n);
+    assert_eq!(inst.enumeration(vr("solver")), ROSENBROCK);
     inst.book()
         .assert_logged(OK, &["solver rosenbrock", "tolerance 1e-6"]);
     let mut worst: f64 = 0.0;
@@ -121,11 +96,9 @@ fn rosenbrock_through_the_c_abi_matches_the_independent_reference() {
     assert!(worst < 1e-6, "max theta error {worst:e} deg");
 }
 
-#[test]
-fn the_stricter_of_parameter_and_setup_experiment_tolerance_wins() {
-    let fmu = fmu2();
+fn the_stricter_of_parameter_and_experiment_tolerance_wins<S: Subject>(fmu: &'static S) {
     let run = |name: &str, tolerance, experiment| {
-        let mut inst = rosenbrock(name, tolerance, experiment);
+        let mut inst = rosenbrock(fmu, name, tolerance, experiment);
         saccade(&mut inst, 0, 80)
     };
     let loose = run("loose", Some(1e-4), None);
@@ -136,116 +109,77 @@ fn the_stricter_of_parameter_and_setup_experiment_tolerance_wins() {
     // ... and a looser one does not loosen a tight parameter.
     assert_eq!(run("experiment-looser", Some(1e-8), Some(1e-4)), tight);
     // What is in force is logged.
-    let inst = rosenbrock("logged", Some(1e-4), Some(1e-8));
+    let inst = rosenbrock(fmu, "logged", Some(1e-4), Some(1e-8));
     inst.book().assert_logged(
         OK,
         &["tolerance 1e-8", "tolerance = 1e-4", "SetupExperiment"],
     );
     // A tolerance double precision cannot meet is raised to 1e-12, with a warning.
-    let inst = rosenbrock("too-tight", None, Some(1e-20));
+    let inst = rosenbrock(fmu, "too-tight", None, Some(1e-20));
     inst.book()
         .assert_logged(WARNING, &["below 1e-12", "using 1e-12"]);
     // A non-positive defined tolerance is refused; an undefined one is ignored whatever its value.
     let mut bad = fmu.fresh("bad-tolerance");
-    // SAFETY: live instance.
-    let status = unsafe { (fmu2().lib.setup_experiment)(bad.c, 1, -1.0, 0.0, 0, 0.0) };
-    assert_eq!(status, ERROR);
+    assert_eq!(bad.enter_initialization_raw(0.0, None, true, -1.0), ERROR);
     bad.book()
         .assert_logged(ERROR, &["tolerance = -1", "positive"]);
-    // SAFETY: live instance.
-    let status = unsafe { (fmu2().lib.setup_experiment)(bad.c, 0, -1.0, 0.0, 0, 0.0) };
-    assert_eq!(status, OK, "{}", bad.book().dump());
-    assert_eq!(bad.enter_init(), OK);
+    assert_eq!(
+        bad.enter_initialization_raw(0.0, None, false, -1.0),
+        OK,
+        "{}",
+        bad.book().dump()
+    );
+    assert_eq!(bad.exit_initialization(), OK, "{}", bad.book().dump());
 }
 
-#[test]
-fn solver_and_tolerance_are_fixed_and_checked() {
-    let fmu = fmu2();
+fn solver_and_tolerance_are_fixed_and_checked<S: Subject>(fmu: &'static S) {
     let mut inst = fmu.fresh("fixed");
-    assert_eq!(set_integer(&mut inst, SOLVER, 3), ERROR);
-    assert_eq!(inst.set_reals(&[(TOLERANCE, 0.5)]), ERROR);
-    assert_eq!(inst.enter_init(), OK);
-    assert_eq!(get_integer(&inst, SOLVER), 1, "rk4 is the default");
+    let (solver, tolerance) = (inst.vr("solver"), inst.vr("tolerance"));
+    assert_eq!(inst.set_enum(solver, 3), ERROR);
+    assert_eq!(inst.set_reals(&[(tolerance, 0.5)]), ERROR);
+    assert_eq!(inst.enter_initialization(0.0, None, None), OK);
+    assert_eq!(inst.enumeration(solver), 1, "rk4 is the default");
     assert_eq!(inst.exit_initialization(), OK);
-    assert_eq!(set_integer(&mut inst, SOLVER, ROSENBROCK), ERROR);
-    assert_eq!(inst.set_reals(&[(TOLERANCE, 1e-8)]), ERROR);
-    assert_eq!(get_integer(&inst, SOLVER), 1);
+    assert_eq!(inst.set_enum(solver, ROSENBROCK), ERROR);
+    assert_eq!(inst.set_reals(&[(tolerance, 1e-8)]), ERROR);
+    assert_eq!(inst.enumeration(solver), 1);
 }
 
-fn get_state(inst: &Instance<'static>) -> fmi2FMUstate {
-    let mut state: fmi2FMUstate = ptr::null_mut();
-    // SAFETY: live instance; `state` is writable and NULL.
-    assert_eq!(
-        unsafe { (fmu2().lib.get_fmu_state)(inst.c, &mut state) },
-        OK
-    );
-    state
-}
-
-fn serialize(inst: &Instance<'static>, state: fmi2FMUstate) -> Vec<u8> {
-    let mut size = 0usize;
-    // SAFETY: live instance and state; size is writable.
-    assert_eq!(
-        unsafe { (fmu2().lib.serialized_fmu_state_size)(inst.c, state, &mut size) },
-        OK
-    );
-    let mut bytes = vec![0u8; size];
-    // SAFETY: live instance and state; the buffer holds `size` bytes.
-    let status = unsafe {
-        (fmu2().lib.serialize_fmu_state)(inst.c, state, bytes.as_mut_ptr().cast::<fmi2Byte>(), size)
-    };
-    assert_eq!(status, OK);
-    bytes
-}
-
-#[test]
-fn a_restored_fmu_state_continues_bit_for_bit() {
+fn a_restored_fmu_state_continues_bit_for_bit<S: Subject>(fmu: &'static S) {
+    let names = names(fmu);
     // Mid-saccade the carried step size matters: restoring the states alone would restart the
     // controller from the step size reached later, and the continuation would differ.
-    let mut inst = rosenbrock("state", None, None);
+    let mut inst = rosenbrock(fmu, "state", None, None);
     saccade(&mut inst, 0, 30);
-    let mut state = get_state(&inst);
-    let bytes = serialize(&inst, state);
+    let (status, mut state) = inst.take_state();
+    assert_eq!(status, OK, "{}", inst.book().dump());
+    let bytes = inst.serialize_state(state);
     let original = saccade(&mut inst, 30, 40);
-    // SAFETY: live instance and state.
-    assert_eq!(unsafe { (fmu2().lib.set_fmu_state)(inst.c, state) }, OK);
-    assert_eq!(saccade(&mut inst, 30, 40), original, "fmi2SetFMUstate");
-    // SAFETY: live instance and state, freed once.
+    assert_eq!(inst.restore_state(state), OK);
     assert_eq!(
-        unsafe { (fmu2().lib.free_fmu_state)(inst.c, &mut state) },
-        OK
+        saccade(&mut inst, 30, 40),
+        original,
+        "{}",
+        names.set_fmu_state
     );
+    assert_eq!(inst.release_state(&mut state), OK);
     // Into another instance that has run differently, through the serialized bytes.
-    let mut other = rosenbrock("state-copy", None, None);
+    let mut other = rosenbrock(fmu, "state-copy", None, None);
     saccade(&mut other, 0, 55);
-    let mut copy: fmi2FMUstate = ptr::null_mut();
-    // SAFETY: live instance; the buffer holds bytes.len() bytes; `copy` is writable.
-    let status = unsafe {
-        (fmu2().lib.de_serialize_fmu_state)(
-            other.c,
-            bytes.as_ptr().cast::<fmi2Byte>(),
-            bytes.len(),
-            &mut copy,
-        )
-    };
+    let (status, mut copy) = other.deserialize_state(&bytes);
     assert_eq!(status, OK, "{}", other.book().dump());
-    // SAFETY: live instance and state.
-    assert_eq!(unsafe { (fmu2().lib.set_fmu_state)(other.c, copy) }, OK);
+    assert_eq!(other.restore_state(copy), OK);
     assert_eq!(saccade(&mut other, 30, 40), original, "deserialized");
-    // SAFETY: live instance and state, freed once.
-    assert_eq!(
-        unsafe { (fmu2().lib.free_fmu_state)(other.c, &mut copy) },
-        OK
-    );
+    assert_eq!(other.release_state(&mut copy), OK);
 }
 
-#[test]
-fn a_failed_rosenbrock_step_is_discarded_with_the_state_kept() {
+fn a_failed_rosenbrock_step_is_discarded_with_the_state_kept<S: Subject>(fmu: &'static S) {
     // The 40 deg pulse held for a whole 0.3 s communication step drives the eye past
-    // theta_max = 90 deg: the same failure rule as rk4, fmi2Discard and nothing changed. (The
-    // bound on step attempts ends in the same StepFailure path; the solver's unit tests reach
-    // it, since no drive held over one step needs 10 000 attempts even at tolerance 1e-12.)
-    let mut inst = rosenbrock("angle-limit", Some(1e-12), None);
+    // theta_max = 90 deg: the same failure rule as rk4, Discard and nothing changed. (The bound
+    // on step attempts ends in the same StepFailure path; the solver's unit tests reach it,
+    // since no drive held over one step needs 10 000 attempts even at tolerance 1e-12.)
+    let mut inst = rosenbrock(fmu, "angle-limit", Some(1e-12), None);
+    let vr = |n: &str| fmu.description().vr(n);
     let (n1, n2) = pulse_step(40.0, 0);
     assert_eq!(inst.set_reals(&[(vr("N1"), n1), (vr("N2"), n2)]), OK);
     let before = inst.snapshot();
@@ -255,23 +189,20 @@ fn a_failed_rosenbrock_step_is_discarded_with_the_state_kept() {
         &["beyond theta_max = 90 deg", "state at t = 0 s kept"],
     );
     assert_bits_eq(&inst.snapshot(), &before, "after the discarded step");
-    let (status, last) = inst.real_status(fmi2StatusKind_fmi2LastSuccessfulTime);
-    assert_eq!((status, last), (OK, 0.0));
+    // fmi2GetRealStatus(fmi2LastSuccessfulTime) / fmi3's time variable, asserting OK.
+    assert_eq!(inst.time(), 0.0);
     // The master retries with a shorter step, which succeeds and continues the saccade.
     assert_eq!(inst.step(0.0, H), OK, "{}", inst.book().dump());
     assert!(inst.get1(vr("theta")) != before[0]);
 }
 
-#[test]
-fn rk4_stays_the_default_and_ignores_the_tolerance() {
-    let fmu = fmu2();
+fn rk4_stays_the_default_and_ignores_the_tolerance<S: Subject>(fmu: &'static S) {
     let run = |name: &str, tolerance: Option<f64>| {
         let mut inst = fmu.fresh(name);
-        assert_eq!(inst.setup(0.0, None), OK);
         if let Some(tolerance) = tolerance {
-            assert_eq!(inst.set_reals(&[(TOLERANCE, tolerance)]), OK);
+            assert_eq!(inst.set_reals(&[(inst.vr("tolerance"), tolerance)]), OK);
         }
-        assert_eq!(inst.enter_init(), OK);
+        assert_eq!(inst.enter_initialization(0.0, None, None), OK);
         assert_eq!(inst.exit_initialization(), OK);
         saccade(&mut inst, 0, 40)
     };
@@ -291,8 +222,19 @@ fn rk4_stays_the_default_and_ignores_the_tolerance() {
     }
 }
 
-#[test]
-fn physics_abuse_with_rosenbrock_gives_ok_warning_or_discard_with_the_state_kept() {
+fn physics_abuse_with_rosenbrock_gives_ok_warning_or_discard_with_the_state_kept<S: Subject>(
+    fmu: &'static S,
+) {
     // tests/abi.rs's abuse cases for rk4, here with solver = rosenbrock.
-    physics_abuse(|name| rosenbrock(name, None, None));
+    physics_abuse(|name| rosenbrock(fmu, name, None, None));
 }
+
+both!(
+    rosenbrock_through_the_c_abi_matches_the_independent_reference,
+    the_stricter_of_parameter_and_experiment_tolerance_wins,
+    solver_and_tolerance_are_fixed_and_checked,
+    a_restored_fmu_state_continues_bit_for_bit,
+    a_failed_rosenbrock_step_is_discarded_with_the_state_kept,
+    rk4_stays_the_default_and_ignores_the_tolerance,
+    physics_abuse_with_rosenbrock_gives_ok_warning_or_discard_with_the_state_kept,
+);

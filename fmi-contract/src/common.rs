@@ -30,6 +30,8 @@ pub trait Subject: Sync {
     fn fresh(&self, name: &str) -> Self::Slave<'_>;
     /// A new Model Exchange instance (not initialized); panics on NULL.
     fn fresh_me(&self, name: &str) -> Self::Slave<'_>;
+    /// A new Co-Simulation instance with loggingOn true (not initialized); panics on NULL.
+    fn fresh_logged(&self, name: &str) -> Self::Slave<'_>;
     /// A Co-Simulation instance with the experiment from `start` (optional stop time),
     /// `parameters` set, initialized.
     fn started(
@@ -110,8 +112,37 @@ pub trait Slave: Send {
         stop: Option<f64>,
         tolerance: Option<f64>,
     ) -> Status;
+    /// Enters Initialization Mode passing the tolerance as the ABI does, a flag and a value
+    /// (which the FMU must ignore when the flag is false): FMI 2.0 through fmi2SetupExperiment
+    /// (its status returned if worse than Warning) and fmi2EnterInitializationMode, FMI 3.0
+    /// through fmi3EnterInitializationMode.
+    fn enter_initialization_raw(
+        &mut self,
+        start: f64,
+        stop: Option<f64>,
+        tolerance_defined: bool,
+        tolerance: f64,
+    ) -> Status;
     /// Exit*InitializationMode.
     fn exit_initialization(&mut self) -> Status;
+    /// An Enumeration variable as i64: fmi2GetInteger / fmi3GetInt64 (into a pre-filled value
+    /// that the FMU must overwrite).
+    fn get_enum(&self, vr: u32) -> (Status, i64);
+    /// Sets an Enumeration variable: fmi2SetInteger (the value must fit an i32) /
+    /// fmi3SetInt64.
+    fn set_enum(&mut self, vr: u32, value: i64) -> Status;
+    /// The Enumeration variable `vr`, asserting OK.
+    fn enumeration(&self, vr: u32) -> i64 {
+        let (status, value) = self.get_enum(vr);
+        assert_eq!(
+            status,
+            OK,
+            "{}Get of enumeration {vr}; log:\n{}",
+            self.prefix(),
+            self.book().dump()
+        );
+        value
+    }
     /// Terminate.
     fn terminate_instance(&mut self) -> Status;
     /// Reset.

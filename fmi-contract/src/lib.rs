@@ -358,6 +358,18 @@ impl common::Subject for Fmu {
     fn fresh_me(&self, name: &str) -> Instance<'_> {
         self.instance(name, fmi2Type_fmi2ModelExchange)
     }
+    fn fresh_logged(&self, name: &str) -> Instance<'_> {
+        let instance = self.instantiate_with(&InstantiateArgs {
+            logging_on: true,
+            ..self.args(name)
+        });
+        assert!(
+            !instance.c.is_null(),
+            "fmi2Instantiate returned NULL; log:\n{}",
+            instance.log.dump()
+        );
+        instance
+    }
     fn started(
         &self,
         name: &str,
@@ -451,8 +463,42 @@ impl common::Slave for Instance<'_> {
         }
         setup.max(self.enter_init())
     }
+    fn enter_initialization_raw(
+        &mut self,
+        start: f64,
+        stop: Option<f64>,
+        tolerance_defined: bool,
+        tolerance: f64,
+    ) -> common::Status {
+        // SAFETY: live instance.
+        let setup = unsafe {
+            (self.lib().setup_experiment)(
+                self.c,
+                fmi2Boolean::from(tolerance_defined),
+                tolerance,
+                start,
+                fmi2Boolean::from(stop.is_some()),
+                stop.unwrap_or(0.0),
+            )
+        };
+        if setup > fmi2Status_fmi2Warning {
+            return setup;
+        }
+        setup.max(self.enter_init())
+    }
     fn exit_initialization(&mut self) -> common::Status {
         self.exit_init()
+    }
+    fn get_enum(&self, vr: u32) -> (common::Status, i64) {
+        let mut value: fmi2Integer = -1;
+        // SAFETY: live instance; one value reference and one writable value.
+        let status = unsafe { (self.lib().get_integer)(self.c, &vr, 1, &mut value) };
+        (status, i64::from(value))
+    }
+    fn set_enum(&mut self, vr: u32, value: i64) -> common::Status {
+        let value = fmi2Integer::try_from(value).expect("an fmi2Integer");
+        // SAFETY: live instance; one value reference and one value.
+        unsafe { (self.lib().set_integer)(self.c, &vr, 1, &value) }
     }
     fn terminate_instance(&mut self) -> common::Status {
         self.terminate()

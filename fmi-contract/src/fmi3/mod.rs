@@ -485,6 +485,10 @@ impl common::Subject for Fmu3 {
     fn fresh_me(&self, name: &str) -> Instance3<'_> {
         self.instance(name, Kind::ModelExchange)
     }
+    fn fresh_logged(&self, name: &str) -> Instance3<'_> {
+        // Every instance of this harness is instantiated with loggingOn true.
+        self.instance(name, Kind::CoSimulation)
+    }
     fn started(
         &self,
         name: &str,
@@ -564,8 +568,34 @@ impl common::Slave for Instance3<'_> {
             )
         }
     }
+    fn enter_initialization_raw(
+        &mut self,
+        start: f64,
+        stop: Option<f64>,
+        tolerance_defined: bool,
+        tolerance: f64,
+    ) -> Status {
+        // SAFETY: live instance.
+        unsafe {
+            (self.lib().enter_initialization_mode)(
+                self.c,
+                tolerance_defined,
+                tolerance,
+                start,
+                stop.is_some(),
+                stop.unwrap_or(0.0),
+            )
+        }
+    }
     fn exit_initialization(&mut self) -> Status {
         self.exit_init()
+    }
+    fn get_enum(&self, vr: u32) -> (Status, i64) {
+        let (status, values) = self.get_i64(&[vr]);
+        (status, values[0])
+    }
+    fn set_enum(&mut self, vr: u32, value: i64) -> Status {
+        self.set_i64(&[vr], &[value])
     }
     fn terminate_instance(&mut self) -> Status {
         self.terminate()
