@@ -1,6 +1,9 @@
-//! The Model Exchange interface and fmi2GetDirectionalDerivative through the C ABI: `libeye.so`
-//! is loaded with dlopen and every call goes through the exported fmi2* symbols, as an FMI 2.0
-//! Model Exchange importer (which integrates the continuous states itself) does.
+//! The Model Exchange interface and GetDirectionalDerivative through the C ABI: `libeye.so` is
+//! loaded with dlopen and every call goes through its exported symbols, as a Model Exchange
+//! importer (which integrates the continuous states itself) does. The tests that are the same
+//! in both versions run on the fmi2* and on the fmi3* functions (`name::fmi2`, `name::fmi3`, see
+//! [`both!`]); the rest are FMI 2.0's own (fmi2EventInfo, fmi2GetEventIndicators,
+//! fmi2GetRealStatus, NULL arrays and the FMI 2.0 state machine's rules).
 
 mod common;
 
@@ -15,45 +18,25 @@ fn vr(name: &str) -> u32 {
     fmu2().description.vr(name)
 }
 
-const OK: fmi2Status = fmi2Status_fmi2OK;
-const ERROR: fmi2Status = fmi2Status_fmi2Error;
-const DISCARD: fmi2Status = fmi2Status_fmi2Discard;
-
 /// Number of continuous states (model.md §2).
 const NX: usize = 10;
-/// The der(...) variables, in state order z1..z10 (ModelStructure/Derivatives).
-fn derivatives_vrs() -> Vec<u32> {
-    fmu2().description.derivatives.clone()
+/// The der(...) variables, in state order z1..z10 (ModelStructure/Derivatives,
+/// ContinuousStateDerivative in FMI 3.0).
+fn derivatives_vrs(d: &Description) -> Vec<u32> {
+    d.derivatives.clone()
 }
 /// The outputs θ, θ̇, F_t1, F_t2, a1, a2.
-fn outputs() -> Vec<u32> {
-    fmu2()
-        .description
-        .vrs(&["theta", "theta_dot", "F_t1", "F_t2", "a1", "a2"])
+fn outputs(d: &Description) -> Vec<u32> {
+    d.vrs(&["theta", "theta_dot", "F_t1", "F_t2", "a1", "a2"])
 }
 /// The inputs.
-fn inputs() -> Vec<u32> {
-    fmu2().description.vrs(&["N1", "N2"])
+fn inputs(d: &Description) -> Vec<u32> {
+    d.vrs(&["N1", "N2"])
 }
 /// Communication step of the co-simulation reference and hold interval of the inputs, s.
 const H: f64 = 1e-3;
 /// RK4 substeps per communication step (10 µs, the default rk4_substep).
 const SUBSTEPS: u32 = 100;
-
-fn set_time(inst: &mut Instance<'static>, t: f64) -> fmi2Status {
-    // SAFETY: live instance.
-    unsafe { (fmu2().lib.set_time)(inst.c, t) }
-}
-
-fn enter_event_mode(inst: &mut Instance<'static>) -> fmi2Status {
-    // SAFETY: live instance.
-    unsafe { (fmu2().lib.enter_event_mode)(inst.c) }
-}
-
-fn enter_continuous_time_mode(inst: &mut Instance<'static>) -> fmi2Status {
-    // SAFETY: live instance.
-    unsafe { (fmu2().lib.enter_continuous_time_mode)(inst.c) }
-}
 
 /// fmi2NewDiscreteStates into an event info filled with garbage beforehand.
 fn new_discrete_states(inst: &mut Instance<'static>) -> (fmi2Status, fmi2EventInfo) {
@@ -84,7 +67,7 @@ fn event_info_fields(info: &fmi2EventInfo) -> [fmi2Boolean; 5] {
     ]
 }
 
-/// fmi2CompletedIntegratorStep; returns the status and (enterEventMode, terminateSimulation).
+/// fmi2CompletedIntegratorStep (the flags pre-filled with 7); returns the status and (enterEventMode, terminateSimulation).
 fn completed_integrator_step(
     inst: &mut Instance<'static>,
 ) -> (fmi2Status, fmi2Boolean, fmi2Boolean) {
@@ -103,28 +86,38 @@ fn nominals(inst: &Instance<'static>, n: usize) -> (Status, Vec<f64>) {
     (status, x)
 }
 
-fn states(inst: &Instance<'static>) -> Vec<f64> {
+fn states<I: Slave>(inst: &I) -> Vec<f64> {
     let (status, x) = inst.get_states(NX);
     assert_eq!(status, OK, "{}", inst.book().dump());
     x
 }
 
-fn derivatives(inst: &Instance<'static>) -> Vec<f64> {
+fn derivatives<I: Slave>(inst: &I) -> Vec<f64> {
     let (status, dx) = inst.get_derivatives(NX);
     assert_eq!(status, OK, "{}", inst.book().dump());
     dx
 }
 
-fn set_states(inst: &mut Instance<'static>, x: &[f64]) {
+fn set_states<I: Slave>(inst: &mut I, x: &[f64]) {
     assert_eq!(inst.set_states(x), OK, "{}", inst.book().dump());
 }
 
+/// The inputs N1, N2 set to `drive`, asserting OK.
+fn set_drive<I: Slave>(inst: &mut I, drive: (f64, f64)) {
+    let (n1, n2) = (inst.vr("N1"), inst.vr("N2"));
+    assert_eq!(
+        inst.set_reals(&[(n1, drive.0), (n2, drive.1)]),
+        OK,
+        "{}",
+        inst.book().dump()
+    );
+}
+
 /// A Model Exchange instance initialized with defaults and in continuous-time mode.
-fn continuous_time_instance(name: &str) -> Instance<'static> {
-    let mut inst = initialized_me(fmu2(), name, 10.0, &[]);
-    let (status, _) = new_discrete_states(&mut inst);
-    assert_eq!(status, OK);
-    assert_eq!(enter_continuous_time_mode(&mut inst), OK);
+fn continuous_time_instance<'f, S: Subject>(fmu: &'f S, name: &str) -> S::Slave<'f> {
+    let mut inst = initialized_me(fmu, name, 10.0, &[]);
+    assert_eq!(inst.update_discrete_states(), OK, "{}", inst.book().dump());
+    assert_eq!(inst.enter_continuous_time_mode(), OK);
     inst
 }
 
@@ -137,8 +130,8 @@ fn equilibrium() -> Vec<f64> {
 }
 
 /// The derivatives at the ME instance's current state, `time` and inputs.
-fn rate(inst: &mut Instance<'static>, time: f64, x: &[f64]) -> Vec<f64> {
-    assert_eq!(set_time(inst, time), OK);
+fn rate<I: Slave>(inst: &mut I, time: f64, x: &[f64]) -> Vec<f64> {
+    assert_eq!(inst.set_time(time), OK);
     set_states(inst, x);
     derivatives(inst)
 }
@@ -148,7 +141,7 @@ fn axpy(z: &[f64], k: &[f64], a: f64) -> Vec<f64> {
 }
 
 /// One classical RK4 step of length `h` from `z` at `t`, through the ME interface only.
-fn rk4(inst: &mut Instance<'static>, t: f64, z: &[f64], h: f64) -> Vec<f64> {
+fn rk4<I: Slave>(inst: &mut I, t: f64, z: &[f64], h: f64) -> Vec<f64> {
     let k1 = rate(inst, t, z);
     let k2 = rate(inst, t + h / 2.0, &axpy(z, &k1, h / 2.0));
     let k3 = rate(inst, t + h / 2.0, &axpy(z, &k2, h / 2.0));
@@ -160,22 +153,18 @@ fn rk4(inst: &mut Instance<'static>, t: f64, z: &[f64], h: f64) -> Vec<f64> {
 
 /// Integrates the ME instance over the 1 ms interval from `t` with the inputs held; leaves the
 /// instance at the end state and returns it.
-fn integrate_interval(inst: &mut Instance<'static>, t: f64, drive: (f64, f64)) -> Vec<f64> {
-    assert_eq!(
-        inst.set_reals(&[(vr("N1"), drive.0), (vr("N2"), drive.1)]),
-        OK
-    );
+fn integrate_interval<I: Slave>(inst: &mut I, t: f64, drive: (f64, f64)) -> Vec<f64> {
+    set_drive(inst, drive);
     let h = H / f64::from(SUBSTEPS);
     let mut z = states(inst);
     for k in 0..SUBSTEPS {
         z = rk4(inst, t + f64::from(k) * h, &z, h);
     }
-    assert_eq!(set_time(inst, t + H), OK);
+    assert_eq!(inst.set_time(t + H), OK);
     set_states(inst, &z);
-    let (status, enter, terminate) = completed_integrator_step(inst);
     assert_eq!(
-        (status, enter, terminate),
-        (OK, 0, 0),
+        inst.completed_integrator_step(),
+        (OK, false, false),
         "{}",
         inst.book().dump()
     );
@@ -202,7 +191,7 @@ fn model_exchange_call_sequence() {
     let (status, info) = new_discrete_states(&mut inst);
     assert_eq!(status, OK, "{}", inst.book().dump());
     assert_eq!(event_info_fields(&info), [0; 5], "{info:?}");
-    assert_eq!(enter_continuous_time_mode(&mut inst), OK);
+    assert_eq!(inst.enter_continuous_time_mode(), OK);
 
     // The states are the primary-position equilibrium, also as the variables read them.
     let x = states(&inst);
@@ -232,7 +221,11 @@ fn model_exchange_call_sequence() {
     // At rest every derivative is exactly 0.
     let dx = derivatives(&inst);
     assert!(dx.iter().all(|d| *d == 0.0), "derivatives at rest: {dx:?}");
-    assert!(inst.get(&derivatives_vrs()).iter().all(|d| *d == 0.0));
+    assert!(
+        inst.get(&derivatives_vrs(&fmu2().description))
+            .iter()
+            .all(|d| *d == 0.0)
+    );
 
     // No event indicators: ni = 0 is fine (NULL array), ni = 1 an error.
     // SAFETY: live instance; with ni = 0 nothing is written.
@@ -247,12 +240,12 @@ fn model_exchange_call_sequence() {
     assert_eq!(z, [UNWRITTEN]);
 
     // One (trivial) integrator step.
-    assert_eq!(set_time(&mut inst, 1e-3), OK);
+    assert_eq!(inst.set_time(1e-3), OK);
     set_states(&mut inst, &x);
     assert_eq!(completed_integrator_step(&mut inst), (OK, 0, 0));
     assert_bits_eq(&states(&inst), &x, "states after the step");
 
-    assert_eq!(enter_event_mode(&mut inst), OK);
+    assert_eq!(inst.enter_event_mode(), OK);
     let (status, info) = new_discrete_states(&mut inst);
     assert_eq!((status, event_info_fields(&info)), (OK, [0; 5]));
     assert_eq!(inst.terminate_instance(), OK);
@@ -274,10 +267,9 @@ fn model_exchange_call_sequence() {
 // A.2: ME and CS run the same model.
 // ---------------------------------------------------------------------------------------------
 
-#[test]
-fn model_exchange_rk4_reproduces_co_simulation() {
-    let fmu = fmu2();
-    let mut me = continuous_time_instance("me-rk4");
+fn model_exchange_rk4_reproduces_co_simulation<S: Subject>(fmu: &'static S) {
+    let d = fmu.description();
+    let mut me = continuous_time_instance(fmu, "me-rk4");
     let mut cs = initialized(fmu, "cs-reference", 10.0, &[]);
     let mut worst = [0.0f64; NX];
     let mut bit_identical = true;
@@ -287,13 +279,10 @@ fn model_exchange_rk4_reproduces_co_simulation() {
         let drive = pulse_step(10.0, ms);
         let z = integrate_interval(&mut me, t, drive);
 
-        assert_eq!(
-            cs.set_reals(&[(vr("N1"), drive.0), (vr("N2"), drive.1)]),
-            OK
-        );
-        let (_, now) = cs.real_status(fmi2StatusKind_fmi2LastSuccessfulTime);
+        set_drive(&mut cs, drive);
+        let now = cs.time();
         assert_eq!(cs.step(now, H), OK, "{}", cs.book().dump());
-        let reference = cs.get(&fmu2().description.state_vrs());
+        let reference = cs.get(&d.state_vrs());
 
         for i in 0..NX {
             let diff = (z[i] - reference[i]).abs();
@@ -307,7 +296,7 @@ fn model_exchange_rk4_reproduces_co_simulation() {
             reference[0]
         );
         // The other states to round-off of their own magnitude.
-        for (i, state) in fmu2().description.state_variables().iter().enumerate() {
+        for (i, state) in d.state_variables().iter().enumerate() {
             let nominal = state.nominal.unwrap_or(1.0);
             assert!(
                 (z[i] - reference[i]).abs() <= 1e-10 * nominal,
@@ -320,7 +309,7 @@ fn model_exchange_rk4_reproduces_co_simulation() {
         // The der(...) variables are the ME derivatives, bit for bit, mid-saccade too.
         let dx = derivatives(&me);
         assert_bits_eq(
-            &me.get(&derivatives_vrs()),
+            &me.get(&derivatives_vrs(d)),
             &dx,
             &format!("der(...) at {ms} ms"),
         );
@@ -353,7 +342,7 @@ fn co_simulation_functions_are_refused_on_a_model_exchange_instance() {
     me.book()
         .assert_logged(ERROR, &["fmi2GetRealStatus", "ModelExchange"]);
     // Unharmed.
-    assert_eq!(enter_continuous_time_mode(&mut me), OK);
+    assert_eq!(me.enter_continuous_time_mode(), OK);
     assert_bits_eq(&states(&me), &equilibrium(), "states");
 }
 
@@ -370,8 +359,8 @@ fn model_exchange_functions_are_refused_on_a_co_simulation_instance() {
     );
     assert_eq!(cs.get_states(NX), (ERROR, vec![UNWRITTEN; NX]));
     assert_eq!(cs.get_derivatives(NX), (ERROR, vec![UNWRITTEN; NX]));
-    assert_eq!(set_time(&mut cs, 0.5), ERROR);
-    assert_eq!(enter_event_mode(&mut cs), ERROR);
+    assert_eq!(cs.set_time(0.5), ERROR);
+    assert_eq!(cs.enter_event_mode(), ERROR);
     assert_eq!(new_discrete_states(&mut cs).0, ERROR);
     assert_eq!(completed_integrator_step(&mut cs), (ERROR, 7, 7));
     for function in [
@@ -404,8 +393,8 @@ fn model_exchange_calls_in_the_wrong_state_are_refused() {
         ],
     );
     assert_eq!(inst.get_states(NX).0, ERROR);
-    assert_eq!(set_time(&mut inst, 0.1), ERROR);
-    assert_eq!(enter_continuous_time_mode(&mut inst), ERROR);
+    assert_eq!(inst.set_time(0.1), ERROR);
+    assert_eq!(inst.enter_continuous_time_mode(), ERROR);
     assert_eq!(new_discrete_states(&mut inst).0, ERROR);
     assert_eq!(inst.setup(0.0, Some(1.0)), OK);
     assert_eq!(inst.enter_init(), OK);
@@ -435,7 +424,7 @@ fn model_exchange_calls_in_the_wrong_state_are_refused() {
     assert_bits_eq(&states(&inst), &equilibrium(), "states after the refusals");
 
     // Continuous-time mode: no fmi2NewDiscreteStates, no second fmi2EnterContinuousTimeMode.
-    assert_eq!(enter_continuous_time_mode(&mut inst), OK);
+    assert_eq!(inst.enter_continuous_time_mode(), OK);
     let (status, info) = new_discrete_states(&mut inst);
     assert_eq!(status, ERROR);
     inst.book().assert_logged(
@@ -450,7 +439,7 @@ fn model_exchange_calls_in_the_wrong_state_are_refused() {
         [7; 5],
         "event info written on refusal"
     );
-    assert_eq!(enter_continuous_time_mode(&mut inst), ERROR);
+    assert_eq!(inst.enter_continuous_time_mode(), ERROR);
     inst.book().assert_logged(
         ERROR,
         &["fmi2EnterContinuousTimeMode", "continuousTimeMode"],
@@ -462,17 +451,17 @@ fn model_exchange_calls_in_the_wrong_state_are_refused() {
     // After fmi2Terminate the states are frozen.
     assert_eq!(inst.terminate_instance(), OK);
     assert_eq!(inst.set_states(&equilibrium()), ERROR);
-    assert_eq!(set_time(&mut inst, 1.0), ERROR);
-    assert_eq!(enter_event_mode(&mut inst), ERROR);
+    assert_eq!(inst.set_time(1.0), ERROR);
+    assert_eq!(inst.enter_event_mode(), ERROR);
     assert_bits_eq(&states(&inst), &moved, "states after terminate");
 }
 
-#[test]
-fn states_beyond_theta_max_are_discarded_and_the_states_kept() {
+fn states_beyond_theta_max_are_discarded_and_the_states_kept<S: Subject>(fmu: &'static S) {
     // A diverging explicit integrator (fmpy's forward Euler at 1 ms reaches 1e48 deg) hands the
     // FMU finite but impossible states: fmi2Discard, logged, the previous states kept; a state
     // at theta_max itself is still accepted.
-    let mut inst = continuous_time_instance("me-domain");
+    let mut inst = continuous_time_instance(fmu, "me-domain");
+    let set_continuous_states = format!("{}SetContinuousStates", fmu.prefix());
     for theta in [90.0 + 1e-9, -95.0, 2.7e48] {
         let mut x = equilibrium();
         x[0] = theta;
@@ -480,7 +469,7 @@ fn states_beyond_theta_max_are_discarded_and_the_states_kept() {
         inst.book().assert_logged(
             DISCARD,
             &[
-                "fmi2SetContinuousStates",
+                &set_continuous_states,
                 &format!("theta = {theta} deg is beyond theta_max = 90 deg"),
                 "previous states kept",
             ],
@@ -493,9 +482,10 @@ fn states_beyond_theta_max_are_discarded_and_the_states_kept() {
     assert_bits_eq(&states(&inst), &x, "a state at -theta_max");
 }
 
-#[test]
-fn wrong_nx_is_refused_and_nothing_is_written() {
-    let mut inst = continuous_time_instance("me-nx");
+fn wrong_nx_is_refused_and_nothing_is_written<S: Subject>(fmu: &'static S) {
+    let names = names(fmu);
+    let prefix = fmu.prefix();
+    let mut inst = continuous_time_instance(fmu, "me-nx");
     let x = equilibrium();
     for n in [0usize, 9, 11] {
         let bad: Vec<f64> = (0..n).map(|i| i as f64).collect();
@@ -503,7 +493,7 @@ fn wrong_nx_is_refused_and_nothing_is_written() {
         inst.book().assert_logged(
             ERROR,
             &[
-                "fmi2SetContinuousStates",
+                &format!("{prefix}SetContinuousStates"),
                 &format!("nx = {n}, but the FMU has 10 continuous states"),
             ],
         );
@@ -513,17 +503,23 @@ fn wrong_nx_is_refused_and_nothing_is_written() {
             "get nx = {n}"
         );
         assert_eq!(inst.get_derivatives(n), (ERROR, vec![UNWRITTEN; n]));
-        assert_eq!(nominals(&inst, n), (ERROR, vec![UNWRITTEN; n]));
+        assert_eq!(inst.get_nominals(n), (ERROR, vec![UNWRITTEN; n]));
         for function in [
-            "fmi2GetContinuousStates",
-            "fmi2GetDerivatives",
-            "fmi2GetNominalsOfContinuousStates",
+            format!("{prefix}GetContinuousStates"),
+            names.get_derivatives.to_owned(),
+            format!("{prefix}GetNominalsOfContinuousStates"),
         ] {
             inst.book()
-                .assert_logged(ERROR, &[function, &format!("nx = {n}")]);
+                .assert_logged(ERROR, &[&function, &format!("nx = {n}")]);
         }
         assert_bits_eq(&states(&inst), &x, "states after wrong nx");
     }
+}
+
+#[test]
+fn null_state_arrays_are_refused_and_nothing_is_written() {
+    let inst = continuous_time_instance(fmu2(), "me-null");
+    let x = equilibrium();
     // A NULL array with nx = 10.
     // SAFETY: live instance; NULL must be refused before any access.
     let status = unsafe { (fmu2().lib.set_continuous_states)(inst.c, ptr::null(), NX) };
@@ -538,9 +534,8 @@ fn wrong_nx_is_refused_and_nothing_is_written() {
     assert_bits_eq(&states(&inst), &x, "states after NULL arrays");
 }
 
-#[test]
-fn non_finite_continuous_states_are_refused_and_change_nothing() {
-    let mut inst = continuous_time_instance("me-nan");
+fn non_finite_continuous_states_are_refused_and_change_nothing<S: Subject>(fmu: &'static S) {
+    let mut inst = continuous_time_instance(fmu, "me-nan");
     let mut x = equilibrium();
     x[1] = 12.5;
     set_states(&mut inst, &x);
@@ -568,19 +563,28 @@ fn non_finite_continuous_states_are_refused_and_change_nothing() {
         }
     }
     assert_bits_eq(&states(&inst), &x, "states");
-    assert_eq!(set_time(&mut inst, f64::NAN), ERROR);
-    inst.book()
-        .assert_logged(ERROR, &["fmi2SetTime", "time = NaN is not finite"]);
+    assert_eq!(inst.set_time(f64::NAN), ERROR);
+    inst.book().assert_logged(
+        ERROR,
+        &[
+            &format!("{}SetTime", fmu.prefix()),
+            "time = NaN is not finite",
+        ],
+    );
 }
 
-#[test]
-fn in_continuous_time_mode_only_inputs_may_be_set() {
-    let mut inst = continuous_time_instance("me-parameters");
+fn in_continuous_time_mode_only_inputs_may_be_set<S: Subject>(fmu: &'static S) {
+    let names = names(fmu);
+    let vr = |n: &str| fmu.description().vr(n);
+    let mut inst = continuous_time_instance(fmu, "me-parameters");
     let tau = inst.get1(vr("tau1_act"));
     assert_eq!(inst.set_reals(&[(vr("tau1_act"), 5e-3)]), ERROR);
     inst.book().assert_logged(
         ERROR,
-        &["tau1_act", "may not be set in state continuousTimeMode"],
+        &[
+            "tau1_act",
+            &format!("may not be set in state {}", names.continuous_time),
+        ],
     );
     // A batch mixing an input and the tunable parameter is refused as a whole.
     assert_eq!(
@@ -593,7 +597,7 @@ fn in_continuous_time_mode_only_inputs_may_be_set() {
     assert_eq!(inst.get(&[vr("N1"), vr("N2")]), vec![50.0, 3.0]);
 
     // In event mode the tunable parameter may be set; fixed ones still not.
-    assert_eq!(enter_event_mode(&mut inst), OK);
+    assert_eq!(inst.enter_event_mode(), OK);
     assert_eq!(
         inst.set_reals(&[(vr("tau1_act"), 5e-3)]),
         OK,
@@ -602,8 +606,13 @@ fn in_continuous_time_mode_only_inputs_may_be_set() {
     );
     assert_eq!(inst.get1(vr("tau1_act")), 5e-3);
     assert_eq!(inst.set_reals(&[(vr("M"), 1e-3)]), ERROR);
-    inst.book()
-        .assert_logged(ERROR, &["variable M", "may not be set in state eventMode"]);
+    inst.book().assert_logged(
+        ERROR,
+        &[
+            "variable M",
+            &format!("may not be set in state {}", names.event),
+        ],
+    );
     // And the new time constant is in force: a1 rises as (N1 - a1)/tau1_act.
     let dx = derivatives(&inst);
     let x = states(&inst);
@@ -616,21 +625,18 @@ fn in_continuous_time_mode_only_inputs_may_be_set() {
 
 /// States (and the inputs in force) of the 10 deg saccade at the given times, from a
 /// co-simulation run.
-fn saccade_points(times_ms: &[u32]) -> Vec<(Vec<f64>, (f64, f64))> {
-    let mut cs = initialized(fmu2(), "cs-points", 10.0, &[]);
+fn saccade_points<S: Subject>(fmu: &S, times_ms: &[u32]) -> Vec<(Vec<f64>, (f64, f64))> {
+    let mut cs = initialized(fmu, "cs-points", 10.0, &[]);
     let mut points = Vec::new();
     let last = *times_ms.iter().max().unwrap();
     for ms in 0..=last {
         // The state at `ms` milliseconds, with the drive of the interval starting there.
         let drive = pulse_step(10.0, ms);
         if times_ms.contains(&ms) {
-            points.push((cs.get(&fmu2().description.state_vrs()), drive));
+            points.push((cs.get(&fmu.description().state_vrs()), drive));
         }
-        assert_eq!(
-            cs.set_reals(&[(vr("N1"), drive.0), (vr("N2"), drive.1)]),
-            OK
-        );
-        let (_, now) = cs.real_status(fmi2StatusKind_fmi2LastSuccessfulTime);
+        set_drive(&mut cs, drive);
+        let now = cs.time();
         assert_eq!(cs.step(now, H), OK);
     }
     points
@@ -649,24 +655,22 @@ fn kink_margins(x: &[f64], drive: (f64, f64)) -> [f64; 6] {
     ]
 }
 
-fn set_point(inst: &mut Instance<'static>, x: &[f64], drive: (f64, f64)) {
+fn set_point<I: Slave>(inst: &mut I, x: &[f64], drive: (f64, f64)) {
     set_states(inst, x);
-    assert_eq!(
-        inst.set_reals(&[(vr("N1"), drive.0), (vr("N2"), drive.1)]),
-        OK
-    );
+    set_drive(inst, drive);
 }
 
-#[test]
-fn model_exchange_directional_derivatives_match_central_differences() {
-    let mut inst = continuous_time_instance("me-jacobian");
-    let mut unknowns = derivatives_vrs().to_vec();
-    unknowns.extend_from_slice(&outputs());
-    let mut knowns = fmu2().description.state_vrs().to_vec();
-    knowns.extend_from_slice(&inputs());
-    let (_, nominal) = nominals(&inst, NX);
+fn model_exchange_directional_derivatives_match_central_differences<S: Subject>(fmu: &'static S) {
+    let d = fmu.description();
+    let vr = |n: &str| d.vr(n);
+    let mut inst = continuous_time_instance(fmu, "me-jacobian");
+    let mut unknowns = derivatives_vrs(d);
+    unknowns.extend_from_slice(&outputs(d));
+    let mut knowns = d.state_vrs();
+    knowns.extend_from_slice(&inputs(d));
+    let (_, nominal) = inst.get_nominals(NX);
     let mut worst: f64 = 0.0;
-    for (x, drive) in saccade_points(&[3, 8, 28, 31]) {
+    for (x, drive) in saccade_points(fmu, &[3, 8, 28, 31]) {
         let margins = kink_margins(&x, drive);
         // The perturbations below are at most 4e-4 (state units) and 1e-4 g: far inside.
         assert!(
@@ -720,7 +724,7 @@ fn model_exchange_directional_derivatives_match_central_differences() {
                 }
             }
             // Outputs are states: unit rows for states, zero for inputs (no feedthrough).
-            for (k, output) in outputs().iter().enumerate() {
+            for (k, output) in outputs(d).iter().enumerate() {
                 let expected = if known == output { 1.0 } else { 0.0 };
                 assert_eq!(dd[NX + k], expected, "d {output}/d {known}");
             }
@@ -760,21 +764,17 @@ fn model_exchange_directional_derivatives_match_central_differences() {
     inst.book().assert_no_problems();
 }
 
-#[test]
-fn co_simulation_directional_derivatives_have_no_feedthrough() {
-    let fmu = fmu2();
+fn co_simulation_directional_derivatives_have_no_feedthrough<S: Subject>(fmu: &'static S) {
+    let d = fmu.description();
+    let outputs = || outputs(d);
     let mut cs = initialized(fmu, "cs-jacobian", 10.0, &[]);
     for ms in 0..14 {
-        let drive = pulse_step(10.0, ms);
-        assert_eq!(
-            cs.set_reals(&[(vr("N1"), drive.0), (vr("N2"), drive.1)]),
-            OK
-        );
-        let (_, now) = cs.real_status(fmi2StatusKind_fmi2LastSuccessfulTime);
+        set_drive(&mut cs, pulse_step(10.0, ms));
+        let now = cs.time();
         assert_eq!(cs.step(now, H), OK);
     }
-    let mut knowns = fmu2().description.state_vrs().to_vec();
-    knowns.extend_from_slice(&inputs());
+    let mut knowns = d.state_vrs();
+    knowns.extend_from_slice(&inputs(d));
     for known in &knowns {
         let (status, dd) = cs.directional_derivative(&outputs(), &[*known], &[1.0]);
         assert_eq!(status, OK, "{}", cs.book().dump());
@@ -802,10 +802,11 @@ fn co_simulation_directional_derivatives_have_no_feedthrough() {
 /// unknowns, knowns, seed, and what the logged refusal must say.
 type Case<'a> = (&'a [u32], &'a [u32], &'a [f64], &'a [&'a str]);
 
-#[test]
-fn invalid_directional_derivative_requests_are_refused() {
-    let fmu = fmu2();
-    let me = continuous_time_instance("me-dd-invalid");
+fn invalid_directional_derivative_requests_are_refused<S: Subject>(fmu: &'static S) {
+    let names = names(fmu);
+    let d = fmu.description();
+    let vr = |n: &str| d.vr(n);
+    let me = continuous_time_instance(fmu, "me-dd-invalid");
     let cs = initialized(fmu, "cs-dd-invalid", 1.0, &[]);
     for inst in [&me, &cs] {
         let before = inst.snapshot();
@@ -832,7 +833,7 @@ fn invalid_directional_derivative_requests_are_refused() {
             ),
             (
                 &[vr("theta")],
-                &[vr("N1"), 40],
+                &[vr("N1"), vr("der(theta)")],
                 &[1.0, 1.0],
                 &["known der(theta) is neither"],
             ),
@@ -864,7 +865,7 @@ fn invalid_directional_derivative_requests_are_refused() {
         for (unknowns, knowns, seed, needles) in cases {
             let (status, out) = inst.directional_derivative(unknowns, knowns, seed);
             assert_eq!(status, ERROR, "{unknowns:?} / {knowns:?} / {seed:?}");
-            let mut expected = vec!["fmi2GetDirectionalDerivative"];
+            let mut expected = vec![names.get_directional_derivative];
             expected.extend_from_slice(needles);
             inst.book().assert_logged(ERROR, &expected);
             assert_eq!(out, vec![UNWRITTEN; unknowns.len()], "written on refusal");
@@ -873,13 +874,13 @@ fn invalid_directional_derivative_requests_are_refused() {
     }
     // Before initialization there is nothing to differentiate.
     let fresh = fmu.fresh_me("me-dd-fresh");
-    let (status, _) = fresh.directional_derivative(&derivatives_vrs(), &[vr("N1")], &[1.0]);
+    let (status, _) = fresh.directional_derivative(&derivatives_vrs(d), &[vr("N1")], &[1.0]);
     assert_eq!(status, ERROR);
     fresh.book().assert_logged(
         ERROR,
         &[
-            "fmi2GetDirectionalDerivative",
-            "may not be called in state instantiated",
+            names.get_directional_derivative,
+            &format!("may not be called in state {}", names.instantiated),
         ],
     );
 }
@@ -888,54 +889,47 @@ fn invalid_directional_derivative_requests_are_refused() {
 // The negative-tendon-force warning of model.md §2 in Model Exchange.
 // ---------------------------------------------------------------------------------------------
 
-/// In Model Exchange the warn-once check runs in fmi2CompletedIntegratorStep. The warning must
-/// come once, as fmi2Warning without requesting event mode or termination, and name the time of
-/// the step like the co-simulation warning does.
-#[test]
-fn model_exchange_negative_tendon_force_warns_once_with_the_time() {
-    let fmu = fmu2();
+/// In Model Exchange the warn-once check runs in CompletedIntegratorStep. The warning must come
+/// once, as Warning without requesting event mode or termination, and name the time of the step
+/// like the co-simulation warning does.
+fn model_exchange_negative_tendon_force_warns_once_with_the_time<S: Subject>(fmu: &'static S) {
+    let vr = |n: &str| fmu.description().vr(n);
     // The scenario of tests/abi.rs: 30 deg, all drive cut at 150 ms; a CS run finds the state.
     let amplitude = 30.0;
     let tau = [(vr("tau1_act"), (11.7 - 0.2 * amplitude) * 1e-3)];
     let mut cs = initialized(fmu, "cs-negative", 1.0, &tau);
     let mut found = None;
     for ms in 0..400 {
-        let (n1, n2) = pulse_step_then_drive_cut(amplitude, ms);
-        assert_eq!(cs.set_reals(&[(vr("N1"), n1), (vr("N2"), n2)]), OK);
-        let (_, now) = cs.real_status(fmi2StatusKind_fmi2LastSuccessfulTime);
-        if cs.step(now, H) == fmi2Status_fmi2Warning {
-            found = Some((now + H, cs.get(&fmu2().description.state_vrs()), (n1, n2)));
+        let drive = pulse_step_then_drive_cut(amplitude, ms);
+        set_drive(&mut cs, drive);
+        let now = cs.time();
+        if cs.step(now, H) == WARNING {
+            found = Some((now + H, cs.get(&fmu.description().state_vrs()), drive));
             break;
         }
     }
     let (t, x, drive) = found.expect("no negative tendon force in the CS run");
     assert!(x[6].min(x[7]) < 0.0);
     cs.book().assert_logged(
-        fmi2Status_fmi2Warning,
+        WARNING,
         &[&format!("t = {t} s"), "tendon force went negative"],
     );
 
     let mut me = initialized_me(fmu, "me-negative", 1.0, &tau);
-    let (status, _) = new_discrete_states(&mut me);
-    assert_eq!(status, OK);
-    assert_eq!(enter_continuous_time_mode(&mut me), OK);
-    assert_eq!(
-        me.set_reals(&[(vr("N1"), drive.0), (vr("N2"), drive.1)]),
-        OK
-    );
-    assert_eq!(set_time(&mut me, t), OK);
+    assert_eq!(me.update_discrete_states(), OK);
+    assert_eq!(me.enter_continuous_time_mode(), OK);
+    set_drive(&mut me, drive);
+    assert_eq!(me.set_time(t), OK);
     set_states(&mut me, &x);
     assert_eq!(
-        completed_integrator_step(&mut me),
-        (fmi2Status_fmi2Warning, 0, 0),
+        me.completed_integrator_step(),
+        (WARNING, false, false),
         "{}",
         me.book().dump()
     );
     // Once per run.
-    assert_eq!(completed_integrator_step(&mut me), (OK, 0, 0));
-    let warnings = me
-        .book()
-        .find(fmi2Status_fmi2Warning, &["tendon force went negative"]);
+    assert_eq!(me.completed_integrator_step(), (OK, false, false));
+    let warnings = me.book().find(WARNING, &["tendon force went negative"]);
     assert_eq!(warnings.len(), 1, "{}", me.book().dump());
     assert_eq!(warnings[0].category, "logStatusWarning");
     assert!(
@@ -950,7 +944,7 @@ fn model_exchange_negative_tendon_force_warns_once_with_the_time() {
 /// (defect 3 of issue 7), and legal again in event mode.
 #[test]
 fn only_set_real_is_legal_in_continuous_time_mode() {
-    let mut inst = continuous_time_instance("ct-set");
+    let mut inst = continuous_time_instance(fmu2(), "ct-set");
     let api = fmu2().lib;
     let call = |inst: &Instance<'static>| {
         // SAFETY: live instance; nvr = 0 with NULL arrays.
@@ -984,8 +978,20 @@ fn only_set_real_is_legal_in_continuous_time_mode() {
         OK,
         "SetReal of an input stays legal"
     );
-    assert_eq!(enter_event_mode(&mut inst), OK);
+    assert_eq!(inst.enter_event_mode(), OK);
     for (function, status) in call(&inst) {
         assert_eq!(status, OK, "{function} in event mode");
     }
 }
+
+both!(
+    model_exchange_rk4_reproduces_co_simulation,
+    states_beyond_theta_max_are_discarded_and_the_states_kept,
+    wrong_nx_is_refused_and_nothing_is_written,
+    non_finite_continuous_states_are_refused_and_change_nothing,
+    in_continuous_time_mode_only_inputs_may_be_set,
+    model_exchange_directional_derivatives_match_central_differences,
+    co_simulation_directional_derivatives_have_no_feedthrough,
+    invalid_directional_derivative_requests_are_refused,
+    model_exchange_negative_tendon_force_warns_once_with_the_time,
+);
