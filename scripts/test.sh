@@ -8,6 +8,11 @@ step() { printf '\n=== %s\n' "$*"; }
 
 step "system packages"
 scripts/setup-system.sh
+# The venv (with cargo-zigbuild and zig, which fmu-build links with) is set up in the background
+# while cargo compiles: on a fresh machine its downloads (ziglang alone is ~100 MB) cost no time.
+mkdir -p target
+scripts/setup-venv.sh > target/setup-venv.log 2>&1 &
+venv_pid=$!
 step "cargo fmt --check"
 cargo fmt --all -- --check
 step "cargo clippy --all-targets -- -D warnings"
@@ -16,9 +21,10 @@ step "cargo doc"
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps -q
 step "cargo test (unit tests of the physics, C-ABI tests of the built .so)"
 cargo test --workspace -q
-step "fmu-build (release cdylibs, modelDescription.xml check, .fmu archives)"
+step "Python venv (scripts/setup-venv.sh, started in the background)"
+if ! wait "$venv_pid"; then cat target/setup-venv.log; exit 1; fi
+cat target/setup-venv.log
+step "fmu-build (release cdylibs linked against glibc 2.17, modelDescription.xml check, .fmu archives)"
 cargo run --release -q -p fmu-build
-step "Python venv"
-scripts/setup-venv.sh
 step "pytest: the packaged FMUs through fmpy"
 .venv/bin/python -m pytest -q tests/python

@@ -2,12 +2,17 @@
 //! `target/fmu/fmi3/` (FMI 3.0).
 //!
 //! The FMUs are the workspace members with a `<package>-model-description` binary. For each it
-//! builds the cdylib in release, generates modelDescription.xml from the FMU's
+//! builds the cdylib in release (with cargo-zigbuild against glibc 2.17, so that it loads on any
+//! x86_64 Linux since 2014, manylinux2014; or with `--host-link` against this machine's glibc:
+//! [`toolchain`]), generates modelDescription.xml from the FMU's
 //! variable table (the FMU crate's `<id>-model-description` binary, which uses the quick-xml
 //! writers of the `fmi2` crate and, with `--fmi3`, of the `fmi3` crate), checks each against the
 //! committed copy in `modelDescription/` and `modelDescription/fmi3/` (or updates those copies
 //! with `--update-model-description`), and zips the .fmu files (deflate only). Both FMUs of a
-//! model hold the same cdylib, which exports the fmi2* and the fmi3* functions.
+//! model hold the same cdylib, which exports the fmi2* and the fmi3* functions. Libraries for
+//! other platforms built elsewhere (`--binary <platform>=<path>`, or
+//! `target/fmu-binaries/<platform>/<modelIdentifier>.<ext>`) go into the FMUs of their FMI
+//! version next to it ([`platforms`]).
 //! It then writes the coupled system `saccade.ssp` (SSP 1.0: the saccade generator driving the
 //! plant, see [`ssp`]) and the demo's input file, the seed's 10 deg pulse-step for fmpy's
 //! `--input-file` (printed by the generator crate's `saccade-generator-input-csv`, so that the
@@ -17,21 +22,23 @@
 //! exports the same fmi2* (and fmi3*) symbols and two of them cannot be linked into one
 //! executable.
 
+mod platforms;
 mod ssp;
+mod toolchain;
 
+use std::collections::BTreeMap;
 use std::error::Error;
 use std::fs;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use zip::CompressionMethod;
-use zip::write::SimpleFileOptions;
+use platforms::{Given, Platform};
+use toolchain::Linker;
 
 type Result<T> = std::result::Result<T, Box<dyn Error>>;
 
 /// One FMU of the workspace: a member crate with a `<package>-model-description` binary (which
-/// every FMU crate has: it prints the FMI 2.0 description, [`fmi2::model_description_tool`], or
+/// every FMU crate has: it prints the FMI 2.0 description, `fmi2::model_description_tool`, or
 /// with `--fmi3` the FMI 3.0 one). The list is found, not written here: adding an FMU crate to
 /// the workspace adds it to the build.
 struct Fmu {
@@ -120,11 +127,16 @@ fn run(command: &mut Command) -> Result<Vec<u8>> {
 }
 
 /// Builds, in release, the libraries and model-description binaries of `fmus` and the extra
-/// binaries `tools` (package, binary), in one cargo invocation.
-fn build(root: &Path, fmus: &[(String, String)], tools: &[(&str, &str)]) -> Result<()> {
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let mut command = Command::new(cargo);
-    command.current_dir(root).args(["build", "--release"]);
+/// binaries `tools` (package, binary), in one cargo (or cargo-zigbuild) invocation: the
+/// binaries are linked like the libraries, so that their common crates are compiled once.
+fn build(
+    root: &Path,
+    linker: &Linker,
+    fmus: &[(String, String)],
+    tools: &[(&str, &str)],
+) -> Result<()> {
+    let mut command = linker.release_build();
+    command.current_dir(root);
     for (package, binary) in fmus {
         command.args(["-p", package, "--bin", binary]);
     }
@@ -181,13 +193,12 @@ const FMI3: Version = Version {
 
 fn model_description(
     root: &Path,
-    target: &Path,
+    out: &Path,
     fmu: &Fmu,
     version: &Version,
     update: bool,
 ) -> Result<Vec<u8>> {
-    let generated =
-        run(Command::new(target.join("release").join(&fmu.description_binary)).args(version.args))?;
+    let generated = run(Command::new(out.join(&fmu.description_binary)).args(version.args))?;
     let committed_path = root
         .join(version.committed_dir)
         .join(format!("{}.xml", fmu.model_identifier));
@@ -221,50 +232,131 @@ fn documentation(fmu: &Fmu) -> String {
     )
 }
 
-fn zip_fmu(target: &Path, fmu: &Fmu, version: &Version, description: &[u8]) -> Result<PathBuf> {
-    let library = target
-        .join("release")
-        .join(format!("lib{}.so", fmu.package.replace('-', "_")));
-    let binary = fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?;
+/// Writes the FMU of `fmu` and `version`: the library built into `out`, and the libraries of
+/// other platforms in `given` (a given library of the built one's platform replaces it).
+fn zip_fmu(
+    target: &Path,
+    out: &Path,
+    fmu: &Fmu,
+    version: &Version,
+    description: &[u8],
+    given: &BTreeMap<Platform, PathBuf>,
+) -> Result<PathBuf> {
+    let read = |path: &Path| fs::read(path).map_err(|e| format!("{}: {e}", path.display()));
+    let mut binaries = BTreeMap::new();
+    let built = Platform::named(version.platform).ok_or("unknown platform")?;
+    let library = out.join(format!("lib{}.so", fmu.package.replace('-', "_")));
+    if !given.contains_key(&built) {
+        binaries.insert(built, read(&library)?);
+    }
+    for (platform, path) in given {
+        println!(
+            "{} {}: {}",
+            fmu.model_identifier,
+            platform.entry(&fmu.model_identifier),
+            path.display()
+        );
+        binaries.insert(platform.clone(), read(path)?);
+    }
     let out_dir = target.join(version.fmu_dir);
     fs::create_dir_all(&out_dir)?;
     let path = out_dir.join(format!("{}.fmu", fmu.model_identifier));
-    let mut zip = zip::ZipWriter::new(fs::File::create(&path)?);
-    let options = SimpleFileOptions::default().compression_method(CompressionMethod::Deflated);
-    zip.start_file("modelDescription.xml", options)?;
-    zip.write_all(description)?;
-    zip.start_file(
-        format!("binaries/{}/{}.so", version.platform, fmu.model_identifier),
-        options.unix_permissions(0o755),
+    platforms::write_fmu(
+        fs::File::create(&path)?,
+        &fmu.model_identifier,
+        description,
+        &binaries,
+        &documentation(fmu),
     )?;
-    zip.write_all(&binary)?;
-    zip.start_file("documentation/index.html", options)?;
-    zip.write_all(documentation(fmu).as_bytes())?;
-    zip.finish()?;
     Ok(path)
 }
 
+/// fmu-build's command line.
+#[derive(Debug, Default)]
+struct Options {
+    update: bool,
+    host_link: bool,
+    binaries: Vec<Given>,
+    binaries_dir: Option<PathBuf>,
+}
+
+const USAGE: &str = "usage: cargo run --release -p fmu-build -- [--update-model-description] \
+                     [--host-link] [--binary <platform>=<path>]... [--binaries-dir <dir>]";
+
+impl Options {
+    fn parse(args: impl IntoIterator<Item = String>) -> Result<Options> {
+        let mut options = Options::default();
+        let mut args = args.into_iter();
+        while let Some(arg) = args.next() {
+            let mut value = |name: &str| {
+                args.next()
+                    .ok_or_else(|| format!("{name} needs a value\n{USAGE}"))
+            };
+            match arg.as_str() {
+                "--update-model-description" => options.update = true,
+                "--host-link" => options.host_link = true,
+                "--binary" => options.binaries.push(Given::parse(&value("--binary")?)?),
+                "--binaries-dir" => {
+                    options.binaries_dir = Some(PathBuf::from(value("--binaries-dir")?))
+                }
+                "-h" | "--help" => {
+                    println!("{USAGE}");
+                    std::process::exit(0);
+                }
+                other => match other.strip_prefix("--binary=") {
+                    Some(v) => options.binaries.push(Given::parse(v)?),
+                    None => return Err(format!("unknown argument {other:?}\n{USAGE}").into()),
+                },
+            }
+        }
+        Ok(options)
+    }
+}
+
 fn main() -> Result<()> {
-    let update = std::env::args().any(|a| a == "--update-model-description");
+    let options = Options::parse(std::env::args().skip(1))?;
+    let update = options.update;
     let root = workspace_root();
     let target = target_dir(&root);
     let found = workspace_fmus(&root)?;
-    build(&root, &found, &[("saccade-generator", INPUT_CSV_BINARY)])?;
-    let mut packaged = Vec::new();
+    let linker = Linker::choose(&root, options.host_link)?;
+    println!("fmu-build: {}", linker.describe());
+    let out = linker.output_dir(&target);
+    build(
+        &root,
+        &linker,
+        &found,
+        &[("saccade-generator", INPUT_CSV_BINARY)],
+    )?;
+    let mut fmus = Vec::new();
     for (package, description_binary) in found {
-        let description = run(&mut Command::new(
-            target.join("release").join(&description_binary),
-        ))?;
-        let fmu = Fmu {
+        let description = run(&mut Command::new(out.join(&description_binary)))?;
+        fmus.push(Fmu {
             model_identifier: model_identifier(&description)?,
             package,
             description_binary,
+        });
+    }
+    let mut given = options.binaries;
+    let binaries_dir = options
+        .binaries_dir
+        .unwrap_or_else(|| target.join("fmu-binaries"));
+    given.extend(platforms::scan(&binaries_dir)?);
+    let ids: Vec<String> = fmus.iter().map(|f| f.model_identifier.clone()).collect();
+    let given = platforms::by_fmu(given, &ids)?;
+    let none = BTreeMap::new();
+    let mut packaged = Vec::new();
+    for fmu in fmus {
+        let given_for = |fmi: u8| {
+            given
+                .get(&(fmu.model_identifier.clone(), fmi))
+                .unwrap_or(&none)
         };
-        let description = model_description(&root, &target, &fmu, &FMI2, update)?;
-        let path = zip_fmu(&target, &fmu, &FMI2, &description)?;
+        let description = model_description(&root, &out, &fmu, &FMI2, update)?;
+        let path = zip_fmu(&target, &out, &fmu, &FMI2, &description, given_for(2))?;
         println!("wrote {}", path.display());
-        let description3 = model_description(&root, &target, &fmu, &FMI3, update)?;
-        let path3 = zip_fmu(&target, &fmu, &FMI3, &description3)?;
+        let description3 = model_description(&root, &out, &fmu, &FMI3, update)?;
+        let path3 = zip_fmu(&target, &out, &fmu, &FMI3, &description3, given_for(3))?;
         println!("wrote {}", path3.display());
         packaged.push((fmu.model_identifier, fs::read(&path)?));
     }
@@ -283,13 +375,11 @@ fn main() -> Result<()> {
     println!("wrote {}", ssp_path.display());
 
     let input = target.join("fmu").join("saccade_10deg_input.csv");
-    let csv = run(
-        Command::new(target.join("release").join(INPUT_CSV_BINARY)).args([
-            DEMO_AMPLITUDE.to_string(),
-            DEMO_ONSET.to_string(),
-            DEMO_STOP.to_string(),
-        ]),
-    )?;
+    let csv = run(Command::new(out.join(INPUT_CSV_BINARY)).args([
+        DEMO_AMPLITUDE.to_string(),
+        DEMO_ONSET.to_string(),
+        DEMO_STOP.to_string(),
+    ]))?;
     fs::write(&input, csv)?;
     println!(
         "wrote {} ({DEMO_AMPLITUDE} deg pulse-step at t = {DEMO_ONSET} s; drive the plant with \

@@ -87,7 +87,7 @@ const EYE_CONNECTORS: &[Connector] = &[
 
 /// The units of the SSD's connectors: the FMUs' own (oculomotor-units), so that names and
 /// factors agree with their modelDescription.xml.
-const UNITS: [fmi2::Unit; 5] = [
+const UNITS: [fmu_core::Unit; 5] = [
     units::ONE,
     units::SECOND,
     units::DEG,
@@ -252,7 +252,7 @@ fn parameters(w: &mut Writer<Vec<u8>>, bound: &[&(&str, &str, &str, f64)]) -> io
 fn write_units(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
     w.create_element("ssd:Units").write_inner_content(|w| {
         for unit in &UNITS {
-            fmi2::xml::write_unit(w, "ssc:Unit", "ssc:BaseUnit", unit)?;
+            fmu_core::schema::xml::write_unit(w, "ssc:Unit", "ssc:BaseUnit", unit)?;
         }
         Ok(())
     })?;
