@@ -107,7 +107,7 @@
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Life cycle: initialization, termination, reset, tunable parameter changes"/>
-    <Category name="logCalls" description="Every fmi2 function call with its arguments"/>
+    <Category name="logCalls" description="Every FMI function call with its arguments"/>
     <Category name="logStatusWarning" description="Warnings, e.g. a tendon force turning negative"/>
     <Category name="logStatusDiscard" description="Discarded steps: numerical blow-up or non-physiological state; the state before the step is kept"/>
     <Category name="logStatusError" description="Errors: bad arguments, illegal calls, rejected values, internal errors"/>
@@ -295,7 +295,7 @@
       <Enumeration declaredType="Solver" start="1"/>
     </ScalarVariable>
     <!-- index 46 -->
-    <ScalarVariable name="tolerance" valueReference="122" description="Relative tolerance of rosenbrock, per state against max(nominal, |z|); the stricter of this and fmi2SetupExperiment&apos;s tolerance applies" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tolerance" valueReference="122" description="Relative tolerance of rosenbrock, per state against max(nominal, |z|); the stricter of this and the experiment&apos;s tolerance (fmi2SetupExperiment, fmi3EnterInitializationMode) applies" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Dimensionless" unit="1" start="1e-6" min="1e-12" max="0.01"/>
     </ScalarVariable>
   </ModelVariables>

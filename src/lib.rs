@@ -63,7 +63,7 @@ pub enum PlantError {
     /// The step needs more substeps than one call may take ([`MAX_SUBSTEPS_PER_STEP`]).
     #[error(
         "a step of {} s needs {} RK4 substeps of at most rk4_substep = {} s, but one \
-         fmi2DoStep takes at most {MAX_SUBSTEPS_PER_STEP}: take smaller communication steps",
+         DoStep call takes at most {MAX_SUBSTEPS_PER_STEP}: take smaller communication steps",
         Readable(*step),
         Readable(*substeps),
         Readable(*substep)
@@ -240,8 +240,8 @@ impl fmi2::Model for Plant {
         if self.solver.integrator == Integrator::Rosenbrock {
             let tolerance = self.effective_tolerance();
             let experiment = match self.experiment_tolerance {
-                Some(t) => format!("fmi2SetupExperiment's tolerance {t:e}"),
-                None => "no fmi2SetupExperiment tolerance".to_owned(),
+                Some(t) => format!("the experiment's tolerance {t:e}"),
+                None => "no experiment tolerance".to_owned(),
             };
             let method = if tolerance < rosenbrock::RODAS5P_BELOW {
                 "Rodas5P"
@@ -258,7 +258,7 @@ impl fmi2::Model for Plant {
                 .is_some_and(|t| t < SolverSettings::MIN_TOLERANCE)
             {
                 log.warning(&format!(
-                    "fmi2SetupExperiment's tolerance is below {:e}, which double precision \
+                    "the experiment's tolerance is below {:e}, which double precision \
                      cannot meet; using {:e}",
                     SolverSettings::MIN_TOLERANCE,
                     SolverSettings::MIN_TOLERANCE
@@ -406,7 +406,7 @@ impl fmi2::Model for Plant {
         if theta.abs() > limit {
             return Err(format!(
                 "theta = {theta} deg is beyond theta_max = {limit} deg: no step ends there and \
-                 fmi2SetContinuousStates refuses it"
+                 SetContinuousStates refuses it"
             ));
         }
         match model::unreachable_state(&self.parameters, &self.state) {

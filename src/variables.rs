@@ -376,7 +376,8 @@ pub static VARIABLES: [Variable<Plant>; VARIABLE_COUNT] = [
         122,
         Fixed,
         "Relative tolerance of rosenbrock, per state against max(nominal, |z|); the stricter of \
-         this and fmi2SetupExperiment's tolerance applies",
+         this and the experiment's tolerance (fmi2SetupExperiment, fmi3EnterInitializationMode) \
+         applies",
     )
     .real(
         "Dimensionless",

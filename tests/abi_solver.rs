@@ -112,7 +112,11 @@ fn the_stricter_of_parameter_and_experiment_tolerance_wins<S: Subject>(fmu: &'st
     let inst = rosenbrock(fmu, "logged", Some(1e-4), Some(1e-8));
     inst.book().assert_logged(
         OK,
-        &["tolerance 1e-8", "tolerance = 1e-4", "SetupExperiment"],
+        &[
+            "tolerance 1e-8",
+            "tolerance = 1e-4",
+            "the experiment's tolerance 1e-8",
+        ],
     );
     // A tolerance double precision cannot meet is raised to 1e-12, with a warning.
     let inst = rosenbrock(fmu, "too-tight", None, Some(1e-20));

@@ -1,4 +1,4 @@
-//! `decay`: the smallest FMU of the workspace, for the tests of the [`fmi2`] layer only.
+//! `decay`: the smallest FMU of the workspace, for the tests of the FMI layers ([`fmi2`], [`fmi3`]) only.
 //!
 //! One state x with dx/dt = −k·x + u, integrated over a communication step in `substeps` equal
 //! explicit steps of the chosen `method`; an input `frozen` holds x. A substep longer than 1/k is
@@ -108,7 +108,7 @@ static INFO: ModelInfo<Decay> = ModelInfo {
     model_name: "decay",
     model_identifier: "decay",
     guid: "{0d1e2c3a-7b6f-4e59-8a41-d3ca90000001}",
-    description: "Toy FMU for the tests of the fmi2 layer: dx/dt = -k*x + u",
+    description: "Toy FMU for the tests of the FMI layers: dx/dt = -k*x + u",
     version: env!("CARGO_PKG_VERSION"),
     license: "MIT OR Apache-2.0",
     units: &[

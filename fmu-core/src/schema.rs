@@ -927,7 +927,7 @@ impl LogCategory {
             LogCategory::Events => {
                 "Life cycle: initialization, termination, reset, tunable parameter changes"
             }
-            LogCategory::Calls => "Every fmi2 function call with its arguments",
+            LogCategory::Calls => "Every FMI function call with its arguments",
             LogCategory::StatusWarning => "Warnings, e.g. a tendon force turning negative",
             LogCategory::StatusDiscard => {
                 "Discarded steps: numerical blow-up or non-physiological state; the state before the step is kept"

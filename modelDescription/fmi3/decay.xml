@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="decay" instantiationToken="{0d1e2c3a-7b6f-4e59-8a41-d3ca90000001}" description="Toy FMU for the tests of the fmi2 layer: dx/dt = -k*x + u" version="0.1.0" license="MIT OR Apache-2.0" generationTool="oculomotor-fmu fmi3 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="decay" instantiationToken="{0d1e2c3a-7b6f-4e59-8a41-d3ca90000001}" description="Toy FMU for the tests of the FMI layers: dx/dt = -k*x + u" version="0.1.0" license="MIT OR Apache-2.0" generationTool="oculomotor-fmu fmi3 0.1.0" variableNamingConvention="structured">
   <ModelExchange modelIdentifier="decay" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" needsCompletedIntegratorStep="true" providesEvaluateDiscreteStates="false"/>
   <CoSimulation modelIdentifier="decay" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
@@ -23,7 +23,7 @@
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Life cycle: initialization, termination, reset, tunable parameter changes"/>
-    <Category name="logCalls" description="Every fmi2 function call with its arguments"/>
+    <Category name="logCalls" description="Every FMI function call with its arguments"/>
     <Category name="logStatusWarning" description="Warnings, e.g. a tendon force turning negative"/>
     <Category name="logStatusDiscard" description="Discarded steps: numerical blow-up or non-physiological state; the state before the step is kept"/>
     <Category name="logStatusError" description="Errors: bad arguments, illegal calls, rejected values, internal errors"/>

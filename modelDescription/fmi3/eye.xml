@@ -71,7 +71,7 @@
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Life cycle: initialization, termination, reset, tunable parameter changes"/>
-    <Category name="logCalls" description="Every fmi2 function call with its arguments"/>
+    <Category name="logCalls" description="Every FMI function call with its arguments"/>
     <Category name="logStatusWarning" description="Warnings, e.g. a tendon force turning negative"/>
     <Category name="logStatusDiscard" description="Discarded steps: numerical blow-up or non-physiological state; the state before the step is kept"/>
     <Category name="logStatusError" description="Errors: bad arguments, illegal calls, rejected values, internal errors"/>
@@ -124,7 +124,7 @@
     <Float64 name="theta_max" valueReference="119" description="A step ending with |theta| above this is discarded (state kept)" causality="parameter" variability="fixed" initial="exact" declaredType="Angle" unit="deg" start="90.0" min="5e-324"/>
     <Float64 name="rk4_substep" valueReference="120" description="Largest RK4 substep; each communication step uses ceil(h/rk4_substep) equal substeps" causality="parameter" variability="fixed" initial="exact" declaredType="Time" unit="s" start="1e-5" min="1e-8" max="0.01"/>
     <Enumeration name="solver" valueReference="121" description="Integrator: rk4 (fixed-step, fixed cost per step) or rosenbrock (error-controlled, stiff)" causality="parameter" variability="fixed" initial="exact" declaredType="Solver" start="1"/>
-    <Float64 name="tolerance" valueReference="122" description="Relative tolerance of rosenbrock, per state against max(nominal, |z|); the stricter of this and fmi2SetupExperiment&apos;s tolerance applies" causality="parameter" variability="fixed" initial="exact" declaredType="Dimensionless" unit="1" start="1e-6" min="1e-12" max="0.01"/>
+    <Float64 name="tolerance" valueReference="122" description="Relative tolerance of rosenbrock, per state against max(nominal, |z|); the stricter of this and the experiment&apos;s tolerance (fmi2SetupExperiment, fmi3EnterInitializationMode) applies" causality="parameter" variability="fixed" initial="exact" declaredType="Dimensionless" unit="1" start="1e-6" min="1e-12" max="0.01"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="1"/>

@@ -39,7 +39,7 @@
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Life cycle: initialization, termination, reset, tunable parameter changes"/>
-    <Category name="logCalls" description="Every fmi2 function call with its arguments"/>
+    <Category name="logCalls" description="Every FMI function call with its arguments"/>
     <Category name="logStatusWarning" description="Warnings, e.g. a tendon force turning negative"/>
     <Category name="logStatusDiscard" description="Discarded steps: numerical blow-up or non-physiological state; the state before the step is kept"/>
     <Category name="logStatusError" description="Errors: bad arguments, illegal calls, rejected values, internal errors"/>

@@ -29,7 +29,7 @@ pub enum GeneratorError {
     /// ([`burst::MAX_SUBSTEPS_PER_STEP`]).
     #[error(
         "a step of {step} s needs {substeps} burst-generator substeps of at most {} s, but one \
-         fmi2DoStep takes at most {}: take smaller communication steps",
+         DoStep call takes at most {}: take smaller communication steps",
         burst::SUBSTEP,
         burst::MAX_SUBSTEPS_PER_STEP
     )]
