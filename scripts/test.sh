@@ -6,6 +6,13 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 step() { printf '\n=== %s\n' "$*"; }
 
+if [[ "${CI:-}" == "true" ]]; then
+    # A fresh machine builds everything once: incremental artifacts and full debug info only
+    # cost time there (backtraces keep file and line).
+    export CARGO_INCREMENTAL=0
+    export CARGO_PROFILE_DEV_DEBUG=line-tables-only
+fi
+
 step "system packages"
 scripts/setup-system.sh
 # The venv (with cargo-zigbuild and zig, which fmu-build links with) is set up in the background
@@ -19,12 +26,12 @@ step "cargo clippy --all-targets -- -D warnings"
 cargo clippy --workspace --all-targets -q -- -D warnings
 step "cargo doc"
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps -q
-step "cargo test (unit tests of the physics, C-ABI tests of the built .so)"
-cargo test --workspace -q
+step "cargo test (unit tests of the physics, C-ABI tests of the built .so; each binary named, ignored tests with their reason)"
+cargo test --workspace
 step "Python venv (scripts/setup-venv.sh, started in the background)"
 if ! wait "$venv_pid"; then cat target/setup-venv.log; exit 1; fi
 cat target/setup-venv.log
 step "fmu-build (release cdylibs linked against glibc 2.17, modelDescription.xml check, .fmu archives)"
 cargo run --release -q -p fmu-build
-step "pytest: the packaged FMUs through fmpy"
-.venv/bin/python -m pytest -q tests/python
+step "pytest: the packaged FMUs through fmpy (two workers, one test file each at a time; every test named)"
+.venv/bin/python -m pytest -v -n 2 --dist loadfile -rxXs --durations=15 tests/python
