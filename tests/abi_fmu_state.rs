@@ -1,23 +1,18 @@
-//! FMU states through the C ABI: fmi2GetFMUstate / fmi2SetFMUstate / fmi2FreeFMUstate, their
-//! serialization (fmi2SerializedFMUstateSize, fmi2SerializeFMUstate, fmi2DeSerializeFMUstate),
-//! the refusal of every damaged or foreign buffer, and fmi2Reset.
+//! FMU states through the C ABI: Get/Set/Free*FMUState, their serialization
+//! (SerializedFMUStateSize, SerializeFMUState, De(s|S)erializeFMUState), the refusal of every
+//! damaged or foreign buffer, and Reset. Every test but the NULL-pointer one (FMI 2.0's own
+//! calls) is written once and runs on FMI 2.0 and FMI 3.0 (`name::fmi2`, `name::fmi3`).
 
 mod common;
 
+use std::ffi::c_void;
 use std::ptr;
 
 use common::*;
-use fmi_contract::fmi2Status;
 use fmi_sys::fmi2::*;
 
-/// The value reference of `name` in the FMI 2.0 modelDescription.xml.
-fn vr(name: &str) -> u32 {
-    fmu2().description.vr(name)
-}
-
-const OK: fmi2Status = fmi2Status_fmi2OK;
-const WARNING: fmi2Status = fmi2Status_fmi2Warning;
-const ERROR: fmi2Status = fmi2Status_fmi2Error;
+/// An FMU state of either version (fmi2FMUstate / fmi3FMUState).
+type State = *mut c_void;
 
 /// Communication step, s.
 const H: f64 = 1e-3;
@@ -27,7 +22,7 @@ mod format {
     /// The eye's tag (its Model::STATE_TAG).
     pub const MAGIC: &[u8; 8] = b"OCUFMUST";
     pub const VERSION_AT: usize = 8;
-    /// The FMI version byte (2 for these FMI 2.0 instances).
+    /// The FMI version byte (2 or 3: the FMI version of the instance that wrote the state).
     pub const FMI_VERSION_AT: usize = 12;
     pub const GUID_LEN_AT: usize = 13;
     pub const GUID_AT: usize = 17;
@@ -56,16 +51,29 @@ mod format {
     }
 }
 
-// ----- small wrappers of the FMU-state functions ---------------------------------------------
-
-/// fmi2GetFMUstate into `*state` (NULL: a new state; else overwritten).
-fn get_state_into(inst: &Instance<'static>, state: &mut fmi2FMUstate) -> fmi2Status {
-    // SAFETY: live instance; `state` is writable and NULL or a live state of this FMU.
-    unsafe { (fmu2().lib.get_fmu_state)(inst.c, state) }
+/// `what`FMUstate of `prefix`'s version (FMI 3.0 spells it FMUState): Serialize, Free.
+fn state_fn(prefix: &str, what: &str) -> String {
+    if prefix == "fmi2" {
+        format!("fmi2{what}FMUstate")
+    } else {
+        format!("fmi3{what}FMUState")
+    }
 }
 
-fn get_state(inst: &Instance<'static>) -> fmi2FMUstate {
-    let mut state: fmi2FMUstate = ptr::null_mut();
+/// The FMI version of `prefix` as the serialized format codes it (2 or 3).
+fn version_code(prefix: &str) -> u8 {
+    if prefix == "fmi2" { 2 } else { 3 }
+}
+
+// ----- small wrappers of the FMU-state functions ---------------------------------------------
+
+/// Get*FMUState into `*state` (NULL: a new state; else overwritten).
+fn get_state_into<I: Slave>(inst: &I, state: &mut State) -> Status {
+    inst.take_state_into(state)
+}
+
+fn get_state<I: Slave>(inst: &I) -> State {
+    let mut state: State = ptr::null_mut();
     assert_eq!(
         get_state_into(inst, &mut state),
         OK,
@@ -76,70 +84,45 @@ fn get_state(inst: &Instance<'static>) -> fmi2FMUstate {
     state
 }
 
-fn set_state(inst: &mut Instance<'static>, state: fmi2FMUstate) -> fmi2Status {
-    // SAFETY: live instance; `state` is NULL or a live state of this FMU.
-    unsafe { (fmu2().lib.set_fmu_state)(inst.c, state) }
+fn set_state<I: Slave>(inst: &mut I, state: State) -> Status {
+    inst.restore_state(state)
 }
 
-fn free_state(inst: &Instance<'static>, state: &mut fmi2FMUstate) {
-    // SAFETY: live instance; `state` is NULL or a live state of this FMU, freed once.
-    let status = unsafe { (fmu2().lib.free_fmu_state)(inst.c, state) };
+fn free_state<I: Slave>(inst: &I, state: &mut State) {
+    let status = inst.release_state(state);
     assert_eq!(status, OK, "{}", inst.book().dump());
     assert!(
         state.is_null(),
-        "fmi2FreeFMUstate must set *FMUstate = NULL"
+        "{} must set *FMUstate = NULL",
+        state_fn(inst.prefix(), "Free")
     );
 }
 
-fn serialized_size(inst: &Instance<'static>, state: fmi2FMUstate) -> usize {
-    let mut size = 0usize;
-    // SAFETY: live instance and state; size is writable.
-    let status = unsafe { (fmu2().lib.serialized_fmu_state_size)(inst.c, state, &mut size) };
+fn serialized_size<I: Slave>(inst: &I, state: State) -> usize {
+    let (status, size) = inst.serialized_state_size(state);
     assert_eq!(status, OK, "{}", inst.book().dump());
     size
 }
 
-/// fmi2SerializeFMUstate into a buffer of `len` bytes pre-filled with 0xA5.
-fn serialize_into(
-    inst: &Instance<'static>,
-    state: fmi2FMUstate,
-    len: usize,
-) -> (fmi2Status, Vec<u8>) {
-    let mut buffer = vec![0xA5u8; len];
-    // SAFETY: live instance and state; the buffer holds `len` bytes.
-    let status = unsafe {
-        (fmu2().lib.serialize_fmu_state)(inst.c, state, buffer.as_mut_ptr().cast::<fmi2Byte>(), len)
-    };
-    (status, buffer)
+/// Serialize*FMUState into a buffer of `len` bytes pre-filled with 0xA5.
+fn serialize_into<I: Slave>(inst: &I, state: State, len: usize) -> (Status, Vec<u8>) {
+    inst.serialize_state_into(state, len)
 }
 
-fn serialize(inst: &Instance<'static>, state: fmi2FMUstate) -> Vec<u8> {
+fn serialize<I: Slave>(inst: &I, state: State) -> Vec<u8> {
     let size = serialized_size(inst, state);
     let (status, bytes) = serialize_into(inst, state, size);
     assert_eq!(status, OK, "{}", inst.book().dump());
     bytes
 }
 
-/// fmi2DeSerializeFMUstate of `bytes` into `*state`.
-fn deserialize_into(
-    inst: &Instance<'static>,
-    bytes: &[u8],
-    state: &mut fmi2FMUstate,
-) -> fmi2Status {
-    // SAFETY: live instance; the buffer holds bytes.len() bytes; `state` is writable and NULL
-    // or a live state of this FMU.
-    unsafe {
-        (fmu2().lib.de_serialize_fmu_state)(
-            inst.c,
-            bytes.as_ptr().cast::<fmi2Byte>(),
-            bytes.len(),
-            state,
-        )
-    }
+/// De(s|S)erialize*FMUState of `bytes` into `*state`.
+fn deserialize_into<I: Slave>(inst: &I, bytes: &[u8], state: &mut State) -> Status {
+    inst.deserialize_state_into(bytes, state)
 }
 
 /// Serialized state of `inst` now.
-fn serialized_now(inst: &Instance<'static>) -> Vec<u8> {
+fn serialized_now<I: Slave>(inst: &I) -> Vec<u8> {
     let mut state = get_state(inst);
     let bytes = serialize(inst, state);
     free_state(inst, &mut state);
@@ -150,10 +133,11 @@ fn serialized_now(inst: &Instance<'static>) -> Vec<u8> {
 
 /// Sets the 10 deg pulse-step drive of the interval starting at `ms` and steps 1 ms from the
 /// FMU's own time; returns every variable after the step.
-fn step(inst: &mut Instance<'static>, ms: u32) -> Vec<f64> {
+fn step<I: Slave>(inst: &mut I, ms: u32) -> Vec<f64> {
     let (n1, n2) = pulse_step(10.0, ms);
-    assert_eq!(inst.set_reals(&[(vr("N1"), n1), (vr("N2"), n2)]), OK);
-    let now = time(inst);
+    let (n1_vr, n2_vr) = (inst.vr("N1"), inst.vr("N2"));
+    assert_eq!(inst.set_reals(&[(n1_vr, n1), (n2_vr, n2)]), OK);
+    let now = inst.time();
     assert!(
         (now - f64::from(ms) * H).abs() < 1e-12,
         "FMU at {now} s, step {ms}"
@@ -162,20 +146,14 @@ fn step(inst: &mut Instance<'static>, ms: u32) -> Vec<f64> {
     inst.snapshot()
 }
 
-fn time(inst: &Instance<'static>) -> f64 {
-    let (status, now) = inst.real_status(fmi2StatusKind_fmi2LastSuccessfulTime);
-    assert_eq!(status, OK, "{}", inst.book().dump());
-    now
-}
-
 /// Steps `ms` in `range`, returning the variables after each step.
-fn run(inst: &mut Instance<'static>, range: std::ops::Range<u32>) -> Vec<Vec<f64>> {
+fn run<I: Slave>(inst: &mut I, range: std::ops::Range<u32>) -> Vec<Vec<f64>> {
     range.map(|ms| step(inst, ms)).collect()
 }
 
 /// The uninterrupted reference: every variable after each of the first `steps` steps.
-fn reference(steps: u32) -> Vec<Vec<f64>> {
-    let mut inst = initialized(fmu2(), "reference", 10.0, &[]);
+fn reference<S: Subject>(fmu: &S, steps: u32) -> Vec<Vec<f64>> {
+    let mut inst = initialized(fmu, "reference", 10.0, &[]);
     run(&mut inst, 0..steps)
 }
 
@@ -190,25 +168,32 @@ fn assert_same_trajectory(a: &[Vec<f64>], b: &[Vec<f64>], what: &str) {
 // B.1: get / set / free.
 // ---------------------------------------------------------------------------------------------
 
-#[test]
-fn get_and_set_fmu_state_round_trip_bit_for_bit() {
-    let fmu = fmu2();
-    let full = reference(100);
+fn get_and_set_fmu_state_round_trip_bit_for_bit<S: Subject>(fmu: &'static S) {
+    let vr = |n: &str| fmu.description().vr(n);
+    let full = reference(fmu, 100);
     let mut inst = initialized(fmu, "round-trip", 10.0, &[]);
     run(&mut inst, 0..30);
     let at30 = inst.snapshot();
     assert_bits_eq(&at30, &full[29], "before saving");
-    let t30 = time(&inst);
+    let t30 = inst.time();
     let mut state = get_state(&inst);
     let after = run(&mut inst, 30..50);
-    assert_same_trajectory(&after, &full[30..50], "stepping on after fmi2GetFMUstate");
+    assert_same_trajectory(
+        &after,
+        &full[30..50],
+        &format!("stepping on after {}", names(fmu).get_fmu_state),
+    );
     assert_ne!(inst.get1(vr("theta")), at30[0]);
 
     assert_eq!(set_state(&mut inst, state), OK, "{}", inst.book().dump());
     assert_bits_eq(&inst.snapshot(), &at30, "restored");
-    assert_eq!(time(&inst).to_bits(), t30.to_bits());
+    assert_eq!(inst.time().to_bits(), t30.to_bits());
     let again = run(&mut inst, 30..100);
-    assert_same_trajectory(&again, &full[30..], "after fmi2SetFMUstate");
+    assert_same_trajectory(
+        &again,
+        &full[30..],
+        &format!("after {}", names(fmu).set_fmu_state),
+    );
 
     // The state can be restored any number of times.
     assert_eq!(set_state(&mut inst, state), OK);
@@ -226,7 +211,7 @@ fn get_and_set_fmu_state_round_trip_bit_for_bit() {
     assert_bits_eq(&fresh.snapshot(), &at30, "instantiated instance restored");
     assert_same_trajectory(&run(&mut fresh, 30..60), &full[30..60], "fresh instance");
 
-    // fmi2GetFMUstate with *state already a state: overwritten in place.
+    // Get*FMUState with *state already a state: overwritten in place.
     let before = state;
     assert_eq!(get_state_into(&fresh, &mut state), OK);
     assert_eq!(state, before, "the same FMU state must be returned");
@@ -243,22 +228,16 @@ fn get_and_set_fmu_state_round_trip_bit_for_bit() {
         "from the overwritten state",
     );
 
-    // Free: the pointer becomes NULL; freeing NULL is fine.
+    // Free: the pointer becomes NULL; freeing NULL is fine (a NULL FMUstate argument itself:
+    // null_pointers_to_the_fmu_state_functions_are_refused, FMI 2.0 §2.1.8).
     free_state(&inst, &mut state);
     free_state(&inst, &mut state);
-    // SAFETY: live instance; a NULL FMUstate pointer is ignored (FMI 2.0 §2.1.8).
-    assert_eq!(
-        unsafe { (fmu2().lib.free_fmu_state)(inst.c, ptr::null_mut()) },
-        OK
-    );
     for i in [&inst, &other, &fresh] {
         i.book().assert_no_problems();
     }
 }
 
-#[test]
-fn a_state_belongs_to_the_instance_that_made_it() {
-    let fmu = fmu2();
+fn a_state_belongs_to_the_instance_that_made_it<S: Subject>(fmu: &'static S) {
     let inst = initialized(fmu, "maker", 1.0, &[]);
     let mut other = initialized(fmu, "freer", 1.0, &[]);
     let mut state = get_state(&inst);
@@ -266,21 +245,24 @@ fn a_state_belongs_to_the_instance_that_made_it() {
     let bytes = serialize(&other, state);
     assert!(bytes.starts_with(format::MAGIC));
     assert_eq!(set_state(&mut other, state), OK);
-    // ... but not free it: fmi2FreeInstance of its maker frees it (FMI 2.0 §2.1.5).
+    // ... but not free it: FreeInstance of its maker frees it (FMI 2.0 §2.1.5).
     let mut copy = state;
-    // SAFETY: live instance; `copy` points to a live state of another instance.
-    let status = unsafe { (fmu2().lib.free_fmu_state)(other.c, &mut copy) };
+    let status = other.release_state(&mut copy);
     assert_eq!(status, ERROR);
     assert_eq!(copy, state, "a refused free leaves the pointer");
+    let reason = if fmu.prefix() == "fmi2" {
+        "made by another instance"
+    } else {
+        "belongs to another instance"
+    };
     other
         .book()
-        .assert_logged(ERROR, &["fmi2FreeFMUstate", "made by another instance"]);
+        .assert_logged(ERROR, &[&state_fn(fmu.prefix(), "Free"), reason]);
     free_state(&inst, &mut state);
 }
 
-#[test]
-fn the_warn_once_flag_is_part_of_the_fmu_state() {
-    let fmu = fmu2();
+fn the_warn_once_flag_is_part_of_the_fmu_state<S: Subject>(fmu: &'static S) {
+    let vr = |n: &str| fmu.description().vr(n);
     // The negative tendon force of tests/abi.rs (30 deg, all drive cut at 150 ms).
     let amplitude = 30.0;
     let mut inst = initialized(
@@ -290,12 +272,12 @@ fn the_warn_once_flag_is_part_of_the_fmu_state() {
         &[(vr("tau1_act"), (11.7 - 0.2 * amplitude) * 1e-3)],
     );
     let drive = |ms: u32| pulse_step_then_drive_cut(amplitude, ms);
-    let go = |inst: &mut Instance<'static>, range: std::ops::Range<u32>| -> (Vec<f64>, Vec<u32>) {
+    let go = |inst: &mut S::Slave<'static>, range: std::ops::Range<u32>| -> (Vec<f64>, Vec<u32>) {
         let mut warned = Vec::new();
         for ms in range {
             let (n1, n2) = drive(ms);
             assert_eq!(inst.set_reals(&[(vr("N1"), n1), (vr("N2"), n2)]), OK);
-            let now = time(inst);
+            let now = inst.time();
             match inst.step(now, H) {
                 OK => {}
                 WARNING => warned.push(ms),
@@ -316,7 +298,7 @@ fn the_warn_once_flag_is_part_of_the_fmu_state() {
     // The same through a serialized copy in a fresh instance.
     let bytes = serialize(&inst, before_warning);
     let mut copy = fmu.fresh("warn-once-copy");
-    let mut state: fmi2FMUstate = ptr::null_mut();
+    let mut state: State = ptr::null_mut();
     assert_eq!(deserialize_into(&copy, &bytes, &mut state), OK);
     assert_eq!(set_state(&mut copy, state), OK);
     assert_eq!(go(&mut copy, 140..300), (end.clone(), warned.clone()));
@@ -335,20 +317,14 @@ fn the_warn_once_flag_is_part_of_the_fmu_state() {
     free_state(&copy, &mut state);
 }
 
-#[test]
-fn model_exchange_fmu_state_restores_states_time_and_mode() {
-    let fmu = fmu2();
+fn model_exchange_fmu_state_restores_states_time_and_mode<S: Subject>(fmu: &'static S) {
+    let vr = |n: &str| fmu.description().vr(n);
     let mut inst = initialized_me(fmu, "me-state", 1.0, &[]);
-    // SAFETY: live instance.
-    assert_eq!(
-        unsafe { (fmu2().lib.enter_continuous_time_mode)(inst.c) },
-        OK
-    );
+    assert_eq!(inst.enter_continuous_time_mode(), OK);
     let x: Vec<f64> = (0..10).map(|i| 1.0 + 0.25 * f64::from(i)).collect();
     assert_eq!(inst.set_states(&x), OK);
     assert_eq!(inst.set_reals(&[(vr("N1"), 70.0)]), OK);
-    // SAFETY: live instance.
-    assert_eq!(unsafe { (fmu2().lib.set_time)(inst.c, 0.125) }, OK);
+    assert_eq!(inst.set_time(0.125), OK);
     let saved = inst.snapshot();
     let mut state = get_state(&inst);
     let bytes = serialize(&inst, state);
@@ -356,8 +332,7 @@ fn model_exchange_fmu_state_restores_states_time_and_mode() {
     let y: Vec<f64> = x.iter().map(|v| -v).collect();
     assert_eq!(inst.set_states(&y), OK);
     assert_eq!(inst.set_reals(&[(vr("N1"), 1.0)]), OK);
-    // SAFETY: live instance.
-    assert_eq!(unsafe { (fmu2().lib.enter_event_mode)(inst.c) }, OK);
+    assert_eq!(inst.enter_event_mode(), OK);
     assert_eq!(set_state(&mut inst, state), OK, "{}", inst.book().dump());
     assert_bits_eq(&inst.snapshot(), &saved, "ME variables restored");
     assert_eq!(inst.get_states(10), (OK, x.clone()));
@@ -366,7 +341,7 @@ fn model_exchange_fmu_state_restores_states_time_and_mode() {
 
     // Into another ME instance via the serialized bytes.
     let mut other = fmu.fresh_me("me-state-other");
-    let mut copy: fmi2FMUstate = ptr::null_mut();
+    let mut copy: State = ptr::null_mut();
     assert_eq!(deserialize_into(&other, &bytes, &mut copy), OK);
     assert_eq!(set_state(&mut other, copy), OK);
     assert_bits_eq(&other.snapshot(), &saved, "ME copy");
@@ -381,14 +356,12 @@ fn model_exchange_fmu_state_restores_states_time_and_mode() {
 // B.2: serialization.
 // ---------------------------------------------------------------------------------------------
 
-#[test]
-fn serialization_round_trip_and_format() {
-    let fmu = fmu2();
-    let full = reference(80);
+fn serialization_round_trip_and_format<S: Subject>(fmu: &'static S) {
+    let full = reference(fmu, 80);
     let mut inst = initialized(fmu, "serialize", 10.0, &[]);
     run(&mut inst, 0..30);
     let at30 = inst.snapshot();
-    let t30 = time(&inst);
+    let t30 = inst.time();
     let mut state = get_state(&inst);
     let size = serialized_size(&inst, state);
 
@@ -403,8 +376,12 @@ fn serialization_round_trip_and_format() {
         inst.book().assert_logged(
             ERROR,
             &[
-                "fmi2SerializeFMUstate",
-                &format!("size = {len} bytes, the state needs {size}"),
+                &state_fn(fmu.prefix(), "Serialize"),
+                &if fmu.prefix() == "fmi2" {
+                    format!("size = {len} bytes, the state needs {size}")
+                } else {
+                    format!("size = {len} bytes, but the state needs {size}")
+                },
             ],
         );
     }
@@ -419,7 +396,7 @@ fn serialization_round_trip_and_format() {
     assert_eq!(serialize(&inst, state), bytes);
 
     // The documented layout (fmu-core/src/state.rs): the eye's tag, format version 3, FMI
-    // version 2, GUID, ..., FNV-1a 64.
+    // version of the writer (2 or 3), GUID, ..., FNV-1a 64.
     assert_eq!(&bytes[..8], format::MAGIC);
     assert_eq!(
         u32::from_le_bytes(
@@ -431,10 +408,11 @@ fn serialization_round_trip_and_format() {
     );
     assert_eq!(
         bytes[format::FMI_VERSION_AT],
-        2,
-        "written by an FMI 2.0 instance"
+        version_code(fmu.prefix()),
+        "written by an {} instance",
+        fmu.prefix()
     );
-    let guid = fmu2().description.guid.as_bytes();
+    let guid = fmu.description().guid.as_bytes();
     let codes = format::codes_at(&bytes);
     assert_eq!(&bytes[format::GUID_AT..codes], guid);
     assert_eq!(bytes[codes], 1, "interface code of co-simulation");
@@ -448,7 +426,7 @@ fn serialization_round_trip_and_format() {
 
     // Deserialized into a fresh instance: a bit-exact continuation.
     let mut target = fmu.fresh("deserialized");
-    let mut copy: fmi2FMUstate = ptr::null_mut();
+    let mut copy: State = ptr::null_mut();
     assert_eq!(
         deserialize_into(&target, &bytes, &mut copy),
         OK,
@@ -477,23 +455,25 @@ fn serialization_round_trip_and_format() {
 }
 
 /// One instance that must stay untouched by refused deserializations.
-struct Target {
-    inst: Instance<'static>,
+struct Target<S: Subject + 'static> {
+    fmu: &'static S,
+    inst: S::Slave<'static>,
     /// Its variables before the attempts.
     variables: Vec<f64>,
     /// An FMU state of its own, passed in as `*state` to some attempts; must stay unchanged.
-    existing: fmi2FMUstate,
+    existing: State,
     existing_bytes: Vec<u8>,
 }
 
-impl Target {
-    fn new(name: &str) -> Target {
-        let mut inst = initialized(fmu2(), name, 10.0, &[]);
+impl<S: Subject + 'static> Target<S> {
+    fn new(fmu: &'static S, name: &str) -> Target<S> {
+        let mut inst = initialized(fmu, name, 10.0, &[]);
         run(&mut inst, 0..12);
         let existing = get_state(&inst);
         let existing_bytes = serialize(&inst, existing);
         let variables = inst.snapshot();
         Target {
+            fmu,
             inst,
             variables,
             existing,
@@ -505,7 +485,7 @@ impl Target {
     /// in the message.
     fn refuse(&mut self, bytes: &[u8], needle: &str, what: &str) {
         self.inst.book().clear();
-        let mut state: fmi2FMUstate = ptr::null_mut();
+        let mut state: State = ptr::null_mut();
         assert_eq!(
             deserialize_into(&self.inst, bytes, &mut state),
             ERROR,
@@ -514,7 +494,7 @@ impl Target {
         assert!(state.is_null(), "{what}: a state was returned");
         self.inst
             .book()
-            .assert_logged(ERROR, &["fmi2DeSerializeFMUstate", needle]);
+            .assert_logged(ERROR, &[names(self.fmu).deserialize_fmu_state, needle]);
         // Into an existing state: refused, and that state is unchanged.
         let mut existing = self.existing;
         assert_eq!(
@@ -536,15 +516,13 @@ impl Target {
     }
 }
 
-#[test]
-fn truncated_and_corrupted_buffers_are_refused() {
-    let fmu = fmu2();
-    let full = reference(40);
+fn truncated_and_corrupted_buffers_are_refused<S: Subject>(fmu: &'static S) {
+    let full = reference(fmu, 40);
     let mut source = initialized(fmu, "source", 10.0, &[]);
     run(&mut source, 0..25);
     let bytes = serialized_now(&source);
     let size = bytes.len();
-    let mut target = Target::new("target-corrupt");
+    let mut target = Target::new(fmu, "target-corrupt");
 
     for len in 0..size {
         target.refuse(
@@ -583,15 +561,13 @@ fn truncated_and_corrupted_buffers_are_refused() {
     target.finish(&full);
 }
 
-#[test]
-fn foreign_buffers_with_a_valid_checksum_are_refused() {
-    let fmu = fmu2();
-    let full = reference(40);
+fn foreign_buffers_with_a_valid_checksum_are_refused<S: Subject>(fmu: &'static S) {
+    let full = reference(fmu, 40);
     let mut source = initialized(fmu, "source", 10.0, &[]);
     run(&mut source, 0..25);
     let bytes = serialized_now(&source);
     let codes = format::codes_at(&bytes);
-    let mut target = Target::new("target-foreign");
+    let mut target = Target::new(fmu, "target-foreign");
 
     // Another GUID of the same length, with the checksum recomputed: the GUID check refuses it.
     let mut other_guid = bytes.clone();
@@ -639,17 +615,19 @@ fn foreign_buffers_with_a_valid_checksum_are_refused() {
         );
     }
     // A state of the other FMI version (resealed), or of none.
+    let this = version_code(fmu.prefix());
+    let other = 5 - this;
     for (code, needle) in [
         (
-            3u8,
-            "written by an FMI 3.0 instance, and this is an FMI 2.0 instance",
+            other,
+            format!("written by an FMI {other}.0 instance, and this is an FMI {this}.0 instance"),
         ),
-        (0, "unknown FMI version (code 0)"),
+        (0, "unknown FMI version (code 0)".to_owned()),
     ] {
         let mut v = bytes.clone();
         v[format::FMI_VERSION_AT] = code;
         format::reseal(&mut v);
-        target.refuse(&v, needle, "FMI version");
+        target.refuse(&v, &needle, "FMI version");
     }
     // Invalid codes (resealed): interface, phase, status, stop flag.
     for (offset, value, needle) in [
@@ -700,17 +678,13 @@ fn foreign_buffers_with_a_valid_checksum_are_refused() {
     target.finish(&full);
 }
 
-#[test]
-fn model_exchange_states_beyond_theta_max_are_refused_when_deserialized() {
-    let fmu = fmu2();
+fn model_exchange_states_beyond_theta_max_are_refused_when_deserialized<S: Subject>(
+    fmu: &'static S,
+) {
     // fmi2SetContinuousStates refuses |theta| > theta_max, so no Model Exchange instance is
     // ever there: a resealed buffer that says otherwise is forged.
     let mut source = initialized_me(fmu, "me-source", 1.0, &[]);
-    // SAFETY: live instance.
-    assert_eq!(
-        unsafe { (fmu2().lib.enter_continuous_time_mode)(source.c) },
-        OK
-    );
+    assert_eq!(source.enter_continuous_time_mode(), OK);
     let theta = 45.125;
     let (status, mut x) = source.get_states(10);
     assert_eq!(status, OK);
@@ -726,7 +700,7 @@ fn model_exchange_states_beyond_theta_max_are_refused_when_deserialized() {
         let mut c = bytes.clone();
         c[at..at + 8].copy_from_slice(&forged.to_le_bytes());
         format::reseal(&mut c);
-        let mut out: fmi2FMUstate = ptr::null_mut();
+        let mut out: State = ptr::null_mut();
         assert_eq!(
             deserialize_into(&target, &c, &mut out),
             ERROR,
@@ -736,21 +710,19 @@ fn model_exchange_states_beyond_theta_max_are_refused_when_deserialized() {
         target.book().assert_logged(
             ERROR,
             &[
-                "fmi2DeSerializeFMUstate",
+                names(fmu).deserialize_fmu_state,
                 &format!("theta = {forged} deg is beyond theta_max = 90 deg"),
             ],
         );
         assert_bits_eq(&target.snapshot(), &before, "target after a refusal");
     }
     // The state as it was is accepted.
-    let mut out: fmi2FMUstate = ptr::null_mut();
+    let mut out: State = ptr::null_mut();
     assert_eq!(deserialize_into(&target, &bytes, &mut out), OK);
     free_state(&target, &mut out);
 }
 
-#[test]
-fn states_of_the_other_interface_are_refused() {
-    let fmu = fmu2();
+fn states_of_the_other_interface_are_refused<S: Subject>(fmu: &'static S) {
     let mut cs = initialized(fmu, "cs", 1.0, &[]);
     run(&mut cs, 0..5);
     let mut me = initialized_me(fmu, "me", 1.0, &[]);
@@ -765,7 +737,7 @@ fn states_of_the_other_interface_are_refused() {
     me.book().assert_logged(
         ERROR,
         &[
-            "fmi2SetFMUstate",
+            names(fmu).set_fmu_state,
             "taken from a CoSimulation instance, this one is ModelExchange",
         ],
     );
@@ -773,16 +745,16 @@ fn states_of_the_other_interface_are_refused() {
     cs.book().assert_logged(
         ERROR,
         &[
-            "fmi2SetFMUstate",
+            names(fmu).set_fmu_state,
             "taken from a ModelExchange instance, this one is CoSimulation",
         ],
     );
-    let mut out: fmi2FMUstate = ptr::null_mut();
+    let mut out: State = ptr::null_mut();
     assert_eq!(deserialize_into(&me, &cs_bytes, &mut out), ERROR);
     me.book().assert_logged(
         ERROR,
         &[
-            "fmi2DeSerializeFMUstate",
+            names(fmu).deserialize_fmu_state,
             "taken from a CoSimulation instance",
         ],
     );
@@ -790,7 +762,7 @@ fn states_of_the_other_interface_are_refused() {
     cs.book().assert_logged(
         ERROR,
         &[
-            "fmi2DeSerializeFMUstate",
+            names(fmu).deserialize_fmu_state,
             "taken from a ModelExchange instance",
         ],
     );
@@ -807,8 +779,7 @@ fn states_of_the_other_interface_are_refused() {
     assert_bits_eq(&cs.snapshot(), &cs_before, "CS instance");
     assert_bits_eq(&me.snapshot(), &me_before, "ME instance");
     assert_eq!(cs.step(5.0 * H, H), OK);
-    // SAFETY: live instance.
-    assert_eq!(unsafe { (fmu2().lib.enter_continuous_time_mode)(me.c) }, OK);
+    assert_eq!(me.enter_continuous_time_mode(), OK);
     free_state(&cs, &mut cs_state);
     free_state(&me, &mut me_state);
 }
@@ -905,13 +876,33 @@ fn null_pointers_to_the_fmu_state_functions_are_refused() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// B.3: fmi2Reset.
+// B.3: Reset.
 // ---------------------------------------------------------------------------------------------
 
-#[test]
-fn reset_returns_to_the_instantiated_state_and_its_fmu_state_works() {
-    let fmu = fmu2();
-    let full = reference(60);
+/// `inst` is in the state after instantiation: FMI 2.0 refuses reads there (fmi2GetReal); the
+/// FMI 3.0 layer allows them (fmi3/src/functions.rs, GET), and refuses a step (fmi3DoStep).
+fn assert_instantiated<S: Subject>(fmu: &'static S, inst: &mut S::Slave<'static>) {
+    let names = names(fmu);
+    let theta = fmu.description().vr("theta");
+    let (function, status) = if fmu.prefix() == "fmi2" {
+        (names.get_real, inst.get_real(&[theta]).0)
+    } else {
+        assert_eq!(inst.get_real(&[theta]).0, OK, "{}", inst.book().dump());
+        (names.do_step, inst.step(0.0, H))
+    };
+    assert_eq!(status, ERROR, "{function} in state {}", names.instantiated);
+    inst.book().assert_logged(
+        ERROR,
+        &[
+            function,
+            &format!("may not be called in state {}", names.instantiated),
+        ],
+    );
+}
+
+fn reset_returns_to_the_instantiated_state_and_its_fmu_state_works<S: Subject>(fmu: &'static S) {
+    let vr = |n: &str| fmu.description().vr(n);
+    let full = reference(fmu, 60);
     let mut inst = initialized(fmu, "reset", 10.0, &[]);
     run(&mut inst, 0..40);
     let mut at40 = get_state(&inst);
@@ -923,14 +914,14 @@ fn reset_returns_to_the_instantiated_state_and_its_fmu_state_works() {
     assert_eq!(inst.reset_instance(), OK, "{}", inst.book().dump());
 
     // Instantiated again: no reads, no steps, initialization required.
-    assert_eq!(inst.get_real(&[vr("theta")]).0, ERROR);
+    assert_instantiated(fmu, &mut inst);
     assert_eq!(inst.step(40.0 * H, H), ERROR);
     assert_eq!(inst.exit_initialization(), ERROR);
     inst.book().assert_logged(
         ERROR,
         &[
-            "fmi2ExitInitializationMode",
-            "may not be called in state instantiated",
+            &format!("{}ExitInitializationMode", fmu.prefix()),
+            &format!("may not be called in state {}", names(fmu).instantiated),
         ],
     );
 
@@ -939,24 +930,19 @@ fn reset_returns_to_the_instantiated_state_and_its_fmu_state_works() {
     let reset_bytes = serialize(&inst, reset_state);
     let mut other = initialized(fmu, "reset-other", 10.0, &[]);
     run(&mut other, 0..10);
-    let mut copy: fmi2FMUstate = ptr::null_mut();
+    let mut copy: State = ptr::null_mut();
     assert_eq!(deserialize_into(&other, &reset_bytes, &mut copy), OK);
     assert_eq!(set_state(&mut other, copy), OK);
-    // `other` is now instantiated too: reads refused, setup legal.
-    assert_eq!(other.get_real(&[vr("theta")]).0, ERROR);
-    other.book().assert_logged(
-        ERROR,
-        &["fmi2GetReal", "may not be called in state instantiated"],
-    );
+    // `other` is now instantiated too: reads refused (FMI 2.0), setup legal.
+    assert_instantiated(fmu, &mut other);
 
     for i in [&mut inst, &mut other] {
-        assert_eq!(i.setup(0.0, Some(10.0)), OK);
-        assert_eq!(i.enter_init(), OK);
-        let all = fmu2().description.real_vrs();
+        assert_eq!(i.enter_initialization(0.0, Some(10.0), None), OK);
+        let all = fmu.description().real_vrs();
         let values = i.get(&all);
         for (&vr, value) in all.iter().zip(&values) {
-            if let Some(start) = fmu2().description.real_start(vr) {
-                let name = &fmu2().description.by_vr(vr).unwrap().name;
+            if let Some(start) = fmu.description().real_start(vr) {
+                let name = &fmu.description().by_vr(vr).unwrap().name;
                 assert_eq!(value.to_bits(), start.to_bits(), "{name} after reset");
             }
         }
@@ -964,7 +950,7 @@ fn reset_returns_to_the_instantiated_state_and_its_fmu_state_works() {
             .primary_equilibrium()
             .to_array();
         assert_bits_eq(
-            &i.get(&fmu2().description.state_vrs()),
+            &i.get(&fmu.description().state_vrs()),
             &equilibrium,
             "states after reset",
         );
@@ -974,7 +960,7 @@ fn reset_returns_to_the_instantiated_state_and_its_fmu_state_works() {
 
     // Restoring the reset state into the stepped instance resets it as well.
     assert_eq!(set_state(&mut inst, reset_state), OK);
-    assert_eq!(inst.get_real(&[vr("theta")]).0, ERROR);
+    assert_instantiated(fmu, &mut inst);
     // And the state taken before the reset still restores the 40 ms moment.
     assert_eq!(set_state(&mut inst, at40), OK);
     assert_bits_eq(&inst.snapshot(), &variables_at40, "40 ms state after reset");
@@ -998,15 +984,14 @@ fn reset_returns_to_the_instantiated_state_and_its_fmu_state_works() {
 /// inertia), a NaN time, a co-simulation state in a Model Exchange phase. fmu-core/src/state.rs
 /// checks the enum codes one by one but not these, and `Model::load` bypasses the bounds of the
 /// variable table.
-#[test]
-fn crafted_buffers_with_impossible_contents_are_refused() {
-    let fmu = fmu2();
-    let full = reference(40);
+fn crafted_buffers_with_impossible_contents_are_refused<S: Subject>(fmu: &'static S) {
+    let vr = |n: &str| fmu.description().vr(n);
+    let full = reference(fmu, 40);
     let mut source = initialized(fmu, "source", 10.0, &[]);
     run(&mut source, 0..25);
     let bytes = serialized_now(&source);
     let codes = format::codes_at(&bytes);
-    let mut target = Target::new("target-crafted");
+    let mut target = Target::new(fmu, "target-crafted");
     // Where the model's record holds a value: the last place of its bit pattern in the buffer
     // (M and rk4_substep are both 1e-5; the solver settings follow the parameters).
     let position = |value: f64| {
@@ -1071,3 +1056,17 @@ fn crafted_buffers_with_impossible_contents_are_refused() {
     }
     target.finish(&full);
 }
+
+both!(
+    get_and_set_fmu_state_round_trip_bit_for_bit,
+    a_state_belongs_to_the_instance_that_made_it,
+    the_warn_once_flag_is_part_of_the_fmu_state,
+    model_exchange_fmu_state_restores_states_time_and_mode,
+    serialization_round_trip_and_format,
+    truncated_and_corrupted_buffers_are_refused,
+    foreign_buffers_with_a_valid_checksum_are_refused,
+    model_exchange_states_beyond_theta_max_are_refused_when_deserialized,
+    states_of_the_other_interface_are_refused,
+    reset_returns_to_the_instantiated_state_and_its_fmu_state_works,
+    crafted_buffers_with_impossible_contents_are_refused,
+);

@@ -63,6 +63,16 @@ pub trait Slave: Send {
     fn serialize_state(&self, state: *mut c_void) -> Vec<u8>;
     /// Deserialize*FMUState into a new state.
     fn deserialize_state(&self, bytes: &[u8]) -> (Status, *mut c_void);
+    /// Get*FMUState into `*state` (NULL: a new state; else that state, overwritten in place).
+    fn take_state_into(&self, state: &mut *mut c_void) -> Status;
+    /// SerializedFMUStateSize of `state` (into a size pre-set to 0).
+    fn serialized_state_size(&self, state: *mut c_void) -> (Status, usize);
+    /// Serialize*FMUState of `state` into a buffer of `len` bytes pre-filled with 0xA5 (`len`
+    /// passed as its size).
+    fn serialize_state_into(&self, state: *mut c_void, len: usize) -> (Status, Vec<u8>);
+    /// Deserialize*FMUState of `bytes` into `*state` (NULL: a new state; else that state,
+    /// overwritten in place).
+    fn deserialize_state_into(&self, bytes: &[u8], state: &mut *mut c_void) -> Status;
     /// The messages of this instance.
     fn book(&self) -> &LogBook;
 

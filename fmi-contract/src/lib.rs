@@ -426,6 +426,39 @@ impl common::Slave for Instance<'_> {
     fn deserialize_state(&self, bytes: &[u8]) -> (common::Status, *mut std::ffi::c_void) {
         self.deserialize(bytes)
     }
+    fn take_state_into(&self, state: &mut *mut std::ffi::c_void) -> common::Status {
+        // SAFETY: live instance; `state` is writable, `*state` NULL or a state of this FMU.
+        unsafe { (self.lib().get_fmu_state)(self.c, state) }
+    }
+    fn serialized_state_size(&self, state: *mut std::ffi::c_void) -> (common::Status, usize) {
+        let mut size = 0usize;
+        // SAFETY: live instance; `size` is writable.
+        let status = unsafe { (self.lib().serialized_fmu_state_size)(self.c, state, &mut size) };
+        (status, size)
+    }
+    fn serialize_state_into(
+        &self,
+        state: *mut std::ffi::c_void,
+        len: usize,
+    ) -> (common::Status, Vec<u8>) {
+        let mut buffer = vec![0xA5u8; len];
+        // SAFETY: live instance; the buffer holds `len` bytes.
+        let status = unsafe {
+            (self.lib().serialize_fmu_state)(self.c, state, buffer.as_mut_ptr().cast(), len)
+        };
+        (status, buffer)
+    }
+    fn deserialize_state_into(
+        &self,
+        bytes: &[u8],
+        state: &mut *mut std::ffi::c_void,
+    ) -> common::Status {
+        // SAFETY: live instance; `bytes` is readable for its length; `state` is writable,
+        // `*state` NULL or a state of this FMU.
+        unsafe {
+            (self.lib().de_serialize_fmu_state)(self.c, bytes.as_ptr().cast(), bytes.len(), state)
+        }
+    }
     fn book(&self) -> &LogBook {
         &self.log
     }

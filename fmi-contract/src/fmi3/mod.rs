@@ -536,6 +536,28 @@ impl common::Slave for Instance3<'_> {
     fn deserialize_state(&self, bytes: &[u8]) -> (Status, *mut c_void) {
         self.deserialize(bytes)
     }
+    fn take_state_into(&self, state: &mut *mut c_void) -> Status {
+        // SAFETY: live instance; `state` is writable, `*state` NULL or a state of this FMU.
+        unsafe { (self.lib().get_fmu_state)(self.c, state) }
+    }
+    fn serialized_state_size(&self, state: *mut c_void) -> (Status, usize) {
+        let mut size = 0usize;
+        // SAFETY: live instance; `size` is writable.
+        let status = unsafe { (self.lib().serialized_fmu_state_size)(self.c, state, &mut size) };
+        (status, size)
+    }
+    fn serialize_state_into(&self, state: *mut c_void, len: usize) -> (Status, Vec<u8>) {
+        let mut buffer = vec![0xA5u8; len];
+        // SAFETY: live instance; the buffer holds `len` bytes.
+        let status =
+            unsafe { (self.lib().serialize_fmu_state)(self.c, state, buffer.as_mut_ptr(), len) };
+        (status, buffer)
+    }
+    fn deserialize_state_into(&self, bytes: &[u8], state: &mut *mut c_void) -> Status {
+        // SAFETY: live instance; `bytes` is readable for its length; `state` is writable,
+        // `*state` NULL or a state of this FMU.
+        unsafe { (self.lib().deserialize_fmu_state)(self.c, bytes.as_ptr(), bytes.len(), state) }
+    }
     fn book(&self) -> &LogBook {
         &self.log
     }
