@@ -1,98 +1,33 @@
-//! eye's FMI 3.0 C ABI, loaded with dlopen and typed by fmi-sys's `fmi3*TYPE` aliases (the
+//! eye's FMI 3.0 C ABI through the workspace's one C-ABI harness (fmi-contract's loaders, typed by fmi-sys's `fmi3*TYPE` aliases, the
 //! standard's header), against its FMI 2.0 ABI in the same library: Co-Simulation equal to the
 //! bit, the FMU-state envelope refusing the other version's states and handles, the state
 //! machine, DoStep's out-arguments, instantiation refusals, adjoint against directional
 //! derivatives. Value references are looked up by name in the committed FMI 3.0
 //! modelDescription.xml.
 
-use std::ffi::{CStr, CString, c_void};
+use std::ffi::{CStr, CString};
 use std::ptr;
 use std::sync::Mutex;
 
 use fmi_sys::fmi2::*;
 use fmi_sys::fmi3::*;
 
-fn dl_symbol(handle: *mut c_void, name: &str) -> *mut c_void {
-    let c_name = CString::new(name).unwrap();
-    // SAFETY: handle is a live dlopen handle, c_name is NUL-terminated.
-    let p = unsafe { libc::dlsym(handle, c_name.as_ptr()) };
-    assert!(!p.is_null(), "symbol {name} missing");
-    p
-}
-
-macro_rules! api {
-    ($($field:ident: $ty:ident = $name:literal;)*) => {
-        /// The functions of libeye.so these tests call, of both versions.
-        struct Api { $($field: <$ty as Unwrap>::F,)* }
-        impl Api {
-            fn load() -> Api {
-                let path = fmi_contract::library_path("eye");
-                let c_path = CString::new(path.to_str().unwrap()).unwrap();
-                // SAFETY: a NUL-terminated path; never unloaded.
-                let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
-                assert!(!handle.is_null(), "dlopen {}", path.display());
-                Api { $($field: {
-                    let p = dl_symbol(handle, $name);
-                    // SAFETY: the symbol implements the standard function `$name`, whose C
-                    // signature `$ty` was generated from; function and data pointers have the
-                    // same representation on Linux.
-                    unsafe { std::mem::transmute_copy::<*mut c_void, <$ty as Unwrap>::F>(&p) }
-                },)* }
-            }
-        }
-    };
-}
-
-trait Unwrap {
-    type F: Copy;
-}
-impl<F: Copy> Unwrap for Option<F> {
-    type F = F;
-}
-
-api! {
-    version3: fmi3GetVersionTYPE = "fmi3GetVersion";
-    instantiate_cs: fmi3InstantiateCoSimulationTYPE = "fmi3InstantiateCoSimulation";
-    instantiate_me: fmi3InstantiateModelExchangeTYPE = "fmi3InstantiateModelExchange";
-    instantiate_se: fmi3InstantiateScheduledExecutionTYPE = "fmi3InstantiateScheduledExecution";
-    free3: fmi3FreeInstanceTYPE = "fmi3FreeInstance";
-    enter_init3: fmi3EnterInitializationModeTYPE = "fmi3EnterInitializationMode";
-    exit_init3: fmi3ExitInitializationModeTYPE = "fmi3ExitInitializationMode";
-    get_f64: fmi3GetFloat64TYPE = "fmi3GetFloat64";
-    set_f64: fmi3SetFloat64TYPE = "fmi3SetFloat64";
-    set_i32: fmi3SetInt32TYPE = "fmi3SetInt32";
-    get_i64: fmi3GetInt64TYPE = "fmi3GetInt64";
-    set_i64: fmi3SetInt64TYPE = "fmi3SetInt64";
-    do_step3: fmi3DoStepTYPE = "fmi3DoStep";
-    enter_config: fmi3EnterConfigurationModeTYPE = "fmi3EnterConfigurationMode";
-    enter_ct: fmi3EnterContinuousTimeModeTYPE = "fmi3EnterContinuousTimeMode";
-    get_state3: fmi3GetFMUStateTYPE = "fmi3GetFMUState";
-    set_state3: fmi3SetFMUStateTYPE = "fmi3SetFMUState";
-    free_state3: fmi3FreeFMUStateTYPE = "fmi3FreeFMUState";
-    state_size3: fmi3SerializedFMUStateSizeTYPE = "fmi3SerializedFMUStateSize";
-    serialize3: fmi3SerializeFMUStateTYPE = "fmi3SerializeFMUState";
-    deserialize3: fmi3DeserializeFMUStateTYPE = "fmi3DeserializeFMUState";
-    directional3: fmi3GetDirectionalDerivativeTYPE = "fmi3GetDirectionalDerivative";
-    adjoint3: fmi3GetAdjointDerivativeTYPE = "fmi3GetAdjointDerivative";
-    n_states3: fmi3GetNumberOfContinuousStatesTYPE = "fmi3GetNumberOfContinuousStates";
-    instantiate2: fmi2InstantiateTYPE = "fmi2Instantiate";
-    free2: fmi2FreeInstanceTYPE = "fmi2FreeInstance";
-    setup2: fmi2SetupExperimentTYPE = "fmi2SetupExperiment";
-    enter_init2: fmi2EnterInitializationModeTYPE = "fmi2EnterInitializationMode";
-    exit_init2: fmi2ExitInitializationModeTYPE = "fmi2ExitInitializationMode";
-    get_real2: fmi2GetRealTYPE = "fmi2GetReal";
-    set_real2: fmi2SetRealTYPE = "fmi2SetReal";
-    do_step2: fmi2DoStepTYPE = "fmi2DoStep";
-    get_state2: fmi2GetFMUstateTYPE = "fmi2GetFMUstate";
-    state_size2: fmi2SerializedFMUstateSizeTYPE = "fmi2SerializedFMUstateSize";
-    serialize2: fmi2SerializeFMUstateTYPE = "fmi2SerializeFMUstate";
-    deserialize2: fmi2DeSerializeFMUstateTYPE = "fmi2DeSerializeFMUstate";
-    free_state2: fmi2FreeFMUstateTYPE = "fmi2FreeFMUstate";
+/// The FMI 2.0 and FMI 3.0 functions of libeye.so, loaded by the workspace's one C-ABI harness
+/// (fmi-contract's loaders, typed by fmi-sys's `fmi2*TYPE` / `fmi3*TYPE` aliases).
+struct Api {
+    v2: &'static fmi_contract::Library,
+    v3: &'static fmi_contract::Library3,
 }
 
 fn api() -> &'static Api {
     static API: std::sync::OnceLock<Api> = std::sync::OnceLock::new();
-    API.get_or_init(Api::load)
+    API.get_or_init(|| {
+        let path = fmi_contract::library_path("eye");
+        Api {
+            v2: fmi_contract::Library::open(&path),
+            v3: fmi_contract::Library3::open(&path),
+        }
+    })
 }
 
 /// Every message the FMI 3.0 instances logged, as "status category message".
@@ -150,7 +85,7 @@ fn cs3(name: &CStr) -> fmi3Instance {
     let token = token();
     // SAFETY: valid strings and callback for the duration of the call.
     unsafe {
-        (api().instantiate_cs)(
+        (api().v3.instantiate_co_simulation)(
             name.as_ptr(),
             token.as_ptr(),
             ptr::null(),
@@ -178,7 +113,7 @@ fn cs2(name: &CStr) -> fmi2Component {
     };
     // SAFETY: valid strings and callback struct for the duration of the call (copied).
     unsafe {
-        (api().instantiate2)(
+        (api().v2.instantiate)(
             name.as_ptr(),
             fmi2Type_fmi2CoSimulation,
             token.as_ptr(),
@@ -215,22 +150,34 @@ fn co_simulation_equals_fmi2_to_the_bit_with_do_step_out_arguments() {
         let c3 = cs3(c"three");
         let c2 = cs2(c"two");
         assert!(!c3.is_null() && !c2.is_null());
-        assert_eq!(CStr::from_ptr((a.version3)()).to_str().unwrap(), "3.0");
-        assert_eq!((a.enter_init3)(c3, false, 0.0, 0.0, true, 0.3), OK);
-        assert_eq!((a.exit_init3)(c3), OK);
-        assert_eq!((a.setup2)(c2, 0, 0.0, 0.0, 1, 0.3), fmi2Status_fmi2OK);
-        assert_eq!((a.enter_init2)(c2), fmi2Status_fmi2OK);
-        assert_eq!((a.exit_init2)(c2), fmi2Status_fmi2OK);
+        assert_eq!(
+            CStr::from_ptr((a.v3.get_version)()).to_str().unwrap(),
+            "3.0"
+        );
+        assert_eq!(
+            (a.v3.enter_initialization_mode)(c3, false, 0.0, 0.0, true, 0.3),
+            OK
+        );
+        assert_eq!((a.v3.exit_initialization_mode)(c3), OK);
+        assert_eq!(
+            (a.v2.setup_experiment)(c2, 0, 0.0, 0.0, 1, 0.3),
+            fmi2Status_fmi2OK
+        );
+        assert_eq!((a.v2.enter_initialization_mode)(c2), fmi2Status_fmi2OK);
+        assert_eq!((a.v2.exit_initialization_mode)(c2), fmi2Status_fmi2OK);
         let mut time = [f64::NAN];
-        assert_eq!((a.get_f64)(c3, &0, 1, time.as_mut_ptr(), 1), OK);
+        assert_eq!((a.v3.get_float64)(c3, &0, 1, time.as_mut_ptr(), 1), OK);
         assert_eq!(time[0], 0.0, "time (value reference 0) is the FMU's time");
         for n in 0..300 {
             let t = f64::from(n) * h;
             let u = drive(t);
-            assert_eq!((a.set_f64)(c3, inputs.as_ptr(), 2, u.as_ptr(), 2), OK);
-            assert_eq!((a.set_real2)(c2, inputs.as_ptr(), 2, u.as_ptr()), 0);
+            assert_eq!(
+                (a.v3.set_float64)(c3, inputs.as_ptr(), 2, u.as_ptr(), 2),
+                OK
+            );
+            assert_eq!((a.v2.set_real)(c2, inputs.as_ptr(), 2, u.as_ptr()), 0);
             let (mut event, mut terminate, mut early, mut last) = (true, true, true, f64::NAN);
-            let status = (a.do_step3)(
+            let status = (a.v3.do_step)(
                 c3,
                 t,
                 h,
@@ -243,29 +190,32 @@ fn co_simulation_equals_fmi2_to_the_bit_with_do_step_out_arguments() {
             assert_eq!(status, OK);
             assert!(!event && !terminate && !early);
             assert_eq!(last, t + h, "lastSuccessfulTime is the end of the step");
-            assert_eq!((a.do_step2)(c2, t, h, 1), fmi2Status_fmi2OK);
+            assert_eq!((a.v2.do_step)(c2, t, h, 1), fmi2Status_fmi2OK);
             let mut y3 = [0.0; 6];
             let mut y2 = [0.0; 6];
-            assert_eq!((a.get_f64)(c3, outputs.as_ptr(), 6, y3.as_mut_ptr(), 6), OK);
-            assert_eq!((a.get_real2)(c2, outputs.as_ptr(), 6, y2.as_mut_ptr()), 0);
+            assert_eq!(
+                (a.v3.get_float64)(c3, outputs.as_ptr(), 6, y3.as_mut_ptr(), 6),
+                OK
+            );
+            assert_eq!((a.v2.get_real)(c2, outputs.as_ptr(), 6, y2.as_mut_ptr()), 0);
             assert_eq!(y3.map(f64::to_bits), y2.map(f64::to_bits), "step {n}");
         }
         let mut theta = [0.0];
-        (a.get_f64)(c3, &vr("theta"), 1, theta.as_mut_ptr(), 1);
+        (a.v3.get_float64)(c3, &vr("theta"), 1, theta.as_mut_ptr(), 1);
         assert!(theta[0] > 5.0, "the pulse moved the eye: {}", theta[0]);
 
         // A refused step (not contiguous) changes nothing and reports the FMU's time.
         let mut last = f64::NAN;
         let (mut e, mut t, mut r) = (false, false, false);
         assert_eq!(
-            (a.do_step3)(c3, 0.1, h, false, &mut e, &mut t, &mut r, &mut last),
+            (a.v3.do_step)(c3, 0.1, h, false, &mut e, &mut t, &mut r, &mut last),
             ERROR
         );
         assert!(logged("steps must be contiguous"));
         assert!((last - 0.3).abs() < 1e-12, "lastSuccessfulTime {last}");
         // NULL out-arguments are refused with the argument named.
         assert_eq!(
-            (a.do_step3)(
+            (a.v3.do_step)(
                 c3,
                 0.3,
                 h,
@@ -280,13 +230,16 @@ fn co_simulation_equals_fmi2_to_the_bit_with_do_step_out_arguments() {
         assert!(logged("argument eventHandlingNeeded is NULL"));
         // nValues must match the scalars' count.
         let mut two = [0.0; 2];
-        assert_eq!((a.get_f64)(c3, &vr("theta"), 1, two.as_mut_ptr(), 2), ERROR);
+        assert_eq!(
+            (a.v3.get_float64)(c3, &vr("theta"), 1, two.as_mut_ptr(), 2),
+            ERROR
+        );
         assert!(logged("nValues = 2, but it must be 1"));
         // time cannot be set.
-        assert_eq!((a.set_f64)(c3, &0, 1, [1.0].as_ptr(), 1), ERROR);
+        assert_eq!((a.v3.set_float64)(c3, &0, 1, [1.0].as_ptr(), 1), ERROR);
         assert!(logged("is time, the independent variable"));
-        (a.free3)(c3);
-        (a.free2)(c2);
+        (a.v3.free_instance)(c3);
+        (a.v2.free_instance)(c2);
     }
 }
 
@@ -295,7 +248,7 @@ fn instantiation_refusals_are_null_with_the_reason_logged() {
     let a = api();
     // SAFETY: valid strings and callback for the duration of each call.
     unsafe {
-        let bad = (a.instantiate_cs)(
+        let bad = (a.v3.instantiate_co_simulation)(
             c"bad".as_ptr(),
             c"{not-the-token}".as_ptr(),
             ptr::null(),
@@ -314,7 +267,7 @@ fn instantiation_refusals_are_null_with_the_reason_logged() {
             "instantiationToken \"{not-the-token}\" does not match"
         ));
         let token = token();
-        let event_mode = (a.instantiate_cs)(
+        let event_mode = (a.v3.instantiate_co_simulation)(
             c"ev".as_ptr(),
             token.as_ptr(),
             ptr::null(),
@@ -330,7 +283,7 @@ fn instantiation_refusals_are_null_with_the_reason_logged() {
         );
         assert!(event_mode.is_null());
         assert!(logged("hasEventMode=\"false\""));
-        let se = (a.instantiate_se)(
+        let se = (a.v3.instantiate_scheduled_execution)(
             c"se".as_ptr(),
             token.as_ptr(),
             ptr::null(),
@@ -344,7 +297,7 @@ fn instantiation_refusals_are_null_with_the_reason_logged() {
         );
         assert!(se.is_null());
         assert!(logged("does not offer Scheduled Execution"));
-        let me = (a.instantiate_me)(
+        let me = (a.v3.instantiate_model_exchange)(
             c"me".as_ptr(),
             token.as_ptr(),
             ptr::null(),
@@ -355,9 +308,9 @@ fn instantiation_refusals_are_null_with_the_reason_logged() {
         );
         assert!(!me.is_null());
         let mut n = 0usize;
-        assert_eq!((a.n_states3)(me, &mut n), OK);
+        assert_eq!((a.v3.get_number_of_continuous_states)(me, &mut n), OK);
         assert_eq!(n, 10);
-        (a.free3)(me);
+        (a.v3.free_instance)(me);
     }
 }
 
@@ -369,23 +322,26 @@ fn the_state_machine_refuses_calls_out_of_place_and_absent_features() {
         let c = cs3(c"machine");
         let (mut e, mut t, mut r, mut last) = (false, false, false, 0.0);
         assert_eq!(
-            (a.do_step3)(c, 0.0, 1e-3, false, &mut e, &mut t, &mut r, &mut last),
+            (a.v3.do_step)(c, 0.0, 1e-3, false, &mut e, &mut t, &mut r, &mut last),
             ERROR
         );
         assert!(logged("fmi3DoStep may not be called in state Instantiated"));
-        assert_eq!((a.enter_config)(c), ERROR);
+        assert_eq!((a.v3.enter_configuration_mode)(c), ERROR);
         assert!(logged("no structural parameters"));
         // Enumerations go through Int64; a value that is no item is refused, nothing changed.
         let solver = vr("solver");
-        assert_eq!((a.set_i64)(c, &solver, 1, [7i64].as_ptr(), 1), ERROR);
-        assert_eq!((a.set_i64)(c, &solver, 1, [i64::MAX].as_ptr(), 1), ERROR);
+        assert_eq!((a.v3.set_int64)(c, &solver, 1, [7i64].as_ptr(), 1), ERROR);
+        assert_eq!(
+            (a.v3.set_int64)(c, &solver, 1, [i64::MAX].as_ptr(), 1),
+            ERROR
+        );
         let mut item = [0i64];
-        assert_eq!((a.get_i64)(c, &solver, 1, item.as_mut_ptr(), 1), OK);
+        assert_eq!((a.v3.get_int64)(c, &solver, 1, item.as_mut_ptr(), 1), OK);
         assert_eq!(item[0], 1, "rk4 kept");
         // An enumeration is not an Int32.
-        assert_eq!((a.set_i32)(c, &solver, 1, [1i32].as_ptr(), 1), ERROR);
+        assert_eq!((a.v3.set_int32)(c, &solver, 1, [1i32].as_ptr(), 1), ERROR);
         assert!(logged("fmi3SetInt32: value reference"));
-        (a.free3)(c);
+        (a.v3.free_instance)(c);
     }
 }
 
@@ -396,49 +352,55 @@ fn fmu_states_of_the_other_version_are_refused_and_own_states_round_trip() {
     unsafe {
         let c3 = cs3(c"state3");
         let c2 = cs2(c"state2");
-        assert_eq!((a.enter_init3)(c3, false, 0.0, 0.0, false, 0.0), OK);
-        assert_eq!((a.exit_init3)(c3), OK);
+        assert_eq!(
+            (a.v3.enter_initialization_mode)(c3, false, 0.0, 0.0, false, 0.0),
+            OK
+        );
+        assert_eq!((a.v3.exit_initialization_mode)(c3), OK);
         let theta = vr("theta");
         let (mut e, mut t, mut r, mut last) = (false, false, false, 0.0);
         let n1 = vr("N1");
-        (a.set_f64)(c3, &n1, 1, [90.0].as_ptr(), 1);
+        (a.v3.set_float64)(c3, &n1, 1, [90.0].as_ptr(), 1);
         for n in 0..20 {
             let now = f64::from(n) * 1e-3;
-            (a.do_step3)(c3, now, 1e-3, false, &mut e, &mut t, &mut r, &mut last);
+            (a.v3.do_step)(c3, now, 1e-3, false, &mut e, &mut t, &mut r, &mut last);
         }
         let mut state: fmi3FMUState = ptr::null_mut();
-        assert_eq!((a.get_state3)(c3, &mut state), OK);
+        assert_eq!((a.v3.get_fmu_state)(c3, &mut state), OK);
         let mut size = 0usize;
-        assert_eq!((a.state_size3)(c3, state, &mut size), OK);
+        assert_eq!((a.v3.serialized_fmu_state_size)(c3, state, &mut size), OK);
         let mut bytes = vec![0u8; size];
-        assert_eq!((a.serialize3)(c3, state, bytes.as_mut_ptr(), size), OK);
-        assert_eq!(bytes[12], 3, "the envelope records FMI 3.0");
-        let mut saved = [0.0];
-        (a.get_f64)(c3, &theta, 1, saved.as_mut_ptr(), 1);
-        (a.do_step3)(c3, 0.02, 1e-3, false, &mut e, &mut t, &mut r, &mut last);
-        let mut restored: fmi3FMUState = ptr::null_mut();
         assert_eq!(
-            (a.deserialize3)(c3, bytes.as_ptr(), size, &mut restored),
+            (a.v3.serialize_fmu_state)(c3, state, bytes.as_mut_ptr(), size),
             OK
         );
-        assert_eq!((a.set_state3)(c3, restored), OK);
+        assert_eq!(bytes[12], 3, "the envelope records FMI 3.0");
+        let mut saved = [0.0];
+        (a.v3.get_float64)(c3, &theta, 1, saved.as_mut_ptr(), 1);
+        (a.v3.do_step)(c3, 0.02, 1e-3, false, &mut e, &mut t, &mut r, &mut last);
+        let mut restored: fmi3FMUState = ptr::null_mut();
+        assert_eq!(
+            (a.v3.deserialize_fmu_state)(c3, bytes.as_ptr(), size, &mut restored),
+            OK
+        );
+        assert_eq!((a.v3.set_fmu_state)(c3, restored), OK);
         let mut again = [0.0];
-        (a.get_f64)(c3, &theta, 1, again.as_mut_ptr(), 1);
+        (a.v3.get_float64)(c3, &theta, 1, again.as_mut_ptr(), 1);
         assert_eq!(again[0].to_bits(), saved[0].to_bits());
 
         // An FMI 2.0 state of the same FMU, serialized, is refused by the FMI 3.0 instance...
         let mut state2: fmi2FMUstate = ptr::null_mut();
-        assert_eq!((a.get_state2)(c2, &mut state2), 0);
+        assert_eq!((a.v2.get_fmu_state)(c2, &mut state2), 0);
         let mut size2 = 0usize;
-        assert_eq!((a.state_size2)(c2, state2, &mut size2), 0);
+        assert_eq!((a.v2.serialized_fmu_state_size)(c2, state2, &mut size2), 0);
         let mut bytes2 = vec![0u8; size2];
         assert_eq!(
-            (a.serialize2)(c2, state2, bytes2.as_mut_ptr().cast(), size2),
+            (a.v2.serialize_fmu_state)(c2, state2, bytes2.as_mut_ptr().cast(), size2),
             0
         );
         let mut refused: fmi3FMUState = ptr::null_mut();
         assert_eq!(
-            (a.deserialize3)(c3, bytes2.as_ptr(), size2, &mut refused),
+            (a.v3.deserialize_fmu_state)(c3, bytes2.as_ptr(), size2, &mut refused),
             ERROR
         );
         assert!(refused.is_null());
@@ -448,27 +410,27 @@ fn fmu_states_of_the_other_version_are_refused_and_own_states_round_trip() {
         // ... and an FMI 3.0 state by the FMI 2.0 instance.
         let mut refused2: fmi2FMUstate = ptr::null_mut();
         assert_eq!(
-            (a.deserialize2)(c2, bytes.as_ptr().cast(), size, &mut refused2),
+            (a.v2.de_serialize_fmu_state)(c2, bytes.as_ptr().cast(), size, &mut refused2),
             fmi2Status_fmi2Error
         );
         assert!(refused2.is_null());
         // Handles do not cross either: an FMI 2.0 state or instance given to the FMI 3.0 ABI.
-        assert_eq!((a.set_state3)(c3, state2), ERROR);
+        assert_eq!((a.v3.set_fmu_state)(c3, state2), ERROR);
         assert!(logged("not an FMI 3.0 FMU state of this FMU"));
-        assert_eq!((a.exit_init3)(c2.cast()), ERROR);
+        assert_eq!((a.v3.exit_initialization_mode)(c2.cast()), ERROR);
         // Nothing changed: the instance still steps from where it was.
-        (a.get_f64)(c3, &theta, 1, again.as_mut_ptr(), 1);
+        (a.v3.get_float64)(c3, &theta, 1, again.as_mut_ptr(), 1);
         assert_eq!(again[0].to_bits(), saved[0].to_bits());
         assert_eq!(
-            (a.do_step3)(c3, 0.02, 1e-3, false, &mut e, &mut t, &mut r, &mut last),
+            (a.v3.do_step)(c3, 0.02, 1e-3, false, &mut e, &mut t, &mut r, &mut last),
             OK
         );
-        (a.free_state3)(c3, &mut state);
+        (a.v3.free_fmu_state)(c3, &mut state);
         assert!(state.is_null());
-        (a.free_state3)(c3, &mut restored);
-        (a.free_state2)(c2, &mut state2);
-        (a.free3)(c3);
-        (a.free2)(c2);
+        (a.v3.free_fmu_state)(c3, &mut restored);
+        (a.v2.free_fmu_state)(c2, &mut state2);
+        (a.v3.free_instance)(c3);
+        (a.v2.free_instance)(c2);
     }
 }
 
@@ -480,7 +442,7 @@ fn adjoint_derivatives_are_the_transpose_of_directional_derivatives() {
     let knowns = [vr("theta"), vr("theta_dot"), vr("N1")];
     // SAFETY: a live instance; arrays of the lengths passed.
     unsafe {
-        let me = (a.instantiate_me)(
+        let me = (a.v3.instantiate_model_exchange)(
             c"adjoint".as_ptr(),
             token.as_ptr(),
             ptr::null(),
@@ -489,11 +451,14 @@ fn adjoint_derivatives_are_the_transpose_of_directional_derivatives() {
             ptr::null_mut(),
             Some(log_message),
         );
-        assert_eq!((a.enter_init3)(me, false, 0.0, 0.0, false, 0.0), OK);
-        assert_eq!((a.exit_init3)(me), OK);
-        assert_eq!((a.enter_ct)(me), OK);
+        assert_eq!(
+            (a.v3.enter_initialization_mode)(me, false, 0.0, 0.0, false, 0.0),
+            OK
+        );
+        assert_eq!((a.v3.exit_initialization_mode)(me), OK);
+        assert_eq!((a.v3.enter_continuous_time_mode)(me), OK);
         let n1 = vr("N1");
-        (a.set_f64)(me, &n1, 1, [80.0].as_ptr(), 1);
+        (a.v3.set_float64)(me, &n1, 1, [80.0].as_ptr(), 1);
         // J by columns (directional, unit seeds) and by rows (adjoint, unit seeds).
         let mut by_columns = [[0.0; 3]; 3];
         let mut by_rows = [[0.0; 3]; 3];
@@ -501,7 +466,7 @@ fn adjoint_derivatives_are_the_transpose_of_directional_derivatives() {
             let mut seed = [0.0; 3];
             seed[k] = 1.0;
             let mut column = [0.0; 3];
-            let status = (a.directional3)(
+            let status = (a.v3.get_directional_derivative)(
                 me,
                 unknowns.as_ptr(),
                 3,
@@ -517,7 +482,7 @@ fn adjoint_derivatives_are_the_transpose_of_directional_derivatives() {
                 by_columns[i][k] = column[i];
             }
             let mut row = [0.0; 3];
-            let status = (a.adjoint3)(
+            let status = (a.v3.get_adjoint_derivative)(
                 me,
                 unknowns.as_ptr(),
                 3,
@@ -547,7 +512,7 @@ fn adjoint_derivatives_are_the_transpose_of_directional_derivatives() {
         // Seed lengths follow the standard: nSeed = nUnknowns for the adjoint.
         let mut out = [0.0; 3];
         assert_eq!(
-            (a.adjoint3)(
+            (a.v3.get_adjoint_derivative)(
                 me,
                 unknowns.as_ptr(),
                 3,
@@ -561,6 +526,6 @@ fn adjoint_derivatives_are_the_transpose_of_directional_derivatives() {
             ERROR
         );
         assert!(logged("nSeed = 2, but it must be 3"));
-        (a.free3)(me);
+        (a.v3.free_instance)(me);
     }
 }
