@@ -131,12 +131,21 @@ fn run(command: &mut Command) -> Result<Vec<u8>> {
 /// binaries are linked like the libraries, so that their common crates are compiled once.
 fn build(
     root: &Path,
+    target: &Path,
     linker: &Linker,
     fmus: &[(String, String)],
     tools: &[(&str, &str)],
 ) -> Result<()> {
     let mut command = linker.release_build();
-    command.current_dir(root);
+    // Run from the target directory, not from the workspace root: zig names its lib directory
+    // relative to the working directory when it lies below it (a venv in the checkout), and
+    // cargo-zigbuild hands that relative path to bindgen, which runs elsewhere (fmi-sys's build
+    // script then misses stddef.h).
+    fs::create_dir_all(target)?;
+    command
+        .current_dir(target)
+        .arg("--manifest-path")
+        .arg(root.join("Cargo.toml"));
     for (package, binary) in fmus {
         command.args(["-p", package, "--bin", binary]);
     }
@@ -324,6 +333,7 @@ fn main() -> Result<()> {
     let out = linker.output_dir(&target);
     build(
         &root,
+        &target,
         &linker,
         &found,
         &[("saccade-generator", INPUT_CSV_BINARY)],
