@@ -322,7 +322,14 @@ impl Options {
     }
 }
 
-fn main() -> Result<()> {
+fn main() {
+    if let Err(e) = build_fmus() {
+        eprintln!("fmu-build: error: {e}");
+        std::process::exit(1);
+    }
+}
+
+fn build_fmus() -> Result<()> {
     let options = Options::parse(std::env::args().skip(1))?;
     let update = options.update;
     let root = workspace_root();

@@ -45,7 +45,8 @@ fn on_path(name: &str, path: Option<OsString>) -> Option<PathBuf> {
 /// `.venv/bin/cargo-zigbuild` (scripts/setup-venv.sh), else the PATH's.
 pub fn find_cargo_zigbuild(root: &Path) -> Option<PathBuf> {
     if let Some(explicit) = std::env::var_os(CARGO_ZIGBUILD_VAR) {
-        return Some(PathBuf::from(explicit));
+        let explicit = PathBuf::from(explicit);
+        return explicit.is_file().then_some(explicit);
     }
     let venv = root.join(".venv").join("bin").join("cargo-zigbuild");
     if venv.is_file() {
