@@ -100,11 +100,43 @@ const DEMO_STOP: f64 = 0.5;
 /// DefaultExperiment stop time of the coupled system, s: the FMUs' (both stop at 0.5 s).
 const SSP_STOP: f64 = DEMO_STOP;
 
-fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .expect("fmu-build lives one level below the workspace root")
-        .to_path_buf()
+/// The workspace fmu-build runs in, never the one it was compiled in: a copied tree with its
+/// `target/`, run from the copy, must write the copy's `target/fmu`. Under `cargo run` that is
+/// the parent of the runtime `CARGO_MANIFEST_DIR` (cargo sets it to this package's directory);
+/// run directly, the nearest folder at or above the working directory whose Cargo.toml has a
+/// `[workspace]` with an `fmu-build` member.
+fn workspace_root() -> Result<PathBuf> {
+    if let Some(dir) = std::env::var_os("CARGO_MANIFEST_DIR") {
+        let package = PathBuf::from(dir);
+        if package.join("Cargo.toml").is_file()
+            && let Some(root) = package.parent().filter(|r| is_workspace_root(r))
+        {
+            return Ok(root.to_path_buf());
+        }
+    }
+    let cwd = std::env::current_dir()?;
+    root_at_or_above(&cwd).ok_or_else(|| {
+        format!(
+            "no oculomotor-fmu workspace at or above {} (a Cargo.toml with [workspace] and \
+                 the fmu-build member): run fmu-build from inside the checkout",
+            cwd.display()
+        )
+        .into()
+    })
+}
+
+/// The nearest folder at or above `start` that is this workspace's root.
+fn root_at_or_above(start: &Path) -> Option<PathBuf> {
+    start
+        .ancestors()
+        .find(|dir| is_workspace_root(dir))
+        .map(Path::to_path_buf)
+}
+
+/// Whether `dir` holds this workspace's root Cargo.toml.
+fn is_workspace_root(dir: &Path) -> bool {
+    std::fs::read_to_string(dir.join("Cargo.toml"))
+        .is_ok_and(|t| t.contains("[workspace]") && t.contains("\"fmu-build\""))
 }
 
 fn target_dir(root: &Path) -> PathBuf {
@@ -332,7 +364,7 @@ fn main() {
 fn build_fmus() -> Result<()> {
     let options = Options::parse(std::env::args().skip(1))?;
     let update = options.update;
-    let root = workspace_root();
+    let root = workspace_root()?;
     let target = target_dir(&root);
     let found = workspace_fmus(&root)?;
     let linker = Linker::choose(&root, options.host_link)?;
@@ -404,4 +436,35 @@ fn build_fmus() -> Result<()> {
         input.display()
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod root_tests {
+    use super::*;
+
+    #[test]
+    fn the_root_is_the_tree_it_runs_in_not_the_one_it_was_compiled_in() {
+        let base = std::env::temp_dir().join(format!("fmu-build-root-{}", std::process::id()));
+        let copy = base.join("copy");
+        let inside = copy.join("saccade-generator/src");
+        fs::create_dir_all(&inside).unwrap();
+        fs::write(
+            copy.join("Cargo.toml"),
+            "[workspace]\nmembers = [\".\", \"fmu-build\"]\n",
+        )
+        .unwrap();
+        // A Cargo.toml of a member (no [workspace]) on the way up is passed over.
+        fs::write(copy.join("saccade-generator/Cargo.toml"), "[package]\n").unwrap();
+        assert_eq!(root_at_or_above(&inside), Some(copy.clone()));
+        assert_eq!(root_at_or_above(&copy), Some(copy.clone()));
+        assert_ne!(
+            root_at_or_above(&inside),
+            Path::new(env!("CARGO_MANIFEST_DIR"))
+                .parent()
+                .map(Path::to_path_buf)
+        );
+        // Outside any workspace: none.
+        assert_eq!(root_at_or_above(&base), None);
+        fs::remove_dir_all(&base).unwrap();
+    }
 }
