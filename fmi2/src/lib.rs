@@ -8,7 +8,7 @@
 //!   allow them ([`functions`]), handed to the core's instance as each call's rule;
 //! - the modelDescription.xml writer ([`xml`]);
 //! - the fmi2-only co-simulation functions ([`instance`]) and status kinds ([`status`]);
-//! - the `extern "C"` shell ([`ffi`]), split by function group, the only place with `unsafe`.
+//! - the `extern "C"` shell ([`ffi`]), split by function group, the only place with `unsafe` here.
 //!
 //! The core's vocabulary is re-exported, so that `fmi2::Model` and `fmu_core::Model` are one.
 

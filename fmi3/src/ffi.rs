@@ -1,4 +1,5 @@
-//! The FMI 3.0 C shell: the only place with `unsafe` in this crate.
+//! The FMI 3.0 C shell: the only place with `unsafe` in this crate (the pointer helpers it shares
+//! with the FMI 2.0 shell are in `fmu-cshell`).
 //!
 //! Every function here converts the host's raw pointers into Rust values (checking for NULL and
 //! for the array lengths FMI 3.0 passes), runs the core's safe implementation
@@ -10,7 +11,7 @@
 //!
 //! These FMUs have scalar variables only, so every nValues must equal nValueReferences.
 
-use std::ffi::{CStr, CString, c_char};
+use std::ffi::{CString, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::ptr;
 
@@ -23,6 +24,7 @@ use fmu_core::{
 
 use crate::functions as rules;
 use crate::sys::*;
+use fmu_cshell::{owned_string, panic_message, read_tag, slice, slice_mut, write_out};
 
 /// The tag at offset 0 of every FMI 3.0 instance of model `M`: the address of `M`'s
 /// [`fmu_core::ModelInfo`] (different for every model in the process) with bit 1 set, so that
@@ -35,16 +37,6 @@ fn instance_tag<M: Model>() -> u64 {
 /// The tag of every FMI 3.0 FMU state of `M`: the instance tag with bit 0 set as well.
 fn state_tag<M: Model>() -> u64 {
     instance_tag::<M>() | 1
-}
-
-/// Reads the 8-byte tag at the start of a handle the host passed, and nothing more.
-///
-/// # Safety
-/// `p` is non-NULL and points to at least 8 readable bytes: true of every handle this crate
-/// hands out (whose first field is the tag) and of any object of at least 8 bytes.
-unsafe fn read_tag(p: *const std::ffi::c_void) -> u64 {
-    // SAFETY: per this function's contract; unaligned, since a stray pointer may be anything.
-    unsafe { p.cast::<u64>().read_unaligned() }
 }
 
 /// What fmi3Instantiate* hands out as fmi3Instance: the tag first, then the instance and the FMU
@@ -82,87 +74,6 @@ fn status_code(status: Status) -> fmi3Status {
         Status::Error => fmi3Status_fmi3Error,
         Status::Fatal => fmi3Status_fmi3Fatal,
     }
-}
-
-fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
-    if let Some(s) = payload.downcast_ref::<&str>() {
-        (*s).to_owned()
-    } else if let Some(s) = payload.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "unknown panic".to_owned()
-    }
-}
-
-/// Owned copy of a C string from the host.
-///
-/// # Safety
-/// `p` is NULL or points to a NUL-terminated string valid for the duration of the call.
-unsafe fn owned_string(p: *const c_char) -> Option<String> {
-    if p.is_null() {
-        None
-    } else {
-        // SAFETY: non-NULL and NUL-terminated per this function's contract.
-        Some(unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned())
-    }
-}
-
-/// A slice of `n` elements at `p`, or the NULL-pointer error naming `argument`.
-///
-/// # Safety
-/// If `n > 0` and `p` is non-NULL, `p` points to `n` initialized elements valid for the call.
-unsafe fn slice<'a, T>(
-    p: *const T,
-    n: usize,
-    function: &'static str,
-    argument: &'static str,
-) -> CallResult<&'a [T]> {
-    if n == 0 {
-        Ok(&[])
-    } else if p.is_null() {
-        Err(CallError::NullPointer { function, argument })
-    } else {
-        // SAFETY: non-NULL with n elements per this function's contract.
-        Ok(unsafe { std::slice::from_raw_parts(p, n) })
-    }
-}
-
-/// Mutable variant of [`slice`].
-///
-/// # Safety
-/// If `n > 0` and `p` is non-NULL, `p` points to `n` writable elements, not aliased.
-unsafe fn slice_mut<'a, T>(
-    p: *mut T,
-    n: usize,
-    function: &'static str,
-    argument: &'static str,
-) -> CallResult<&'a mut [T]> {
-    if n == 0 {
-        Ok(&mut [])
-    } else if p.is_null() {
-        Err(CallError::NullPointer { function, argument })
-    } else {
-        // SAFETY: non-NULL, writable and unaliased per this function's contract.
-        Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
-    }
-}
-
-/// Writes through an output pointer, or reports it NULL.
-///
-/// # Safety
-/// `p` is NULL or valid for a write of `T`.
-unsafe fn write_out<T>(
-    p: *mut T,
-    value: T,
-    function: &'static str,
-    argument: &'static str,
-) -> CallResult<()> {
-    if p.is_null() {
-        return Err(CallError::NullPointer { function, argument });
-    }
-    // SAFETY: non-NULL and writable per this function's contract.
-    unsafe { p.write(value) };
-    Ok(())
 }
 
 /// Refuses an array length that differs from what scalar variables need.

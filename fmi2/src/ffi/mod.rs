@@ -1,4 +1,5 @@
-//! The C shell: the only place with `unsafe` in the workspace.
+//! The FMI 2.0 C shell: the only place with `unsafe` in this crate (the pointer helpers it shares
+//! with the FMI 3.0 shell are in `fmu-cshell`).
 //!
 //! Split as the instance is: `common`, `co_simulation`, `model_exchange`, `fmu_state`,
 //! over this module's handles, pointer helpers and the one `call` wrapper.
@@ -9,7 +10,7 @@
 //! [`export_fmi2!`](crate::export_fmi2) emits the `extern "C"` fmi2* symbols of an FMU's cdylib,
 //! each forwarding to the generic function of the same name here.
 
-use std::ffi::{CStr, CString, c_char};
+use std::ffi::CString;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::ptr;
 
@@ -50,6 +51,7 @@ use fmu_core::state::Snapshot;
 use fmu_core::{
     CallError as Fmi2Error, CallResult, FmiVersion, Instance, Interface, Log, Logger, Model, Status,
 };
+use fmu_cshell::{owned_string, panic_message, read_tag, slice, slice_mut, write_out};
 
 /// The tag at offset 0 of every instance of model `M`: the address of `M`'s [`crate::ModelInfo`],
 /// different for every model in the process (each FMU library has its own), so that a handle of
@@ -62,16 +64,6 @@ fn instance_tag<M: Model>() -> u64 {
 /// is at least 8-byte aligned), so that a state is never taken for an instance or back.
 fn state_tag<M: Model>() -> u64 {
     instance_tag::<M>() | 1
-}
-
-/// Reads the 8-byte tag at the start of a handle the host passed, and nothing more.
-///
-/// # Safety
-/// `p` is non-NULL and points to at least 8 readable bytes: true of every handle this crate
-/// hands out (whose first field is the tag) and of any object of at least 8 bytes.
-unsafe fn read_tag(p: *const std::ffi::c_void) -> u64 {
-    // SAFETY: per this function's contract; unaligned, since a stray pointer may be anything.
-    unsafe { p.cast::<u64>().read_unaligned() }
 }
 
 /// What fmi2Instantiate hands out as fmi2Component: the tag first, at a fixed offset, then the
@@ -104,88 +96,6 @@ fn status_code(status: Status) -> fmi2Status {
         Status::Error => fmi2Status_fmi2Error,
         Status::Fatal => fmi2Status_fmi2Fatal,
     }
-}
-
-fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
-    if let Some(s) = payload.downcast_ref::<&str>() {
-        (*s).to_owned()
-    } else if let Some(s) = payload.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "unknown panic".to_owned()
-    }
-}
-
-/// Owned copy of a C string from the host (the host may free it after the call).
-///
-/// # Safety
-/// `p` is NULL or points to a NUL-terminated string valid for the duration of the call.
-unsafe fn owned_string(p: *const c_char) -> Option<String> {
-    if p.is_null() {
-        None
-    } else {
-        // SAFETY: non-NULL and NUL-terminated per this function's contract.
-        Some(unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned())
-    }
-}
-
-/// A slice of `n` elements at `p`, or the NULL-pointer error naming `argument`.
-///
-/// # Safety
-/// If `n > 0` and `p` is non-NULL, `p` points to `n` initialized elements valid for the call.
-unsafe fn slice<'a, T>(
-    p: *const T,
-    n: usize,
-    function: &'static str,
-    argument: &'static str,
-) -> CallResult<&'a [T]> {
-    if n == 0 {
-        Ok(&[])
-    } else if p.is_null() {
-        Err(Fmi2Error::NullPointer { function, argument })
-    } else {
-        // SAFETY: non-NULL with n elements per this function's contract.
-        Ok(unsafe { std::slice::from_raw_parts(p, n) })
-    }
-}
-
-/// Mutable variant of [`slice`].
-///
-/// # Safety
-/// If `n > 0` and `p` is non-NULL, `p` points to `n` writable elements, not aliased, valid for
-/// the call.
-unsafe fn slice_mut<'a, T>(
-    p: *mut T,
-    n: usize,
-    function: &'static str,
-    argument: &'static str,
-) -> CallResult<&'a mut [T]> {
-    if n == 0 {
-        Ok(&mut [])
-    } else if p.is_null() {
-        Err(Fmi2Error::NullPointer { function, argument })
-    } else {
-        // SAFETY: non-NULL, writable and unaliased per this function's contract.
-        Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
-    }
-}
-
-/// Writes through an output pointer, or reports it NULL.
-///
-/// # Safety
-/// `p` is NULL or valid for a write of `T`.
-unsafe fn write_out<T>(
-    p: *mut T,
-    value: T,
-    function: &'static str,
-    argument: &'static str,
-) -> CallResult<()> {
-    if p.is_null() {
-        return Err(Fmi2Error::NullPointer { function, argument });
-    }
-    // SAFETY: non-NULL and writable per this function's contract.
-    unsafe { p.write(value) };
-    Ok(())
 }
 
 /// The instance behind `c`, if `c` is one of ours.
