@@ -24,7 +24,7 @@ use fmu_core::{
 
 use crate::functions as rules;
 use crate::sys::*;
-use fmu_cshell::{owned_string, panic_message, read_tag, slice, slice_mut, write_out};
+use fmu_cshell::{owned_string, read_tag, slice, slice_mut, write_out};
 
 /// The tag at offset 0 of every FMI 3.0 instance of model `M`: the address of `M`'s
 /// [`fmu_core::ModelInfo`] (different for every model in the process) with bit 1 set, so that
@@ -125,33 +125,9 @@ unsafe fn call<M: Model>(
     let Handle {
         instance, states, ..
     } = handle;
-    if instance.logger().enabled(LogCategory::Calls) {
-        instance.logger().log(
-            Status::Ok,
-            LogCategory::Calls,
-            &format!("{function}({})", arguments()),
-        );
-    }
-    match catch_unwind(AssertUnwindSafe(|| body(instance, states))) {
-        Ok(Ok(status)) => status_code(status),
-        Ok(Err(error)) => {
-            instance
-                .logger()
-                .log(error.status(), error.category(), &error.to_string());
-            status_code(error.status())
-        }
-        Err(payload) => {
-            instance.enter_error_state();
-            let error = CallError::Internal {
-                function,
-                message: panic_message(payload.as_ref()),
-            };
-            instance
-                .logger()
-                .log(Status::Error, LogCategory::StatusError, &error.to_string());
-            fmi3Status_fmi3Error
-        }
-    }
+    status_code(fmu_core::instance::guarded(
+        instance, states, function, arguments, body,
+    ))
 }
 
 /// A message sink around the host's logMessage callback.

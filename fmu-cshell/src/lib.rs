@@ -1,6 +1,5 @@
 //! The pointer helpers both C shells share (`fmi2::ffi`, `fmi3::ffi`): the host's raw pointers
-//! turned into slices, strings and writes, with NULL refused as the error the call reports, and
-//! the message of a caught panic. Each function states the contract its caller keeps; the
+//! turned into slices, strings and writes, with NULL refused as the error the call reports. Each function states the contract its caller keeps; the
 //! layers' `// SAFETY:` comments say why they keep it.
 
 use std::ffi::{CStr, c_char};
@@ -15,17 +14,6 @@ use fmu_core::{CallError, CallResult};
 pub unsafe fn read_tag(p: *const std::ffi::c_void) -> u64 {
     // SAFETY: per this function's contract; unaligned, since a stray pointer may be anything.
     unsafe { p.cast::<u64>().read_unaligned() }
-}
-
-/// The message of a caught panic's payload (its `&str` or `String`), for the error it becomes.
-pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
-    if let Some(s) = payload.downcast_ref::<&str>() {
-        (*s).to_owned()
-    } else if let Some(s) = payload.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "unknown panic".to_owned()
-    }
 }
 
 /// Owned copy of a C string from the host (the host may free it after the call).

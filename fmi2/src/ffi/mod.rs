@@ -51,7 +51,7 @@ use fmu_core::state::Snapshot;
 use fmu_core::{
     CallError as Fmi2Error, CallResult, FmiVersion, Instance, Interface, Log, Logger, Model, Status,
 };
-use fmu_cshell::{owned_string, panic_message, read_tag, slice, slice_mut, write_out};
+use fmu_cshell::{owned_string, read_tag, slice, slice_mut, write_out};
 
 /// The tag at offset 0 of every instance of model `M`: the address of `M`'s [`crate::ModelInfo`],
 /// different for every model in the process (each FMU library has its own), so that a handle of
@@ -150,33 +150,9 @@ unsafe fn call_with_states<M: Model>(
     let Handle {
         instance, states, ..
     } = handle;
-    if instance.logger().enabled(LogCategory::Calls) {
-        instance.logger().log(
-            Status::Ok,
-            LogCategory::Calls,
-            &format!("{function}({})", arguments()),
-        );
-    }
-    match catch_unwind(AssertUnwindSafe(|| body(instance, states))) {
-        Ok(Ok(status)) => status_code(status),
-        Ok(Err(error)) => {
-            instance
-                .logger()
-                .log(error.status(), error.category(), &error.to_string());
-            status_code(error.status())
-        }
-        Err(payload) => {
-            instance.enter_error_state();
-            let error = Fmi2Error::Internal {
-                function,
-                message: panic_message(payload.as_ref()),
-            };
-            instance
-                .logger()
-                .log(Status::Error, LogCategory::StatusError, &error.to_string());
-            fmi2Status_fmi2Error
-        }
-    }
+    status_code(fmu_core::instance::guarded(
+        instance, states, function, arguments, body,
+    ))
 }
 
 /// A message sink around the host's logger callback.
@@ -457,7 +433,10 @@ mod tests {
     #[test]
     fn panic_messages_are_extracted() {
         let payload = catch_unwind(|| panic!("boom {}", 1)).unwrap_err();
-        assert_eq!(panic_message(payload.as_ref()), "boom 1");
+        assert_eq!(
+            fmu_core::instance::panic_message(payload.as_ref()),
+            "boom 1"
+        );
     }
 
     /// A model whose step panics, to prove that the panic stays inside the FMU.

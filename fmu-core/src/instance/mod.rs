@@ -33,6 +33,7 @@ use crate::phase::Phase::{
     ContinuousTimeMode, Error as ErrorPhase, EventMode, InitializationMode, Instantiated,
     StepComplete, Terminated,
 };
+use crate::schema::LogCategory;
 use crate::state::Snapshot;
 use crate::{Log, Model, Outcome};
 
@@ -175,6 +176,59 @@ impl<M: Model> Instance<M> {
     /// Puts the instance into the error state after an internal failure.
     pub fn enter_error_state(&mut self) {
         self.core.phase = ErrorPhase;
+    }
+}
+
+/// The message of a caught panic's payload (its `&str` or `String`), for the error it becomes.
+pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    if let Some(s) = payload.downcast_ref::<&str>() {
+        (*s).to_owned()
+    } else if let Some(s) = payload.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "unknown panic".to_owned()
+    }
+}
+
+/// Runs one call of the C shell of either layer on `instance` (with `extra`, the layer's own
+/// per-instance data, e.g. its FMU-state registry): logs the call under logCalls, runs `body`
+/// under `catch_unwind` so that a panic never crosses the C ABI (the instance then enters the
+/// error state), logs any error with its status and category, and returns the status the C
+/// function reports.
+pub fn guarded<M: Model, E>(
+    instance: &mut Instance<M>,
+    extra: &mut E,
+    function: &'static str,
+    arguments: impl FnOnce() -> String,
+    body: impl FnOnce(&mut Instance<M>, &mut E) -> CallResult,
+) -> Status {
+    if instance.logger().enabled(LogCategory::Calls) {
+        instance.logger().log(
+            Status::Ok,
+            LogCategory::Calls,
+            &format!("{function}({})", arguments()),
+        );
+    }
+    let run = std::panic::AssertUnwindSafe(|| body(instance, extra));
+    match std::panic::catch_unwind(run) {
+        Ok(Ok(status)) => status,
+        Ok(Err(error)) => {
+            instance
+                .logger()
+                .log(error.status(), error.category(), &error.to_string());
+            error.status()
+        }
+        Err(payload) => {
+            instance.enter_error_state();
+            let error = CallError::Internal {
+                function,
+                message: panic_message(payload.as_ref()),
+            };
+            instance
+                .logger()
+                .log(Status::Error, LogCategory::StatusError, &error.to_string());
+            Status::Error
+        }
     }
 }
 
