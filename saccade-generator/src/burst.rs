@@ -1,27 +1,31 @@
 //! The human law: a burst generator in a local feedback loop (Robinson 1975; Jürgens, Becker &
-//! Kornhuber 1981; Scudder 1988; Scudder, Kaneko & Fuchs 2002), with its own continuous states.
-//! Pure, safe Rust: no FMI, no I/O. The equations, their sources and the coefficients are in
-//! docs/human-saccades.md (§ The burst generator); the symbols there are used in the comments.
+//! Kornhuber 1981; Scudder 1988; Scudder, Kaneko & Fuchs 2002) whose motoneurons invert the
+//! plant (Robinson 1973), with its own continuous states. Pure, safe Rust: no FMI, no I/O. The
+//! equations, their sources and the coefficients are in docs/human-saccades.md (§ The burst
+//! generator); the symbols there are used in the comments.
 //!
-//! - Medium-lead burst neurons fire at a rate `g(e) = B_max |e| / (|e| + e_0)` of the motor error
-//!   `e = ΔE − D` (eq. B1), which saturates and so saturates the main sequence.
-//! - Their rate reaches the motoneurons through a first-order synapse `τ_b Ḃ = u − B` (eq. B2),
-//!   so that the drive rises and falls smoothly.
-//! - A resettable displacement integrator `Ḋ = B` (eq. B3), reset to 0 when a saccade starts,
-//!   closes the loop: the burst falls as the error closes, and the saccade ends when `e` reaches
-//!   0, where the omnipause neurons (a latch) gate the burst off again (u = 0).
-//! - The neural integrator `Ė = B` (eq. B4) holds the eye-position signal: the tonic step.
-//! - A slide `τ_s L̇ = B − L` (eq. B5) bridges pulse and step (Optican & Miles 1985), with a
-//!   slow slide `τ_S Ṡ = B − S` (eq. B10), which decays more slowly after the saccade.
-//! - The motoneurons (eqs. B6, B9): the agonist's drive inverts the nominal plant's Hill laws for
-//!   the commanded speed `|B|` on top of its tonic step, with the slides; the antagonist's tonic
-//!   step is shut off smoothly by the inhibitory burst (the pause, `T exp(−k_i |B| / T)`); both
-//!   lead the muscles' activation lag (B9), and the agonist gets `k_a dB/dt`.
+//! - Medium-lead burst neurons fire at a rate `g(e) = B_max |e|^p / (|e|^p + e_0^p)` of the
+//!   motor error `e = ΔE − D` (eq. B1), which saturates and so saturates the main sequence.
+//! - Their rate reaches the premotor synapse `τ_b Ḃ = u − B` (eq. B2); a resettable
+//!   displacement integrator `Ḋ = B` (eq. B3), reset to 0 when a saccade starts, closes the
+//!   loop: the burst falls as the error closes, and the saccade ends when `e` reaches what the
+//!   synapse still holds, where the omnipause neurons (a latch) gate the burst off (eq. B7).
+//! - Three synapses `τ_f Ċ_k = C_(k−1) − C_k` (eq. B4, `C_0 = B`) carry the burst to the
+//!   motoneurons, and the neural integrator `Ė = C_3` (eq. B5) makes the eye-position command
+//!   E: a smooth trajectory that ends where D does, on ΔE.
+//! - The motoneurons (eq. B6): the antagonist's tonic step is shut off smoothly by the
+//!   inhibitory burst (the pause, `T exp(−k_i |C_3| / T)`); the agonist's drive is the one that
+//!   makes the nominal plant (model.md, through [`oculomotor_plant::model`]) follow E exactly,
+//!   given what the antagonist does. The generator carries a model of the antagonist's muscle
+//!   and tendon (eq. B8), driven by the antagonist's drive and pulled by an eye that moves as
+//!   E does: the drives are then a feedforward of the command alone, and the plant, which is
+//!   stable, settles onto E whatever its state.
 //!
-//! `B`, `L` are signed (positive: towards muscle 1); the muscles' roles swap with the sign, so a
-//! saccade of −A is the exact mirror of +A.
+//! `B`, `C_k`, `E` are signed (positive: towards muscle 1); the muscles' roles swap with the
+//! direction of the saccade, so a saccade of −A is the exact mirror of +A.
 
 use crate::pulse_step::human_step;
+use oculomotor_plant::model::{self, Drives, Parameters, PlantState, TimeConstants};
 
 /// The coefficients of the burst generator (docs/human-saccades.md, table of coefficients).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -30,17 +34,18 @@ pub struct BurstCoefficients {
     pub burst_max: f64,
     /// `e_0`: the motor error at which the burst reaches half its saturated rate, deg.
     pub error_scale: f64,
-    /// `τ_b`: time constant of the burst's synapse on the motoneurons, s.
+    /// `p`: the exponent of the burst's rate in the motor error (eq. B1), dimensionless: below
+    /// 1 the rate rises steeply from a small error, so that the eye stops without a slow tail.
+    pub burst_exponent: f64,
+    /// `τ_b`: time constant of the burst neurons' synapse (eq. B2), s.
     pub burst_time_constant: f64,
-    /// `k_p`: agonist drive per burst rate (the pulse), gf per deg/s.
-    pub pulse_gain: f64,
-    /// `k_s`: drive per slide rate, gf per deg/s.
-    pub slide_gain: f64,
-    /// `τ_s`: time constant of the slide, s.
-    pub slide_time_constant: f64,
-    /// `k_i`: antagonist inhibition per burst rate (the pause), gf per deg/s.
+    /// `τ_f`: time constant of each of the three synapses from the burst to the motoneurons
+    /// (eq. B4), s.
+    pub premotor_time_constant: f64,
+    /// `k_i`: antagonist inhibition per commanded speed (the pause, eq. B6), gf per deg/s.
     pub inhibition_gain: f64,
-    /// Activation time constant of both muscles (the plant's `tau*_act`), s.
+    /// Activation time constant of both muscles (the plant's `tau*_act`, and the internal
+    /// model's), s.
     pub activation: f64,
     /// Deactivation time constant of both muscles (the plant's `tau*_deact`), s.
     pub deactivation: f64,
@@ -48,79 +53,53 @@ pub struct BurstCoefficients {
     /// the displacement that the burst still in the synapse will add (eq. B7), dimensionless.
     pub latch_lead: f64,
     /// `τ_p`: time constant of the omnipause neurons' release at the start of a saccade, s
-    /// (eq. B8): the burst's gate opens as `1 − P`, `τ_p Ṗ = −P`.
+    /// (eq. B9): the burst's gate opens as `1 − P`, `τ_p Ṗ = −P`.
     pub release_time_constant: f64,
-    /// `κ`: how much of the activation's lag the motoneurons lead by (eq. B9): the drive is
-    /// `Ñ + κ τ dÑ/dt` of the lag-free drive `Ñ` of eq. B6, τ the plant's activation or
-    /// deactivation time constant as `Ñ` rises or falls; 0 = no lead, 1 = the lag inverted.
-    pub activation_lead: f64,
-    /// `k_a`: agonist drive per commanded acceleration dB/dt (eq. B6), gf·s²/deg: the lead
-    /// that the tendon's series elasticity needs.
-    pub acceleration_gain: f64,
-    /// `k_S`: drive per unit of the slow slide S (eq. B6), gf per deg/s.
-    pub slow_slide_gain: f64,
-    /// `τ_S`: time constant of the slow slide (eq. B10), s.
-    pub slow_slide_time_constant: f64,
 }
 
 impl BurstCoefficients {
     /// The shipped coefficients (docs/human-saccades.md: fitted through the FMUs).
     pub const FITTED: BurstCoefficients = BurstCoefficients {
-        burst_max: 605.8,
-        error_scale: 1.738,
-        burst_time_constant: 0.001573,
-        pulse_gain: 0.1465,
-        slide_gain: 0.009594,
-        slide_time_constant: 0.04637,
-        inhibition_gain: 0.2117,
-        activation: 0.01225,
-        deactivation: 0.003276,
+        burst_max: 522.3,
+        error_scale: 1.370,
+        burst_exponent: 0.8949,
+        burst_time_constant: 0.001143,
+        premotor_time_constant: 0.001577,
+        inhibition_gain: 0.2419,
+        activation: 0.01042,
+        deactivation: 0.001789,
         latch_lead: 1.0,
-        release_time_constant: 0.006667,
-        activation_lead: 1.0,
-        acceleration_gain: 0.0007332,
-        slow_slide_gain: 0.01946,
-        slow_slide_time_constant: 0.121,
+        release_time_constant: 0.005199,
     };
 
     /// The number of coefficients.
-    pub const COUNT: usize = 15;
+    pub const COUNT: usize = 10;
 
     /// The coefficients in the order of the fields (the FMU state's layout).
     pub fn to_array(&self) -> [f64; Self::COUNT] {
         let BurstCoefficients {
             burst_max,
             error_scale,
+            burst_exponent,
             burst_time_constant,
-            pulse_gain,
-            slide_gain,
-            slide_time_constant,
+            premotor_time_constant,
             inhibition_gain,
             activation,
             deactivation,
             latch_lead,
             release_time_constant,
-            activation_lead,
-            acceleration_gain,
-            slow_slide_gain,
-            slow_slide_time_constant,
         } = *self;
         [
             burst_max,
             error_scale,
+            burst_exponent,
             burst_time_constant,
-            pulse_gain,
-            slide_gain,
-            slide_time_constant,
+            premotor_time_constant,
             inhibition_gain,
             activation,
             deactivation,
             latch_lead,
             release_time_constant,
-            activation_lead,
-            acceleration_gain,
-            slow_slide_gain,
-            slow_slide_time_constant,
         ]
     }
 
@@ -134,36 +113,26 @@ impl BurstCoefficients {
         let [
             burst_max,
             error_scale,
+            burst_exponent,
             burst_time_constant,
-            pulse_gain,
-            slide_gain,
-            slide_time_constant,
+            premotor_time_constant,
             inhibition_gain,
             activation,
             deactivation,
             latch_lead,
             release_time_constant,
-            activation_lead,
-            acceleration_gain,
-            slow_slide_gain,
-            slow_slide_time_constant,
         ] = values;
         Ok(BurstCoefficients {
             burst_max,
             error_scale,
+            burst_exponent,
             burst_time_constant,
-            pulse_gain,
-            slide_gain,
-            slide_time_constant,
+            premotor_time_constant,
             inhibition_gain,
             activation,
             deactivation,
             latch_lead,
             release_time_constant,
-            activation_lead,
-            acceleration_gain,
-            slow_slide_gain,
-            slow_slide_time_constant,
         })
     }
 
@@ -171,27 +140,92 @@ impl BurstCoefficients {
     /// direction, deg/s.
     pub fn burst_rate(&self, error: f64) -> f64 {
         let x = error.abs();
-        self.burst_max * x / (x + self.error_scale) * error.signum()
+        if x == 0.0 {
+            return 0.0;
+        }
+        // B_max x^p / (x^p + e_0^p), written so that it cannot overflow
+        self.burst_max / (1.0 + (self.error_scale / x).powf(self.burst_exponent)) * error.signum()
+    }
+
+    /// The nominal plant (model.md table 4.1) with this law's activation time constants for
+    /// both muscles and the rest drive `primary_drive` (gf): the generator's internal model,
+    /// and the plant the FMUs are coupled to.
+    pub fn nominal_plant(&self, primary_drive: f64) -> Parameters {
+        let constants = TimeConstants::new(self.activation, self.deactivation);
+        Parameters {
+            primary_drive,
+            muscle1_time_constants: constants,
+            muscle2_time_constants: constants,
+            ..Parameters::ADOPTED
+        }
     }
 }
+
+/// The number of synapses from the burst to the motoneurons (eq. B4).
+pub const PREMOTOR_SYNAPSES: usize = 3;
 
 /// The continuous states of the burst generator.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BurstState {
-    /// `E`: the neural integrator's eye-position signal, deg.
+    /// `E`: the neural integrator's eye-position command, deg.
     pub eye_position: f64,
     /// `D`: the displacement integrator, deg since the saccade's start.
     pub displacement: f64,
-    /// `B`: the burst at the motoneurons, deg/s (signed).
+    /// `B`: the burst neurons' output at their synapse, deg/s (signed).
     pub burst: f64,
-    /// `L`: the slide, deg/s (signed).
-    pub slide: f64,
+    /// `C_1..C_3`: the burst after each synapse on the way to the motoneurons (eq. B4), deg/s
+    /// (signed); `C_3` is the commanded eye velocity `Ė`.
+    pub premotor: [f64; PREMOTOR_SYNAPSES],
     /// `P`: the omnipause neurons' activity, 1 in fixation (the burst gated off), released
-    /// towards 0 during a saccade (eq. B8).
+    /// towards 0 during a saccade (eq. B9).
     pub omnipause: f64,
-    /// `S`: the slow slide, deg/s (signed; eq. B10).
-    pub slow_slide: f64,
+    /// The antagonist's muscle and tendon (eq. B8).
+    pub antagonist: MuscleState,
 }
+
+/// The state of one muscle and its tendon in the internal model (eq. B8), in the agonist's
+/// terms: the plant's muscle 2 (z5, z6, z8, z10 of model.md §2) when muscle 1 is the agonist,
+/// else the mirror image of muscle 1.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct MuscleState {
+    /// The node's displacement towards the agonist, deg-eq (the muscle's lengthening).
+    pub node: f64,
+    /// Its velocity, deg-eq/s.
+    pub node_velocity: f64,
+    /// The tendon's tension, g.
+    pub tendon_force: f64,
+    /// The activation, g.
+    pub activation: f64,
+}
+
+impl MuscleState {
+    /// Muscle 2's states of `z`.
+    fn of(z: &PlantState) -> MuscleState {
+        MuscleState {
+            node: z.node2,
+            node_velocity: z.node2_dot,
+            tendon_force: z.tendon_force2,
+            activation: z.activation2,
+        }
+    }
+
+    /// The plant's states with the eye on `command` (position and velocity), this muscle as
+    /// muscle 2 and muscle 1 at 0 (not used).
+    fn with_eye(&self, command: &[f64; 5]) -> PlantState {
+        PlantState {
+            theta: command[0],
+            theta_dot: command[1],
+            node2: self.node,
+            node2_dot: self.node_velocity,
+            tendon_force2: self.tendon_force,
+            activation2: self.activation,
+            ..PlantState::default()
+        }
+    }
+}
+
+/// The number of continuous states of [`BurstState`].
+pub const STATE_COUNT: usize = 8 + PREMOTOR_SYNAPSES;
 
 impl BurstState {
     /// The states `self + h · rate`.
@@ -200,47 +234,67 @@ impl BurstState {
         BurstState::from_array(std::array::from_fn(|i| x[i] + h * r[i]))
     }
 
-    /// At rest: no burst, the omnipause neurons firing.
-    pub const REST: BurstState = BurstState {
-        eye_position: 0.0,
-        displacement: 0.0,
-        burst: 0.0,
-        slide: 0.0,
-        omnipause: 1.0,
-        slow_slide: 0.0,
-    };
+    /// At rest at the primary position: no burst, the omnipause neurons firing, the antagonist
+    /// at the plant's (`plant`) primary equilibrium.
+    pub fn rest(plant: &Parameters) -> BurstState {
+        BurstState {
+            eye_position: 0.0,
+            displacement: 0.0,
+            burst: 0.0,
+            premotor: [0.0; PREMOTOR_SYNAPSES],
+            omnipause: 1.0,
+            antagonist: MuscleState::of(&plant.primary_equilibrium()),
+        }
+    }
 
-    /// The states as an array `[E, D, B, L, P, S]`.
-    pub fn to_array(&self) -> [f64; 6] {
-        [
+    /// The states as an array `[E, D, B, C_1, C_2, C_3, P]` and the antagonist's `[node,
+    /// node velocity, tendon force, activation]`.
+    pub fn to_array(&self) -> [f64; STATE_COUNT] {
+        let [c1, c2, c3] = self.premotor;
+        let m = &self.antagonist;
+        let z = [m.node, m.node_velocity, m.tendon_force, m.activation];
+        let head = [
             self.eye_position,
             self.displacement,
             self.burst,
-            self.slide,
+            c1,
+            c2,
+            c3,
             self.omnipause,
-            self.slow_slide,
-        ]
+        ];
+        std::array::from_fn(|i| if i < head.len() { head[i] } else { z[i - head.len()] })
     }
 
     /// Inverse of [`BurstState::to_array`].
-    pub fn from_array(
-        [
-            eye_position,
-            displacement,
-            burst,
-            slide,
-            omnipause,
-            slow_slide,
-        ]: [f64; 6],
-    ) -> BurstState {
+    pub fn from_array(x: [f64; STATE_COUNT]) -> BurstState {
         BurstState {
-            eye_position,
-            displacement,
-            burst,
-            slide,
-            omnipause,
-            slow_slide,
+            eye_position: x[0],
+            displacement: x[1],
+            burst: x[2],
+            premotor: [x[3], x[4], x[5]],
+            omnipause: x[6],
+            antagonist: MuscleState {
+                node: x[7],
+                node_velocity: x[8],
+                tendon_force: x[9],
+                activation: x[10],
+            },
         }
+    }
+
+    /// The eye-position command and its first four time derivatives `[E, Ė, Ë, E⁽³⁾, E⁽⁴⁾]`
+    /// (deg, deg/s, ...), from the synapses of eq. B4: `Ė = C_3`, and each further derivative
+    /// one synapse up the chain.
+    pub fn command(&self, c: &BurstCoefficients) -> [f64; 5] {
+        let tau = c.premotor_time_constant;
+        let [c1, c2, c3] = self.premotor;
+        [
+            self.eye_position,
+            c3,
+            (c2 - c3) / tau,
+            (c1 - 2.0 * c2 + c3) / (tau * tau),
+            (self.burst - 3.0 * c1 + 3.0 * c2 - c3) / (tau * tau * tau),
+        ]
     }
 }
 
@@ -257,16 +311,33 @@ pub struct Program {
 /// The most programs waiting at once; a further target change drops the oldest.
 pub const MAX_PROGRAMS: usize = 64;
 
-/// Largest integration substep of the burst generator during a saccade, s.
+/// Largest integration substep of the burst generator while its burst or synapses are active
+/// (during a saccade and until they are [`QUIET`] after it), s.
 pub const SUBSTEP: f64 = 2e-5;
 
+/// Largest integration substep once they are quiet (fixation), s: the internal model then moves
+/// only with its slow modes (the fastest, the muscle nodes', has a time constant of 0.22 ms, well
+/// inside RK4's stability at this step).
+pub const FIXATION_SUBSTEP: f64 = 1e-4;
+
+/// The burst and synapse rates below which the generator counts as quiet, deg/s.
+pub const QUIET: f64 = 1e-3;
+
 /// The most substeps one call of [`BurstGenerator::advance`] may take through the FMU (20 s of
-/// simulated time), so that every fmi2DoStep returns promptly: the generator refuses longer steps.
+/// simulated time at [`SUBSTEP`]), so that every fmi2DoStep returns promptly: the generator
+/// refuses longer steps.
 pub const MAX_SUBSTEPS_PER_STEP: f64 = 1e6;
 
+/// How far ahead the end of a saccade is looked for, s.
+pub const PREDICTION_HORIZON: f64 = 2.0;
+
+/// The time step of the central difference that gives the agonist's rate of activation in
+/// eq. B6, s.
+pub const LEAD_DIFFERENCE: f64 = 1e-6;
+
 /// The burst generator's dynamic state: its continuous states, the saccade in flight and those
-/// programmed. The equations' coefficients and the rest drive stay with their owner (the
-/// generator's parameters) and are passed in.
+/// programmed, and which muscle is the agonist. The equations' coefficients and the rest drive
+/// stay with their owner (the generator's parameters) and are passed in.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BurstGenerator {
     /// The continuous states.
@@ -277,30 +348,146 @@ pub struct BurstGenerator {
     /// Saccades programmed and not yet started, oldest first.
     pub programs: Vec<Program>,
     /// When the saccade in flight ends (the zero of eq. B7), s, predicted at its start by
-    /// integrating a copy of the generator, which nothing outside it can change: where its
-    /// drives jump (the burst's input stops), so that a master can put a communication point
-    /// there. `None` in fixation, or when the latch would not close within
+    /// integrating the burst loop (eqs. B1–B3, B9) ahead, which nothing outside it can change:
+    /// where its drives jump (the burst's input stops), so that a master can put a
+    /// communication point there. `None` in fixation, or when the latch would not close within
     /// [`PREDICTION_HORIZON`].
     pub ends_at: Option<f64>,
+    /// The direction of the last saccade, +1 (towards muscle 1) or −1: its agonist is the
+    /// muscle whose drive inverts the plant (eq. B6), until a saccade the other way; 0 before
+    /// the first (at rest the two roles give the same drives).
+    pub agonist: f64,
 }
 
-/// How far ahead the end of a saccade is looked for, s.
-pub const PREDICTION_HORIZON: f64 = 2.0;
+/// The burst loop's states (eqs. B1–B3, B9), which alone decide when a saccade ends.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct BurstLoop {
+    displacement: f64,
+    burst: f64,
+    omnipause: f64,
+}
 
-impl Default for BurstGenerator {
-    fn default() -> Self {
-        Self::new()
+impl BurstLoop {
+    fn of(x: &BurstState) -> BurstLoop {
+        BurstLoop {
+            displacement: x.displacement,
+            burst: x.burst,
+            omnipause: x.omnipause,
+        }
+    }
+
+    /// The rates of eqs. B1–B3, B9 for the saccade in flight `desired` (`None`: fixation).
+    fn rates(&self, c: &BurstCoefficients, in_flight: Option<f64>) -> BurstLoop {
+        // eq. B1 with the latch: no burst against the saccade's direction
+        let (drive, release) = match in_flight {
+            Some(desired) => {
+                let error = desired - self.displacement;
+                let rate = if error * desired > 0.0 {
+                    c.burst_rate(error)
+                } else {
+                    0.0
+                };
+                (
+                    rate * (1.0 - self.omnipause),
+                    -self.omnipause / c.release_time_constant,
+                )
+            }
+            None => (0.0, 0.0),
+        };
+        BurstLoop {
+            displacement: self.burst,
+            burst: (drive - self.burst) / c.burst_time_constant,
+            omnipause: release,
+        }
+    }
+
+    fn plus(&self, r: &BurstLoop, h: f64) -> BurstLoop {
+        BurstLoop {
+            displacement: self.displacement + h * r.displacement,
+            burst: self.burst + h * r.burst,
+            omnipause: self.omnipause + h * r.omnipause,
+        }
+    }
+
+    /// One RK4 substep, with the same arithmetic as the full state's (so that a prediction
+    /// reproduces the run it predicts).
+    fn rk4(&self, c: &BurstCoefficients, in_flight: Option<f64>, h: f64) -> BurstLoop {
+        let k1 = self.rates(c, in_flight);
+        let k2 = self.plus(&k1, h / 2.0).rates(c, in_flight);
+        let k3 = self.plus(&k2, h / 2.0).rates(c, in_flight);
+        let k4 = self.plus(&k3, h).rates(c, in_flight);
+        let step = |x: f64, a: f64, b: f64, c: f64, d: f64| x + h / 6.0 * (a + 2.0 * b + 2.0 * c + d);
+        BurstLoop {
+            displacement: step(
+                self.displacement,
+                k1.displacement,
+                k2.displacement,
+                k3.displacement,
+                k4.displacement,
+            ),
+            burst: step(self.burst, k1.burst, k2.burst, k3.burst, k4.burst),
+            omnipause: step(
+                self.omnipause,
+                k1.omnipause,
+                k2.omnipause,
+                k3.omnipause,
+                k4.omnipause,
+            ),
+        }
+    }
+
+    /// The omnipause neurons' signal (eq. B7): the motor error less what the burst in the
+    /// synapse will still add; the saccade ends where it reaches 0.
+    fn closing(&self, c: &BurstCoefficients, desired: f64) -> f64 {
+        desired - self.displacement - c.latch_lead * c.burst_time_constant * self.burst
     }
 }
 
+/// Where within a substep of `h` s the latch closes: the secant method on the substep's length,
+/// with `at(s)` the state `s` s into the substep and `closing` eq. B7's signal (of the sign of
+/// `desired` at the substep's start, of the other sign at its end). Returns the length and the
+/// state there.
+fn latch_crossing<S: Copy>(
+    h: f64,
+    desired: f64,
+    start: &S,
+    at: impl Fn(f64) -> S,
+    closing: impl Fn(&S) -> f64,
+) -> (f64, S) {
+    let (mut lo, mut hi) = (0.0, h);
+    let (mut e_lo, mut e_hi) = (closing(start), closing(&at(h)));
+    let mut crossing = *start;
+    let mut length = 0.0;
+    for _ in 0..60 {
+        length = if e_hi != e_lo {
+            (lo - e_lo * (hi - lo) / (e_hi - e_lo)).clamp(lo, hi)
+        } else {
+            hi
+        };
+        crossing = at(length);
+        let e = closing(&crossing);
+        if e.abs() < 1e-13 * desired.abs().max(1.0) || hi - lo < 1e-13 {
+            break;
+        }
+        if e * desired > 0.0 {
+            (lo, e_lo) = (length, e);
+        } else {
+            (hi, e_hi) = (length, e);
+        }
+    }
+    (length, crossing)
+}
+
 impl BurstGenerator {
-    /// At rest at the primary position, nothing programmed.
-    pub fn new() -> BurstGenerator {
+    /// At rest at the primary position of the nominal plant with the rest drive `primary_drive`
+    /// (gf), nothing programmed.
+    pub fn at_rest(c: &BurstCoefficients, primary_drive: f64) -> BurstGenerator {
         BurstGenerator {
-            state: BurstState::REST,
+            state: BurstState::rest(&c.nominal_plant(primary_drive)),
             in_flight: None,
             programs: Vec::new(),
             ends_at: None,
+            agonist: 0.0,
         }
     }
 
@@ -324,20 +511,34 @@ impl BurstGenerator {
             .reduce(f64::min)
     }
 
-    /// When the saccade in flight, started at `time` s, ends: a copy of the generator
-    /// integrated until its latch closes (at most [`PREDICTION_HORIZON`] s).
+    /// When the saccade in flight, started at `time` s, ends: the burst loop integrated ahead
+    /// in the substeps of [`BurstGenerator::advance`] until its latch closes (at most
+    /// [`PREDICTION_HORIZON`] s).
     fn predicted_end(&self, c: &BurstCoefficients, time: f64) -> Option<f64> {
-        let mut copy = BurstGenerator {
-            state: self.state,
-            in_flight: self.in_flight,
-            programs: Vec::new(),
-            ends_at: None,
-        };
+        let desired = self.in_flight?;
+        let mut x = BurstLoop::of(&self.state);
         let chunk = 0.01;
         let mut elapsed = 0.0;
         while elapsed < PREDICTION_HORIZON {
-            if let Some(end) = copy.advance(c, time + elapsed, chunk) {
-                return Some(end);
+            let mut within = 0.0;
+            while within < chunk {
+                let mut h = SUBSTEP.min(chunk - within);
+                if chunk - (within + h) < 1e-14 * chunk {
+                    h = chunk - within;
+                }
+                let after = x.rk4(c, self.in_flight, h);
+                if after.closing(c, desired) * desired <= 0.0 {
+                    let (at, _) = latch_crossing(
+                        h,
+                        desired,
+                        &x,
+                        |s| x.rk4(c, self.in_flight, s),
+                        |s| s.closing(c, desired),
+                    );
+                    return Some(time + elapsed + within + at);
+                }
+                x = after;
+                within += h;
             }
             elapsed += chunk;
         }
@@ -355,82 +556,59 @@ impl BurstGenerator {
         full
     }
 
-    /// The rates of the states (eqs. B1–B5) with the saccade in flight `in_flight`.
-    fn rates(c: &BurstCoefficients, x: &BurstState, in_flight: Option<f64>) -> BurstState {
-        // eq. B1 with the latch: no burst against the saccade's direction
-        let (drive, release) = match in_flight {
-            Some(desired) => {
-                let error = desired - x.displacement;
-                let rate = if error * desired > 0.0 {
-                    c.burst_rate(error)
-                } else {
-                    0.0
-                };
-                (
-                    rate * (1.0 - x.omnipause),
-                    -x.omnipause / c.release_time_constant,
-                )
-            }
-            None => (0.0, 0.0),
-        };
+    /// The rates of all the states (eqs. B1–B5, B8, B9) with the saccade in flight
+    /// `in_flight`, the agonist `agonist` and the rest drive `primary_drive`. They do not
+    /// depend on the agonist's drive: the antagonist's model is pulled by the commanded eye.
+    fn rates(
+        c: &BurstCoefficients,
+        primary_drive: f64,
+        x: &BurstState,
+        in_flight: Option<f64>,
+        agonist: f64,
+    ) -> BurstState {
+        let burst_loop = BurstLoop::of(x).rates(c, in_flight);
+        let tau = c.premotor_time_constant;
+        let [c1, c2, c3] = x.premotor;
+        // eq. B8: the plant's S5, S6, S8, S10 for the antagonist, with the eye on the command
+        let command = x.command(c).map(|v| agonist.signum() * v);
+        let drive = Self::antagonist_drive(c, primary_drive, &command);
+        let muscle = model::derivative(
+            &c.nominal_plant(primary_drive),
+            &x.antagonist.with_eye(&command),
+            &Drives {
+                muscle1: 0.0,
+                muscle2: drive,
+            },
+        );
         BurstState {
-            eye_position: x.burst,
-            displacement: x.burst,
-            burst: (drive - x.burst) / c.burst_time_constant,
-            slide: (x.burst - x.slide) / c.slide_time_constant,
-            omnipause: release,
-            slow_slide: (x.burst - x.slow_slide) / c.slow_slide_time_constant,
+            eye_position: c3,
+            displacement: burst_loop.displacement,
+            burst: burst_loop.burst,
+            premotor: [(x.burst - c1) / tau, (c1 - c2) / tau, (c2 - c3) / tau],
+            omnipause: burst_loop.omnipause,
+            antagonist: MuscleState {
+                node: muscle.node2,
+                node_velocity: muscle.node2_dot,
+                tendon_force: muscle.tendon_force2,
+                activation: muscle.activation2,
+            },
         }
     }
 
-    /// The omnipause neurons' signal (eq. B7): the motor error less what the burst in the
-    /// synapse will still add; the saccade ends where it reaches 0.
-    fn closing(c: &BurstCoefficients, desired: f64, x: &BurstState) -> f64 {
-        desired - x.displacement - c.latch_lead * c.burst_time_constant * x.burst
-    }
-
-    /// The states `h` s on in fixation (no saccade in flight: u = 0, P constant), exactly: the
-    /// synapse decays, `B(h) = B e^(-h/τ_b)`; the integrators gain what it still delivers,
-    /// `E(h) = E + B τ_b (1 - e^(-h/τ_b))` (and D); each slide, `τ L' = B - L`, is
-    /// `L(h) = L e^(-h/τ) + (B/τ) e^(-h/τ) h exprel((1/τ - 1/τ_b) h)` with
-    /// `exprel(x) = (e^x - 1)/x` (1 at 0, so equal time constants need no special case).
-    fn fixation(c: &BurstCoefficients, x: &BurstState, h: f64) -> BurstState {
-        let tau_b = c.burst_time_constant;
-        let burst_decay = (-h / tau_b).exp();
-        let slide = |value: f64, tau: f64| {
-            let decay = (-h / tau).exp();
-            let a = 1.0 / tau - 1.0 / tau_b;
-            // e^(-h/τ) h exprel(a h) = (e^(-h/τ_b) - e^(-h/τ)) / a, the first form near a h = 0
-            let kernel = if (a * h).abs() < 1.0 {
-                decay
-                    * h
-                    * if a == 0.0 {
-                        1.0
-                    } else {
-                        (a * h).exp_m1() / (a * h)
-                    }
-            } else {
-                (burst_decay - decay) / a
-            };
-            value * decay + x.burst / tau * kernel
-        };
-        let delivered = -x.burst * tau_b * (-h / tau_b).exp_m1();
-        BurstState {
-            eye_position: x.eye_position + delivered,
-            displacement: x.displacement + delivered,
-            burst: x.burst * burst_decay,
-            slide: slide(x.slide, c.slide_time_constant),
-            omnipause: x.omnipause,
-            slow_slide: slide(x.slow_slide, c.slow_slide_time_constant),
-        }
-    }
-
-    /// One classic RK4 substep of `h` s from `x` with the saccade in flight `in_flight`.
-    fn rk4(c: &BurstCoefficients, x: &BurstState, in_flight: Option<f64>, h: f64) -> BurstState {
-        let k1 = Self::rates(c, x, in_flight);
-        let k2 = Self::rates(c, &x.plus(&k1, h / 2.0), in_flight);
-        let k3 = Self::rates(c, &x.plus(&k2, h / 2.0), in_flight);
-        let k4 = Self::rates(c, &x.plus(&k3, h), in_flight);
+    /// One classic RK4 substep of `h` s from `x`.
+    fn rk4(
+        c: &BurstCoefficients,
+        primary_drive: f64,
+        x: &BurstState,
+        in_flight: Option<f64>,
+        agonist: f64,
+        h: f64,
+    ) -> BurstState {
+        let rates = |s: &BurstState| Self::rates(c, primary_drive, s, in_flight, agonist);
+        let k1 = rates(x);
+        let k2 = rates(&x.plus(&k1, h / 2.0));
+        let k3 = rates(&x.plus(&k2, h / 2.0));
+        let k4 = rates(&x.plus(&k3, h));
         let [x, k1, k2, k3, k4] = [x, &k1, &k2, &k3, &k4].map(BurstState::to_array);
         BurstState::from_array(std::array::from_fn(|i| {
             x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
@@ -439,7 +617,7 @@ impl BurstGenerator {
 
     /// Starts the newest program that is due at `time` s, if the burst is gated off; older
     /// due programs are dropped (the newest target supersedes them).
-    fn start_due(&mut self, c: &BurstCoefficients, time: f64) {
+    fn start_due(&mut self, c: &BurstCoefficients, primary_drive: f64, time: f64) {
         if self.in_flight.is_some() {
             return;
         }
@@ -447,25 +625,52 @@ impl BurstGenerator {
         if let Some(k) = due {
             let target = self.programs[k].target;
             self.programs.drain(..=k);
-            let desired = target - self.state.eye_position;
+            // from where the command is going: E and what the synapses still carry to it
+            let pending = c.premotor_time_constant * self.state.premotor.iter().sum::<f64>();
+            let desired = target - (self.state.eye_position + pending);
             if desired != 0.0 {
                 self.in_flight = Some(desired);
+                if self.agonist != 0.0 && desired.signum() != self.agonist {
+                    // the muscles swap roles: the agonist, as the plant has it, becomes the
+                    // antagonist (the mirror image of its state in the new agonist's terms)
+                    let was = self.agonist_muscle(c, primary_drive);
+                    self.state.antagonist = MuscleState {
+                        node: -was.node,
+                        node_velocity: -was.node_velocity,
+                        ..was
+                    };
+                }
+                self.agonist = desired.signum();
                 self.state.displacement = 0.0;
                 self.ends_at = self.predicted_end(c, time);
             }
         }
     }
 
-    /// Integrates from `time` over `step` s: RK4 substeps of at most [`SUBSTEP`] in a saccade,
-    /// the exact solution in fixation (`BurstGenerator::fixation`), split at the
-    /// due times of programs and at the end of the saccade in flight (the zero of eq. B7, located
-    /// by the secant method to 1e-13). The substeps are counted on a clock local to the step, so
-    /// that a far start time (whose resolution may exceed a substep) cannot stall it. Returns
-    /// when the last saccade that ended in the step ended, s.
-    pub fn advance(&mut self, c: &BurstCoefficients, time: f64, step: f64) -> Option<f64> {
+    /// Whether the burst and its synapses are still active (then the substeps are short).
+    fn active(&self) -> bool {
+        self.in_flight.is_some()
+            || self.state.burst.abs() > QUIET
+            || self.state.premotor.iter().any(|v| v.abs() > QUIET)
+    }
+
+    /// Integrates from `time` over `step` s with the rest drive `primary_drive` (gf): RK4
+    /// substeps of at most [`SUBSTEP`] while the burst is active, of at most
+    /// [`FIXATION_SUBSTEP`] once it is quiet, split at the due times of programs and at the end
+    /// of the saccade in flight (the zero of eq. B7, located by the secant method to 1e-13).
+    /// The substeps are counted on a clock local to the step, so that a far start time (whose
+    /// resolution may exceed a substep) cannot stall it. Returns when the last saccade that
+    /// ended in the step ended, s.
+    pub fn advance(
+        &mut self,
+        c: &BurstCoefficients,
+        primary_drive: f64,
+        time: f64,
+        step: f64,
+    ) -> Option<f64> {
         let mut elapsed = 0.0;
         let mut ended = None;
-        self.start_due(c, time);
+        self.start_due(c, primary_drive, time);
         while elapsed < step {
             let next_due = self
                 .programs
@@ -473,47 +678,28 @@ impl BurstGenerator {
                 .map(|p| p.due - time)
                 .filter(|&d| d > elapsed)
                 .fold(step, f64::min);
-            if self.in_flight.is_none() {
-                // fixation: the equations are linear, solved exactly up to the next program
-                self.state = Self::fixation(c, &self.state, next_due - elapsed);
-                elapsed = next_due;
-                if step - elapsed < 1e-14 * step.max(1.0) {
-                    elapsed = step;
-                }
-                self.start_due(c, time + elapsed);
-                continue;
-            }
-            let mut h = (next_due - elapsed).min(SUBSTEP);
+            let substep = if self.active() {
+                SUBSTEP
+            } else {
+                FIXATION_SUBSTEP
+            };
+            let mut h = (next_due - elapsed).min(substep);
             if step - (elapsed + h) < 1e-14 * step.max(1.0) || elapsed + h <= elapsed {
                 h = step - elapsed;
             }
-            let after = Self::rk4(c, &self.state, self.in_flight, h);
-            match self.in_flight {
-                Some(desired) if Self::closing(c, desired, &after) * desired <= 0.0 => {
-                    // the latch closes within this substep: find where, by the secant method on
-                    // the substep's length
-                    let error_at = |s: &BurstState| Self::closing(c, desired, s);
-                    let (mut lo, mut hi) = (0.0, h);
-                    let (mut e_lo, mut e_hi) = (error_at(&self.state), error_at(&after));
-                    let mut crossing = self.state;
-                    let mut at = 0.0;
-                    for _ in 0..60 {
-                        at = if e_hi != e_lo {
-                            (lo - e_lo * (hi - lo) / (e_hi - e_lo)).clamp(lo, hi)
-                        } else {
-                            hi
-                        };
-                        crossing = Self::rk4(c, &self.state, self.in_flight, at);
-                        let e = error_at(&crossing);
-                        if e.abs() < 1e-13 * desired.abs().max(1.0) || hi - lo < 1e-13 {
-                            break;
-                        }
-                        if e * desired > 0.0 {
-                            (lo, e_lo) = (at, e);
-                        } else {
-                            (hi, e_hi) = (at, e);
-                        }
-                    }
+            let (in_flight, agonist) = (self.in_flight, self.agonist);
+            let rk4 = |x: &BurstState, h: f64| Self::rk4(c, primary_drive, x, in_flight, agonist, h);
+            let after = rk4(&self.state, h);
+            match in_flight {
+                Some(desired) if BurstLoop::of(&after).closing(c, desired) * desired <= 0.0 => {
+                    // the latch closes within this substep: find where
+                    let (at, crossing) = latch_crossing(
+                        h,
+                        desired,
+                        &self.state,
+                        |s| rk4(&self.state, s),
+                        |s| BurstLoop::of(s).closing(c, desired),
+                    );
                     self.state = crossing;
                     self.state.omnipause = 1.0;
                     self.in_flight = None;
@@ -529,95 +715,137 @@ impl BurstGenerator {
             if step - elapsed < 1e-14 * step.max(1.0) {
                 elapsed = step;
             }
-            self.start_due(c, time + elapsed);
+            self.start_due(c, primary_drive, time + elapsed);
         }
         ended
     }
 
-    /// The drives `(N1, N2)` of the two muscles from the states, gf (eqs. B6, B9), with the
+    /// The drives `(N1, N2)` of the two muscles from the states, gf (eq. B6), with the
     /// coefficients `c` and the rest drive `primary_drive` (gf).
     pub fn drives(&self, c: &BurstCoefficients, primary_drive: f64) -> (f64, f64) {
-        let (n1, n2) = Self::lag_free_drives(c, primary_drive, &self.state);
-        let rate = Self::rates(c, &self.state, self.in_flight);
-        // the acceleration term, on the agonist of the burst's direction
-        let push = c.acceleration_gain * rate.burst;
-        let accelerate = |(n1, n2): (f64, f64)| {
-            if self.state.burst >= 0.0 {
-                ((n1 + push).max(0.0), n2)
-            } else {
-                (n1, (n2 - push).max(0.0))
-            }
-        };
-        if c.activation_lead == 0.0 {
-            return accelerate((n1, n2));
-        }
-        // dÑ/dt along the states' rates, by a central difference over ±1 µs
-        let (after1, after2) =
-            Self::lag_free_drives(c, primary_drive, &self.state.plus(&rate, LEAD_DIFFERENCE));
-        let (before1, before2) =
-            Self::lag_free_drives(c, primary_drive, &self.state.plus(&rate, -LEAD_DIFFERENCE));
-        let lead = |now: f64, after: f64, before: f64| {
-            let slope = (after - before) / (2.0 * LEAD_DIFFERENCE);
-            let tau = if slope > 0.0 {
-                c.activation
-            } else {
-                c.deactivation
-            };
-            (now + c.activation_lead * tau * slope).max(0.0)
-        };
-        accelerate((lead(n1, after1, before1), lead(n2, after2, before2)))
+        Self::drives_at(c, primary_drive, &self.state, self.in_flight, self.agonist)
     }
 
-    /// The lag-free drives `(Ñ1, Ñ2)` of eq. B6 at the states `x`, gf.
-    fn lag_free_drives(c: &BurstCoefficients, primary_drive: f64, x: &BurstState) -> (f64, f64) {
-        let (agonist, antagonist) = human_step(x.eye_position.abs(), primary_drive);
-        let (tonic1, tonic2) = if x.eye_position >= 0.0 {
-            (agonist, antagonist)
-        } else {
-            (antagonist, agonist)
+    /// The drives of eq. B6 at the states `x`, gf. In the agonist's terms (its muscle called 1,
+    /// the plant mirrored when the agonist is muscle 2): the antagonist's drive is its tonic
+    /// step with the pause; the agonist's is `a* + τ da*/dt`, where `a*` is the activation
+    /// with which the nominal plant follows the eye-position command E (given the antagonist's
+    /// model), `τ` the activation or deactivation time constant as `a*` rises or falls (the
+    /// inverse of the activation's lag), and `da*/dt` its rate along the states' rates (by a
+    /// central difference over ±[`LEAD_DIFFERENCE`]).
+    fn drives_at(
+        c: &BurstCoefficients,
+        primary_drive: f64,
+        x: &BurstState,
+        in_flight: Option<f64>,
+        agonist: f64,
+    ) -> (f64, f64) {
+        let plant = c.nominal_plant(primary_drive);
+        let sign = agonist.signum();
+        let activation = |s: &BurstState| {
+            let command = s.command(c).map(|v| sign * v);
+            agonist_activation(&plant, &command, &s.antagonist)
         };
-        // in agonist terms: the burst's direction decides which muscle pulls
-        let towards1 = x.burst >= 0.0;
-        let (tonic_ag, tonic_an) = if towards1 {
-            (tonic1, tonic2)
+        let command = x.command(c).map(|v| sign * v);
+        let antagonist = Self::antagonist_drive(c, primary_drive, &command);
+        let rate = Self::rates(c, primary_drive, x, in_flight, agonist);
+        let now = activation(x);
+        let slope = (activation(&x.plus(&rate, LEAD_DIFFERENCE))
+            - activation(&x.plus(&rate, -LEAD_DIFFERENCE)))
+            / (2.0 * LEAD_DIFFERENCE);
+        let tau = if slope > 0.0 {
+            c.activation
         } else {
-            (tonic2, tonic1)
+            c.deactivation
         };
-        let speed = x.burst.abs();
-        let slide = x.slide * x.burst.signum();
-        let slow_slide = x.slow_slide * x.burst.signum();
-        // the pause: inhibition that shuts the antagonist off smoothly, slope -k_i at rest
-        let antagonist = if tonic_an > 0.0 {
-            tonic_an * (-c.inhibition_gain * speed / tonic_an).exp()
+        let agonist_drive = (now + tau * slope).max(0.0);
+        if sign >= 0.0 {
+            (agonist_drive, antagonist)
+        } else {
+            (antagonist, agonist_drive)
+        }
+    }
+
+    /// The agonist's muscle and tendon as the plant has them when it follows the command (the
+    /// inverse of eq. B6), in the agonist's terms.
+    fn agonist_muscle(&self, c: &BurstCoefficients, primary_drive: f64) -> MuscleState {
+        let plant = c.nominal_plant(primary_drive);
+        let command = self.state.command(c).map(|v| self.agonist.signum() * v);
+        let agonist = agonist_kinematics(&plant, &command, &self.state.antagonist);
+        MuscleState {
+            activation: agonist_activation(&plant, &command, &self.state.antagonist),
+            ..agonist
+        }
+    }
+
+    /// The antagonist's drive (eq. B6), gf, for the command `[E, Ė, ...]` in the agonist's
+    /// terms: the static law's tonic drive `T` of the antagonist at E (`T−(|E|)` while the eye
+    /// is on the agonist's side, else `T+(|E|)`), shut off smoothly by the inhibitory burst,
+    /// `T exp(−k_i |Ė| / T)`.
+    fn antagonist_drive(c: &BurstCoefficients, primary_drive: f64, command: &[f64; 5]) -> f64 {
+        let (upper, lower) = human_step(command[0].abs(), primary_drive);
+        let tonic = if command[0] >= 0.0 { lower } else { upper };
+        if tonic > 0.0 {
+            tonic * (-c.inhibition_gain * command[1].abs() / tonic).exp()
         } else {
             0.0
-        };
-        let hill = 1.0 - NOMINAL_HILL_A * speed / (NOMINAL_HILL_B + speed);
-        let agonist = ((tonic_ag - tonic_an
-            + antagonist * (1.0 + NOMINAL_ECCENTRIC * speed)
-            + c.pulse_gain * speed
-            + c.slide_gain * slide
-            + c.slow_slide_gain * slow_slide)
-            / hill)
-            .max(0.0);
-        if towards1 {
-            (agonist, antagonist)
-        } else {
-            (antagonist, agonist)
         }
     }
 }
 
-/// The time step of the central difference that gives dÑ/dt in eq. B9, s.
-pub const LEAD_DIFFERENCE: f64 = 1e-6;
+/// Muscle 1's node (position, velocity; deg-eq, deg-eq/s), tendon force (g) and node
+/// acceleration (deg-eq/s², in `activation`'s place) with which the plant `plant` follows the
+/// eye trajectory `command = [θ, θ̇, θ̈, θ⁽³⁾, θ⁽⁴⁾]` (deg, deg/s, ...), given muscle 2's state
+/// `antagonist`: model.md §2 solved backwards. The globe (S1, S2) needs the net tendon force
+/// `F_t1 − F_t2 = J θ̈ + B θ̇ + K θ` with its first two derivatives; tendon 1 (S7) then sets node
+/// 1's position (through the tendon's invariant, that of the primary position), velocity and
+/// acceleration.
+fn agonist_kinematics(plant: &Parameters, command: &[f64; 5], antagonist: &MuscleState) -> MuscleState {
+    let [theta, velocity, acceleration, jerk, snap] = *command;
+    let (inertia, damping, stiffness) = (
+        plant.globe_inertia,
+        plant.globe_damping,
+        plant.globe_stiffness,
+    );
+    let tendon = plant.tendon_stiffness;
+    let net = inertia * acceleration + damping * velocity + stiffness * theta;
+    let net_rate = inertia * jerk + damping * acceleration + stiffness * velocity;
+    let net_acceleration = inertia * snap + damping * jerk + stiffness * acceleration;
+    // muscle 2 (S6, S8 with the eye on its command)
+    let model = antagonist.with_eye(command);
+    let (_, muscle_force2) = model::muscle_forces(plant, &model);
+    let node2_acceleration = (antagonist.tendon_force - muscle_force2) / plant.node_mass;
+    let force2_rate = tendon * (velocity - antagonist.node_velocity);
+    let force2_acceleration = tendon * (acceleration - node2_acceleration);
+    // tendon 1 and node 1
+    let force1 = antagonist.tendon_force + net;
+    let (invariant1, _) = plant.primary_equilibrium().tendon_invariants(plant);
+    MuscleState {
+        node: theta + (force1 - invariant1) / tendon,
+        node_velocity: velocity + (force2_rate + net_rate) / tendon,
+        tendon_force: force1,
+        activation: acceleration + (force2_acceleration + net_acceleration) / tendon,
+    }
+}
 
-/// The nominal plant's Hill constants (model.md table 4.1: A_H, b_H deg/s, k_ecc s/deg), which
-/// the motoneurons' drive for a commanded speed inverts (eq. B6).
-pub const NOMINAL_HILL_A: f64 = 1.25;
-/// See [`NOMINAL_HILL_A`].
-pub const NOMINAL_HILL_B: f64 = 1000.0;
-/// See [`NOMINAL_HILL_A`].
-pub const NOMINAL_ECCENTRIC: f64 = 3e-3;
+/// The activation of muscle 1, g, with which the plant `plant` follows the eye trajectory
+/// `command` given muscle 2's state `antagonist` ([`agonist_kinematics`]): node 1 (S3, S4)
+/// needs the muscle force `F_t1 + M s̈1`, which the activation makes through the force–length
+/// and force–velocity factors.
+pub fn agonist_activation(plant: &Parameters, command: &[f64; 5], antagonist: &MuscleState) -> f64 {
+    let node1 = agonist_kinematics(plant, command, antagonist);
+    let node1_acceleration = node1.activation;
+    let muscle_force1 = node1.tendon_force + plant.node_mass * node1_acceleration;
+    let lengthening1 = -node1.node;
+    let factor = plant.force_length(lengthening1) * plant.force_velocity(node1.node_velocity);
+    (muscle_force1 - plant.passive_force(lengthening1)
+        + plant.muscle_viscosity * node1.node_velocity)
+        / factor.max(MIN_ACTIVE_FACTOR)
+}
+
+/// The smallest force–length × force–velocity factor the inverse divides by (the concentric
+/// factor reaches 0 only at 4000 deg/s of shortening, far beyond any saccade).
+pub const MIN_ACTIVE_FACTOR: f64 = 1e-3;
 
 #[cfg(test)]
 mod tests {
@@ -627,57 +855,114 @@ mod tests {
     const N0: f64 = 20.6;
 
     fn generator() -> BurstGenerator {
-        BurstGenerator::new()
+        BurstGenerator::at_rest(&C, N0)
     }
 
     /// Runs `g` in 0.1 ms steps from `from` to `to` s.
     fn run(g: &mut BurstGenerator, from: f64, to: f64) {
         let n = ((to - from) / 1e-4).round() as usize;
         for k in 0..n {
-            g.advance(&C, from + k as f64 * 1e-4, 1e-4);
+            g.advance(&C, N0, from + k as f64 * 1e-4, 1e-4);
         }
     }
 
     #[test]
     fn at_rest_the_drives_are_the_primary_drive_and_stay() {
         let mut g = generator();
-        assert_eq!(g.drives(&C, N0), (20.6, 20.6));
+        let close = |(n1, n2): (f64, f64)| (n1 - N0).abs() < 1e-12 && (n2 - N0).abs() < 1e-12;
+        assert!(close(g.drives(&C, N0)), "{:?}", g.drives(&C, N0));
         run(&mut g, 0.0, 1.0);
-        assert_eq!(g.state, BurstState::REST);
-        assert_eq!(g.drives(&C, N0), (20.6, 20.6));
+        assert!(close(g.drives(&C, N0)), "{:?}", g.drives(&C, N0));
+        let rest = BurstState::rest(&C.nominal_plant(N0)).to_array();
+        for (a, b) in g.state.to_array().into_iter().zip(rest) {
+            assert!((a - b).abs() < 1e-12, "{a} vs {b}");
+        }
     }
 
     #[test]
-    fn fixation_is_solved_exactly() {
-        // against RK4 with 0.1 us substeps of the same linear equations, from a state just
-        // after a saccade; with equal time constants of synapse and slide (the closed form's
-        // special case) too
-        let x = BurstState {
-            eye_position: 10.2,
-            displacement: 10.2,
-            burst: 180.0,
-            slide: 300.0,
-            omnipause: 1.0,
-            slow_slide: 120.0,
+    fn the_agonist_activation_inverts_the_plant_equations() {
+        // a state of the plant off its equilibrium (tendons on the primary position's
+        // invariants), and the eye trajectory it has there: the inverse gives back muscle 1's
+        // activation
+        let plant = C.nominal_plant(N0);
+        let (invariant, _) = plant.primary_equilibrium().tendon_invariants(&plant);
+        let kt = plant.tendon_stiffness;
+        let mut z = plant.primary_equilibrium();
+        z.theta = 7.0;
+        z.theta_dot = 310.0;
+        z.tendon_force1 += 30.0;
+        z.tendon_force2 -= 8.0;
+        z.node1 = z.theta + (z.tendon_force1 - invariant) / kt;
+        z.node2 = z.theta - (z.tendon_force2 - invariant) / kt;
+        z.node1_dot = 335.0;
+        z.node2_dot = 290.0;
+        z.activation1 = 140.0;
+        z.activation2 = 4.0;
+        let drives = Drives {
+            muscle1: 150.0,
+            muscle2: 1.0,
         };
-        for c in [
-            C,
-            BurstCoefficients {
-                slide_time_constant: C.burst_time_constant,
-                ..C
-            },
-        ] {
-            for h in [1e-6, 1e-3, 0.02, 0.3] {
-                let exact = BurstGenerator::fixation(&c, &x, h);
-                let n = (h / 1e-7).round().max(1.0) as usize;
-                let mut y = x;
-                for _ in 0..n {
-                    y = BurstGenerator::rk4(&c, &y, None, h / n as f64);
-                }
-                for (a, b) in exact.to_array().into_iter().zip(y.to_array()) {
-                    assert!((a - b).abs() <= 1e-9 * (1.0 + b.abs()), "{h}: {a} vs {b}");
-                }
+        let rate = model::derivative(&plant, &z, &drives);
+        let (j, b, k) = (
+            plant.globe_inertia,
+            plant.globe_damping,
+            plant.globe_stiffness,
+        );
+        let acceleration = rate.theta_dot;
+        let jerk =
+            (rate.tendon_force1 - rate.tendon_force2 - b * acceleration - k * z.theta_dot) / j;
+        let force1_acceleration = kt * (rate.node1_dot - acceleration);
+        let force2_acceleration = kt * (acceleration - rate.node2_dot);
+        let snap = (force1_acceleration - force2_acceleration - b * jerk - k * acceleration) / j;
+        let command = [z.theta, z.theta_dot, acceleration, jerk, snap];
+        let a = agonist_activation(&plant, &command, &MuscleState::of(&z));
+        assert!((a - z.activation1).abs() < 1e-9 * z.activation1, "{a}");
+    }
+
+    /// The nominal plant driven by `g`'s drives, held over 0.1 ms steps (as a master holds
+    /// them), integrated by RK4 in 10 us substeps: its eye angle after each step, with E.
+    fn through_the_plant(g: &mut BurstGenerator, from: f64, to: f64, z: &mut PlantState) -> Vec<(f64, f64)> {
+        let plant = C.nominal_plant(N0);
+        let n = ((to - from) / 1e-4).round() as usize;
+        let mut out = Vec::with_capacity(n);
+        for k in 0..n {
+            let (n1, n2) = g.drives(&C, N0);
+            let drives = Drives {
+                muscle1: n1,
+                muscle2: n2,
+            };
+            for _ in 0..10 {
+                let h = 1e-5;
+                let f = |x: &PlantState| model::derivative(&plant, x, &drives).to_array();
+                let add = |x: &PlantState, r: &[f64; 10], h: f64| {
+                    let a = x.to_array();
+                    PlantState::from_array(std::array::from_fn(|i| a[i] + h * r[i]))
+                };
+                let k1 = f(z);
+                let k2 = f(&add(z, &k1, h / 2.0));
+                let k3 = f(&add(z, &k2, h / 2.0));
+                let k4 = f(&add(z, &k3, h));
+                let a = z.to_array();
+                *z = PlantState::from_array(std::array::from_fn(|i| {
+                    a[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+                }));
             }
+            g.advance(&C, N0, from + k as f64 * 1e-4, 1e-4);
+            out.push((z.theta, g.state.eye_position));
+        }
+        out
+    }
+
+    #[test]
+    fn the_plant_follows_the_eye_position_command() {
+        for amplitude in [1.0, 10.0, -40.0] {
+            let mut g = generator();
+            g.program(0.02, amplitude);
+            let mut z = C.nominal_plant(N0).primary_equilibrium();
+            let trace = through_the_plant(&mut g, 0.0, 0.6, &mut z);
+            let worst = trace.iter().map(|(t, e)| (t - e).abs()).fold(0.0, f64::max);
+            assert!(worst < 0.05, "{amplitude}: {worst} deg off");
+            assert!((z.theta - amplitude).abs() < 1e-4, "{amplitude}: {z:?}");
         }
     }
 
@@ -694,7 +979,7 @@ mod tests {
             // the actual end, on a 0.1 ms grid of communication points (other substeps)
             let mut t = 0.0501;
             let ended = loop {
-                if let Some(end) = g.advance(&C, t, 1e-4) {
+                if let Some(end) = g.advance(&C, N0, t, 1e-4) {
                     break end;
                 }
                 t += 1e-4;
@@ -719,10 +1004,12 @@ mod tests {
         }
         assert_eq!(c.burst_rate(-3.0), -c.burst_rate(3.0));
         assert_eq!(c.burst_rate(0.0), 0.0);
+        // half the saturated rate at e_0
+        assert!((c.burst_rate(c.error_scale) - c.burst_max / 2.0).abs() < 1e-9);
     }
 
     #[test]
-    fn a_saccade_ends_with_the_eye_position_signal_on_target_and_the_burst_gated_off() {
+    fn a_saccade_ends_with_the_command_on_target_and_the_plant_held_there() {
         for amplitude in [1.0, 10.0, 40.0] {
             let mut g = generator();
             g.program(0.05, amplitude);
@@ -735,22 +1022,33 @@ mod tests {
             assert!(g.in_flight.is_none(), "{amplitude}: the saccade ended");
             assert_eq!(g.state.omnipause, 1.0);
             let e = g.state.eye_position;
-            assert!(
-                (e - amplitude).abs() < 0.01 * amplitude,
-                "{amplitude}: E = {e}"
-            );
-            assert!(
-                g.state.burst.abs() < 1e-6,
-                "{amplitude}: B = {}",
-                g.state.burst
-            );
-            // the drives are then the tonic step of E (the slides have decayed)
-            let (agonist, antagonist) = human_step(e, 20.6);
+            assert!((e - amplitude).abs() < 1e-9, "{amplitude}: E = {e}");
+            assert!(g.state.burst.abs() < 1e-6, "{amplitude}: B = {}", g.state.burst);
+            // the antagonist is on its tonic step, and the drives hold the nominal plant on E:
+            // at its equilibrium there (the agonist's state as the inverse has it) every rate
+            // is 0
+            let (_, antagonist) = human_step(e, N0);
             let (n1, n2) = g.drives(&C, N0);
-            assert!(
-                (n1 - agonist).abs() < 1e-3 && (n2 - antagonist).abs() < 1e-3,
-                "{amplitude}: {n1} {n2} against {agonist} {antagonist}"
-            );
+            assert!((n2 - antagonist).abs() < 1e-6, "{amplitude}: {n2} vs {antagonist}");
+            let plant = C.nominal_plant(N0);
+            let agonist = g.agonist_muscle(&C, N0);
+            let m = g.state.antagonist;
+            let rest = PlantState {
+                theta: e,
+                theta_dot: 0.0,
+                node1: agonist.node,
+                node1_dot: agonist.node_velocity,
+                node2: m.node,
+                node2_dot: m.node_velocity,
+                tendon_force1: agonist.tendon_force,
+                tendon_force2: m.tendon_force,
+                activation1: n1,
+                activation2: n2,
+            };
+            let rate = model::derivative(&plant, &rest, &Drives { muscle1: n1, muscle2: n2 });
+            for (i, r) in rate.to_array().into_iter().enumerate() {
+                assert!(r.abs() < 1e-6, "{amplitude}: rate {i} is {r}");
+            }
         }
     }
 
@@ -761,13 +1059,15 @@ mod tests {
         minus.program(0.01, -20.0);
         for k in 0..2000 {
             let t = k as f64 * 1e-4;
-            plus.advance(&C, t, 1e-4);
-            minus.advance(&C, t, 1e-4);
-            let (p, m) = (plus.state.to_array(), minus.state.to_array());
-            for i in [0, 1, 2, 3, 5] {
-                assert_eq!(p[i], -m[i], "t = {t}, state {i}");
-            }
-            assert_eq!(p[4], m[4]);
+            plus.advance(&C, N0, t, 1e-4);
+            minus.advance(&C, N0, t, 1e-4);
+            let (p, m) = (plus.state, minus.state);
+            assert_eq!(p.eye_position, -m.eye_position, "t = {t}");
+            assert_eq!(p.displacement, -m.displacement, "t = {t}");
+            assert_eq!(p.burst, -m.burst, "t = {t}");
+            assert_eq!(p.premotor, m.premotor.map(|v| -v), "t = {t}");
+            assert_eq!(p.omnipause, m.omnipause);
+            assert_eq!(p.antagonist, m.antagonist, "t = {t}");
             let (n1, n2) = plus.drives(&C, N0);
             assert_eq!(minus.drives(&C, N0), (n2, n1), "t = {t}");
         }
@@ -777,14 +1077,14 @@ mod tests {
     fn drives_are_never_negative_and_the_antagonist_pauses() {
         let mut g = generator();
         g.program(0.0, 30.0);
-        let mut paused = false;
+        let mut least = f64::MAX;
         for k in 0..3000 {
-            g.advance(&C, k as f64 * 1e-4, 1e-4);
+            g.advance(&C, N0, k as f64 * 1e-4, 1e-4);
             let (n1, n2) = g.drives(&C, N0);
             assert!(n1 >= 0.0 && n2 >= 0.0, "{n1} {n2}");
-            paused |= n2 == 0.0;
+            least = least.min(n2);
         }
-        assert!(paused, "the antagonist paused");
+        assert!(least < 1e-3 * N0, "the antagonist paused: {least}");
     }
 
     #[test]
@@ -793,12 +1093,17 @@ mod tests {
         long.program(0.0123, 15.0);
         short.program(0.0123, 15.0);
         for k in 0..10 {
-            long.advance(&C, k as f64 * 1e-2, 1e-2);
+            long.advance(&C, N0, k as f64 * 1e-2, 1e-2);
         }
         run(&mut short, 0.0, 0.1);
         let (a, b) = (long.state.to_array(), short.state.to_array());
-        for i in 0..6 {
-            assert!((a[i] - b[i]).abs() < 1e-9, "state {i}: {} {}", a[i], b[i]);
+        for i in 0..STATE_COUNT {
+            assert!(
+                (a[i] - b[i]).abs() < 1e-8 * (1.0 + b[i].abs()),
+                "state {i}: {} {}",
+                a[i],
+                b[i]
+            );
         }
         assert_eq!(long.in_flight.is_some(), short.in_flight.is_some());
     }
@@ -811,10 +1116,10 @@ mod tests {
         let mut t = 0.0;
         while g.in_flight.is_some() || t == 0.0 {
             let before = *g.clone().in_flight.get_or_insert(10.0);
-            g.advance(&C, t, 1e-3);
+            g.advance(&C, N0, t, 1e-3);
             t += 1e-3;
             if g.in_flight.is_none() {
-                let closing = BurstGenerator::closing(&C, before, &g.state);
+                let closing = BurstLoop::of(&g.state).closing(&C, before);
                 assert!(closing.abs() < 1e-9, "closing signal {closing} at the end");
             }
             assert!(t < 0.5);
@@ -832,7 +1137,7 @@ mod tests {
         let mut second = None;
         for k in 200..6000 {
             let t = k as f64 * 1e-4;
-            g.advance(&C, t, 1e-4);
+            g.advance(&C, N0, t, 1e-4);
             if let Some(desired) = g.in_flight
                 && desired < 0.0
                 && second.is_none()
@@ -846,8 +1151,9 @@ mod tests {
             (desired + 30.0).abs() < 0.5,
             "from about 20 to -10 deg: {desired}"
         );
+        assert_eq!(g.agonist, -1.0, "muscle 2 pulls the second saccade");
         assert!(g.programs.is_empty());
-        assert!((g.state.eye_position + 10.0).abs() < 0.1);
+        assert!((g.state.eye_position + 10.0).abs() < 1e-6);
     }
 
     #[test]
@@ -876,7 +1182,7 @@ mod tests {
         let mut g = generator();
         g.program(1e12, 10.0);
         for k in 0..3000 {
-            g.advance(&C, 1e12 + k as f64 * 1e-4, 1e-4);
+            g.advance(&C, N0, 1e12 + k as f64 * 1e-4, 1e-4);
         }
         assert!((g.state.eye_position - 10.0).abs() < 0.2, "{:?}", g.state);
     }

@@ -131,7 +131,10 @@ impl fmi2::Model for Generator {
             command: SaccadeCommand::DEFAULT,
             target: 0.0,
             programmed_target: 0.0,
-            burst: BurstGenerator::new(),
+            burst: BurstGenerator::at_rest(
+                &SaccadeCommand::DEFAULT.human,
+                SaccadeCommand::DEFAULT.primary_drive,
+            ),
         }
     }
 
@@ -158,7 +161,7 @@ impl fmi2::Model for Generator {
             Law::Human => {
                 // the burst generator starts at rest at the primary position (where the plant
                 // starts); the amplitude saccade is its first program
-                self.burst = BurstGenerator::new();
+                self.burst = BurstGenerator::at_rest(&command.human, command.primary_drive);
                 self.programmed_target = 0.0;
                 if command.amplitude != 0.0 {
                     self.burst.program(command.onset, command.amplitude);
@@ -201,16 +204,22 @@ impl fmi2::Model for Generator {
             ));
             self.programmed_target = self.target;
         }
-        self.burst.advance(&self.command.human, time, step);
+        self.burst.advance(
+            &self.command.human,
+            self.command.primary_drive,
+            time,
+            step,
+        );
         Ok(outcome)
     }
 
-    /// Version 3: the parameters of [`SaccadeCommand`] in its order (the law as its
+    /// Version 5: the parameters of [`SaccadeCommand`] in its order (the law as its
     /// enumeration value, the coefficients of [`BurstCoefficients`] in its order), the
-    /// target and the programmed target, then the burst generator: its six states, the
+    /// target and the programmed target, then the burst generator: its states (those of
+    /// [`BurstState::to_array`], with the internal model's), the agonist (+1 or -1), the
     /// saccade in flight (a flag and ΔE), its predicted end (a flag and the time) and the
     /// programs (a count, then due time and target of each).
-    const STATE_VERSION: u32 = 4;
+    const STATE_VERSION: u32 = 5;
     const STATE_TAG: [u8; 8] = *b"OCUSGNST";
 
     fn save(&self, out: &mut StateWriter) {
@@ -242,8 +251,10 @@ impl fmi2::Model for Generator {
             in_flight,
             programs,
             ends_at,
+            agonist,
         } = burst;
         out.f64s(&state.to_array());
+        out.f64(*agonist);
         out.bool(in_flight.is_some());
         out.f64(in_flight.unwrap_or(0.0));
         out.bool(ends_at.is_some());
@@ -268,6 +279,12 @@ impl fmi2::Model for Generator {
         if !state.to_array().iter().all(|v| v.is_finite()) {
             return Err(format!(
                 "the burst generator's states {state:?} are not all finite"
+            ));
+        }
+        let agonist = input.f64()?;
+        if ![1.0, -1.0, 0.0].contains(&agonist) {
+            return Err(format!(
+                "the agonist is {agonist}: +1 (muscle 1), -1 (muscle 2) or 0 (none yet)"
             ));
         }
         let flying = input.bool()?;
@@ -310,6 +327,7 @@ impl fmi2::Model for Generator {
                 in_flight: flying.then_some(desired),
                 programs,
                 ends_at: (flying && ending).then_some(end),
+                agonist,
             },
         })
     }
@@ -407,10 +425,10 @@ mod tests {
             programmed_target: 7.0,
             ..Generator::new()
         };
-        generator.burst = BurstGenerator::new();
+        generator.burst = BurstGenerator::at_rest(&generator.command.human, 20.6);
         generator.burst.program(0.01, 5.0);
         generator.burst.program(0.5, 7.0);
-        generator.burst.advance(&generator.command.human, 0.0, 0.03);
+        generator.burst.advance(&generator.command.human, 20.6, 0.0, 0.03);
         assert!(generator.burst.in_flight.is_some());
         let mut out = StateWriter::default();
         generator.save(&mut out);

@@ -8,30 +8,19 @@ use crate::Generator;
 use crate::pulse_step::{Law, SaccadeCommand};
 
 /// GUID of this build of the interface; change it whenever the variable table changes.
-pub const GUID: &str = "{8f1d2a64-3b7e-4c95-a0d8-6e2f9b41c7a3}";
+pub const GUID: &str = "{8f1d2a64-3b7e-4c95-a0d8-6e2f9b41c7a4}";
 
 use oculomotor_units::{types, units};
 
 /// UnitDefinitions (the same names and factors as the plant's).
-pub static UNITS: [Unit; 7] = [
+pub static UNITS: [Unit; 6] = [
     units::ONE,
     units::SECOND,
     units::DEG,
     units::DEG_PER_S,
     units::GF,
     GF_S_PER_DEG,
-    GF_S2_PER_DEG,
 ];
-
-/// Gram-force per degree per second squared: drive per commanded eye acceleration.
-pub const GF_S2_PER_DEG: Unit = Unit::new(
-    "gf.s2/deg",
-    1,
-    1,
-    0,
-    -1,
-    oculomotor_units::GRAM_FORCE / oculomotor_units::DEGREE,
-);
 
 /// Gram-force per degree per second: drive per commanded eye speed (the human law's gains).
 pub const GF_S_PER_DEG: Unit = Unit::new(
@@ -59,14 +48,13 @@ pub const LAW: SimpleType = SimpleType::enumeration(
 );
 
 /// TypeDefinitions.
-pub static TYPES: [SimpleType; 8] = [
+pub static TYPES: [SimpleType; 7] = [
     types::ANGLE,
     types::ANGULAR_VELOCITY,
     types::FORCE,
     types::TIME,
     types::DIMENSIONLESS,
     SimpleType::new("DrivePerVelocity", "DrivePerVelocity", "gf.s/deg"),
-    SimpleType::new("DrivePerAcceleration", "DrivePerAcceleration", "gf.s2/deg"),
     LAW,
 ];
 
@@ -77,7 +65,7 @@ use fmi2::declare::{calculated_parameter, input, output, parameter};
 const C: SaccadeCommand = SaccadeCommand::DEFAULT;
 
 /// Number of variables.
-pub const VARIABLE_COUNT: usize = 40;
+pub const VARIABLE_COUNT: usize = 35;
 
 /// ModelVariables, in document order.
 pub static VARIABLES: [Variable<Generator>; VARIABLE_COUNT] = [
@@ -253,7 +241,7 @@ pub static VARIABLES: [Variable<Generator>; VARIABLE_COUNT] = [
         "human_error_scale",
         121,
         Fixed,
-        "Human law (eq. B1): motor error e_0 at which the burst reaches half its saturated rate, g(e) = B_max |e| / (|e| + e_0)",
+        "Human law (eq. B1): motor error e_0 at which the burst reaches half its saturated rate, g(e) = B_max |e|^p / (|e|^p + e_0^p)",
     )
     .real(
         "Angle",
@@ -263,10 +251,23 @@ pub static VARIABLES: [Variable<Generator>; VARIABLE_COUNT] = [
         |g, v| g.command.human.error_scale = v,
     ),
     parameter(
+        "human_burst_exponent",
+        135,
+        Fixed,
+        "Human law (eq. B1): the exponent p of the burst's rate in the motor error",
+    )
+    .real(
+        "Dimensionless",
+        C.human.burst_exponent,
+        Bound::Range(0.1, 4.0),
+        |g: &Generator| g.command.human.burst_exponent,
+        |g, v| g.command.human.burst_exponent = v,
+    ),
+    parameter(
         "human_burst_time_constant",
         122,
         Fixed,
-        "Human law (eq. B2): time constant tau_b of the burst's synapse on the motoneurons",
+        "Human law (eq. B2): time constant tau_b of the burst neurons' synapse",
     )
     .real(
         "Time",
@@ -276,49 +277,23 @@ pub static VARIABLES: [Variable<Generator>; VARIABLE_COUNT] = [
         |g, v| g.command.human.burst_time_constant = v,
     ),
     parameter(
-        "human_pulse_gain",
-        123,
+        "human_premotor_time_constant",
+        136,
         Fixed,
-        "Human law (eq. B6): agonist drive per commanded speed (the pulse), before the Hill factor",
-    )
-    .real(
-        "DrivePerVelocity",
-        C.human.pulse_gain,
-        Bound::NonNegative,
-        |g: &Generator| g.command.human.pulse_gain,
-        |g, v| g.command.human.pulse_gain = v,
-    ),
-    parameter(
-        "human_slide_gain",
-        124,
-        Fixed,
-        "Human law (eq. B6): drive per unit of the slide L (pulse-slide-step, Optican & Miles 1985)",
-    )
-    .real(
-        "DrivePerVelocity",
-        C.human.slide_gain,
-        Bound::Finite,
-        |g: &Generator| g.command.human.slide_gain,
-        |g, v| g.command.human.slide_gain = v,
-    ),
-    parameter(
-        "human_slide_time_constant",
-        125,
-        Fixed,
-        "Human law (eq. B5): time constant tau_s of the slide",
+        "Human law (eq. B4): time constant tau_f of each of the three synapses from the burst to the motoneurons",
     )
     .real(
         "Time",
-        C.human.slide_time_constant,
+        C.human.premotor_time_constant,
         Bound::Positive,
-        |g: &Generator| g.command.human.slide_time_constant,
-        |g, v| g.command.human.slide_time_constant = v,
+        |g: &Generator| g.command.human.premotor_time_constant,
+        |g, v| g.command.human.premotor_time_constant = v,
     ),
     parameter(
         "human_inhibition_gain",
         126,
         Fixed,
-        "Human law (eq. B6): antagonist inhibition per commanded speed: the pause T_an exp(-human_inhibition_gain |B| / T_an)",
+        "Human law (eq. B6): antagonist inhibition per commanded speed: the pause T_an exp(-human_inhibition_gain |dE/dt| / T_an)",
     )
     .real(
         "DrivePerVelocity",
@@ -331,7 +306,7 @@ pub static VARIABLES: [Variable<Generator>; VARIABLE_COUNT] = [
         "human_tau_act",
         127,
         Fixed,
-        "Human law: activation time constant of both muscles, whatever the amplitude and direction (the plant's tau1_act, tau2_act)",
+        "Human law: activation time constant of both muscles, whatever the amplitude and direction (the plant's tau1_act, tau2_act, and the internal model's)",
     )
     .real(
         "Time",
@@ -344,7 +319,7 @@ pub static VARIABLES: [Variable<Generator>; VARIABLE_COUNT] = [
         "human_tau_deact",
         128,
         Fixed,
-        "Human law: deactivation time constant of both muscles (the plant's tau1_deact, tau2_deact)",
+        "Human law: deactivation time constant of both muscles (the plant's tau1_deact, tau2_deact, and the internal model's)",
     )
     .real(
         "Time",
@@ -370,7 +345,7 @@ pub static VARIABLES: [Variable<Generator>; VARIABLE_COUNT] = [
         "human_release_time_constant",
         130,
         Fixed,
-        "Human law (eq. B8): time constant tau_p of the omnipause neurons' release at the start of a saccade",
+        "Human law (eq. B9): time constant tau_p of the omnipause neurons' release at the start of a saccade",
     )
     .real(
         "Time",
@@ -378,58 +353,6 @@ pub static VARIABLES: [Variable<Generator>; VARIABLE_COUNT] = [
         Bound::Positive,
         |g: &Generator| g.command.human.release_time_constant,
         |g, v| g.command.human.release_time_constant = v,
-    ),
-    parameter(
-        "human_activation_lead",
-        131,
-        Fixed,
-        "Human law (eq. B9): the fraction kappa of the muscles' activation lag that the motoneurons lead by",
-    )
-    .real(
-        "Dimensionless",
-        C.human.activation_lead,
-        Bound::Range(0.0, 1.0),
-        |g: &Generator| g.command.human.activation_lead,
-        |g, v| g.command.human.activation_lead = v,
-    ),
-    parameter(
-        "human_acceleration_gain",
-        132,
-        Fixed,
-        "Human law (eq. B9): agonist drive k_a per commanded acceleration dB/dt (pushes while the burst rises, brakes while it falls)",
-    )
-    .real(
-        "DrivePerAcceleration",
-        C.human.acceleration_gain,
-        Bound::Finite,
-        |g: &Generator| g.command.human.acceleration_gain,
-        |g, v| g.command.human.acceleration_gain = v,
-    ),
-    parameter(
-        "human_slow_slide_gain",
-        133,
-        Fixed,
-        "Human law (eq. B6): drive per unit of the slow slide S",
-    )
-    .real(
-        "DrivePerVelocity",
-        C.human.slow_slide_gain,
-        Bound::Finite,
-        |g: &Generator| g.command.human.slow_slide_gain,
-        |g, v| g.command.human.slow_slide_gain = v,
-    ),
-    parameter(
-        "human_slow_slide_time_constant",
-        134,
-        Fixed,
-        "Human law (eq. B10): time constant tau_S of the slow slide",
-    )
-    .real(
-        "Time",
-        C.human.slow_slide_time_constant,
-        Bound::Positive,
-        |g: &Generator| g.command.human.slow_slide_time_constant,
-        |g, v| g.command.human.slow_slide_time_constant = v,
     ),
     calculated_parameter(
         "tau1_act",
