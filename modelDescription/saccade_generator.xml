@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="saccade_generator" guid="{8f1d2a64-3b7e-4c95-a0d8-6e2f9b41c7a3}" description="Saccade generator: neural drives N1, N2 of the eye plant&apos;s two recti, from the seed&apos;s pulse-step (Martin &amp; Schovanec 1998, docs/model.md 4.2) or a burst generator in a local feedback loop (law = human, docs/human-saccades.md) that follows the input target" version="0.1.0" license="MIT OR Apache-2.0" generationTool="oculomotor-fmu fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="saccade_generator" guid="{8f1d2a64-3b7e-4c95-a0d8-6e2f9b41c7a4}" description="Saccade generator: neural drives N1, N2 of the eye plant&apos;s two recti, from the seed&apos;s pulse-step (Martin &amp; Schovanec 1998, docs/model.md 4.2) or a burst generator in a local feedback loop (law = human, docs/human-saccades.md) that follows the input target" version="0.1.0" license="MIT OR Apache-2.0" generationTool="oculomotor-fmu fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="saccade_generator" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -20,9 +20,6 @@
     <Unit name="gf.s/deg">
       <BaseUnit kg="1" m="1" s="-1" rad="-1" factor="0.5618796561619688"/>
     </Unit>
-    <Unit name="gf.s2/deg">
-      <BaseUnit kg="1" m="1" rad="-1" factor="0.5618796561619688"/>
-    </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
     <SimpleType name="Angle">
@@ -42,9 +39,6 @@
     </SimpleType>
     <SimpleType name="DrivePerVelocity">
       <Real quantity="DrivePerVelocity" unit="gf.s/deg"/>
-    </SimpleType>
-    <SimpleType name="DrivePerAcceleration">
-      <Real quantity="DrivePerAcceleration" unit="gf.s2/deg"/>
     </SimpleType>
     <SimpleType name="Law">
       <Enumeration>
@@ -128,97 +122,77 @@
     </ScalarVariable>
     <!-- index 17 -->
     <ScalarVariable name="human_burst_max" valueReference="120" description="Human law (docs/human-saccades.md eq. B1): the burst&apos;s saturated rate B_max, as the eye velocity it commands" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="AngularVelocity" unit="deg/s" start="605.8" min="5e-324"/>
+      <Real declaredType="AngularVelocity" unit="deg/s" start="522.3" min="5e-324"/>
     </ScalarVariable>
     <!-- index 18 -->
-    <ScalarVariable name="human_error_scale" valueReference="121" description="Human law (eq. B1): motor error e_0 at which the burst reaches half its saturated rate, g(e) = B_max |e| / (|e| + e_0)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Angle" unit="deg" start="1.738" min="5e-324"/>
+    <ScalarVariable name="human_error_scale" valueReference="121" description="Human law (eq. B1): motor error e_0 at which the burst reaches half its saturated rate, g(e) = B_max |e|^p / (|e|^p + e_0^p)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Angle" unit="deg" start="1.37" min="5e-324"/>
     </ScalarVariable>
     <!-- index 19 -->
-    <ScalarVariable name="human_burst_time_constant" valueReference="122" description="Human law (eq. B2): time constant tau_b of the burst&apos;s synapse on the motoneurons" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Time" unit="s" start="0.001573" min="5e-324"/>
+    <ScalarVariable name="human_burst_exponent" valueReference="135" description="Human law (eq. B1): the exponent p of the burst&apos;s rate in the motor error" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Dimensionless" unit="1" start="0.8949" min="0.1" max="4.0"/>
     </ScalarVariable>
     <!-- index 20 -->
-    <ScalarVariable name="human_pulse_gain" valueReference="123" description="Human law (eq. B6): agonist drive per commanded speed (the pulse), before the Hill factor" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="DrivePerVelocity" unit="gf.s/deg" start="0.1465" min="0.0"/>
+    <ScalarVariable name="human_burst_time_constant" valueReference="122" description="Human law (eq. B2): time constant tau_b of the burst neurons&apos; synapse" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Time" unit="s" start="0.001143" min="5e-324"/>
     </ScalarVariable>
     <!-- index 21 -->
-    <ScalarVariable name="human_slide_gain" valueReference="124" description="Human law (eq. B6): drive per unit of the slide L (pulse-slide-step, Optican &amp; Miles 1985)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="DrivePerVelocity" unit="gf.s/deg" start="0.009594"/>
+    <ScalarVariable name="human_premotor_time_constant" valueReference="136" description="Human law (eq. B4): time constant tau_f of each of the three synapses from the burst to the motoneurons" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Time" unit="s" start="0.001577" min="5e-324"/>
     </ScalarVariable>
     <!-- index 22 -->
-    <ScalarVariable name="human_slide_time_constant" valueReference="125" description="Human law (eq. B5): time constant tau_s of the slide" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Time" unit="s" start="0.04637" min="5e-324"/>
+    <ScalarVariable name="human_inhibition_gain" valueReference="126" description="Human law (eq. B6): antagonist inhibition per commanded speed: the pause T_an exp(-human_inhibition_gain |dE/dt| / T_an)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="DrivePerVelocity" unit="gf.s/deg" start="0.2419" min="0.0"/>
     </ScalarVariable>
     <!-- index 23 -->
-    <ScalarVariable name="human_inhibition_gain" valueReference="126" description="Human law (eq. B6): antagonist inhibition per commanded speed: the pause T_an exp(-human_inhibition_gain |B| / T_an)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="DrivePerVelocity" unit="gf.s/deg" start="0.2117" min="0.0"/>
+    <ScalarVariable name="human_tau_act" valueReference="127" description="Human law: activation time constant of both muscles, whatever the amplitude and direction (the plant&apos;s tau1_act, tau2_act, and the internal model&apos;s)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Time" unit="s" start="0.01042" min="5e-324"/>
     </ScalarVariable>
     <!-- index 24 -->
-    <ScalarVariable name="human_tau_act" valueReference="127" description="Human law: activation time constant of both muscles, whatever the amplitude and direction (the plant&apos;s tau1_act, tau2_act)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Time" unit="s" start="0.01225" min="5e-324"/>
+    <ScalarVariable name="human_tau_deact" valueReference="128" description="Human law: deactivation time constant of both muscles (the plant&apos;s tau1_deact, tau2_deact, and the internal model&apos;s)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Time" unit="s" start="0.001789" min="5e-324"/>
     </ScalarVariable>
     <!-- index 25 -->
-    <ScalarVariable name="human_tau_deact" valueReference="128" description="Human law: deactivation time constant of both muscles (the plant&apos;s tau1_deact, tau2_deact)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Time" unit="s" start="0.003276" min="5e-324"/>
-    </ScalarVariable>
-    <!-- index 26 -->
     <ScalarVariable name="human_latch_lead" valueReference="129" description="Human law (eq. B7): the omnipause neurons resume when the motor error falls to human_latch_lead tau_b B" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Dimensionless" unit="1" start="1.0" min="0.0" max="2.0"/>
     </ScalarVariable>
+    <!-- index 26 -->
+    <ScalarVariable name="human_release_time_constant" valueReference="130" description="Human law (eq. B9): time constant tau_p of the omnipause neurons&apos; release at the start of a saccade" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Time" unit="s" start="0.005199" min="5e-324"/>
+    </ScalarVariable>
     <!-- index 27 -->
-    <ScalarVariable name="human_release_time_constant" valueReference="130" description="Human law (eq. B8): time constant tau_p of the omnipause neurons&apos; release at the start of a saccade" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Time" unit="s" start="0.006667" min="5e-324"/>
-    </ScalarVariable>
-    <!-- index 28 -->
-    <ScalarVariable name="human_activation_lead" valueReference="131" description="Human law (eq. B9): the fraction kappa of the muscles&apos; activation lag that the motoneurons lead by" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Dimensionless" unit="1" start="1.0" min="0.0" max="1.0"/>
-    </ScalarVariable>
-    <!-- index 29 -->
-    <ScalarVariable name="human_acceleration_gain" valueReference="132" description="Human law (eq. B9): agonist drive k_a per commanded acceleration dB/dt (pushes while the burst rises, brakes while it falls)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="DrivePerAcceleration" unit="gf.s2/deg" start="0.0007332"/>
-    </ScalarVariable>
-    <!-- index 30 -->
-    <ScalarVariable name="human_slow_slide_gain" valueReference="133" description="Human law (eq. B6): drive per unit of the slow slide S" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="DrivePerVelocity" unit="gf.s/deg" start="0.01946"/>
-    </ScalarVariable>
-    <!-- index 31 -->
-    <ScalarVariable name="human_slow_slide_time_constant" valueReference="134" description="Human law (eq. B10): time constant tau_S of the slow slide" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Time" unit="s" start="0.121" min="5e-324"/>
-    </ScalarVariable>
-    <!-- index 32 -->
     <ScalarVariable name="tau1_act" valueReference="200" description="Plant time constant: bind to the plant&apos;s tau1_act (seed law, per saccade: (11.7 - 0.2|A|) ms if muscle 1 is the agonist, else 1.9 ms; human law: human_tau_act)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Time" unit="s"/>
     </ScalarVariable>
-    <!-- index 33 -->
+    <!-- index 28 -->
     <ScalarVariable name="tau1_deact" valueReference="201" description="Plant time constant: bind to the plant&apos;s tau1_deact (seed law: 2.0 ms agonist, 2.4 ms antagonist; human law: human_tau_deact)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Time" unit="s"/>
     </ScalarVariable>
-    <!-- index 34 -->
+    <!-- index 29 -->
     <ScalarVariable name="tau2_act" valueReference="202" description="Plant time constant: bind to the plant&apos;s tau2_act (seed law, per saccade: (11.7 - 0.2|A|) ms if muscle 2 is the agonist, else 1.9 ms; human law: human_tau_act)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Time" unit="s"/>
     </ScalarVariable>
-    <!-- index 35 -->
+    <!-- index 30 -->
     <ScalarVariable name="tau2_deact" valueReference="203" description="Plant time constant: bind to the plant&apos;s tau2_deact (seed law: 2.0 ms agonist, 2.4 ms antagonist; human law: human_tau_deact)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Time" unit="s"/>
     </ScalarVariable>
-    <!-- index 36 -->
+    <!-- index 31 -->
     <ScalarVariable name="pulse_height" valueReference="210" description="Seed law: agonist pulse height in force (after the cap)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Force" unit="gf"/>
     </ScalarVariable>
-    <!-- index 37 -->
+    <!-- index 32 -->
     <ScalarVariable name="pulse_duration" valueReference="211" description="Seed law: agonist pulse width T1" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Time" unit="s"/>
     </ScalarVariable>
-    <!-- index 38 -->
+    <!-- index 33 -->
     <ScalarVariable name="pause_duration" valueReference="212" description="Seed law: antagonist pause T2 = T1 + 6 ms" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Time" unit="s"/>
     </ScalarVariable>
-    <!-- index 39 -->
+    <!-- index 34 -->
     <ScalarVariable name="agonist_step" valueReference="213" description="Seed law: agonist drive after the pulse" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Force" unit="gf"/>
     </ScalarVariable>
-    <!-- index 40 -->
+    <!-- index 35 -->
     <ScalarVariable name="antagonist_step" valueReference="214" description="Seed law: antagonist drive after the pause (the plant uses max(N, 0))" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Force" unit="gf"/>
     </ScalarVariable>
@@ -241,15 +215,15 @@
       <Unknown index="6"/>
       <Unknown index="7"/>
       <Unknown index="8"/>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
       <Unknown index="32"/>
       <Unknown index="33"/>
       <Unknown index="34"/>
       <Unknown index="35"/>
-      <Unknown index="36"/>
-      <Unknown index="37"/>
-      <Unknown index="38"/>
-      <Unknown index="39"/>
-      <Unknown index="40"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
