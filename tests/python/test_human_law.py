@@ -72,16 +72,18 @@ def measure(r, amplitude):
     change = np.abs(acceleration[per_ms:] - acceleration[:-per_ms])
     landing = float(np.interp(m["t_end"], t, theta))
     window = (t >= m["t_end"]) & (t <= m["t_end"] + 0.2)
+    at_end = float(np.interp(m["t_end"] + 0.2, t, theta))
     return {**m,
             "skewness": (m["t_peak"] - m["t_start"]) / m["duration"],
             "duration30": crossing_duration(t, speed, 30.0),
             "fall": (t50 - t90) / m["duration"],
             "jerk": float(change.max() / np.abs(acceleration).max()),
             "landing": landing,
-            "drift": float(np.interp(m["t_end"] + 0.2, t, theta)) - landing,
+            "drift": at_end - landing,
             # the strict reading of the drift target: the largest excursion from where the eye
-            # landed at any time of the 200 ms after the saccade, not only at its end
-            "excursion": float(np.max(np.abs(theta[window] - landing))),
+            # landed at any time of the 200 ms after the saccade (its samples and its end), not
+            # only at its end
+            "excursion": float(np.max(np.abs(np.append(theta[window], at_end) - landing))),
             # how far the eye goes beyond the target at any time of the run
             "overshoot": float(np.max(np.sign(amplitude) * theta)) - abs(amplitude)}
 
@@ -184,19 +186,11 @@ def test_skewness_about_045_for_short_saccades_falling_with_duration(sweep):
 
 #: Where the shipped law misses the issue's landing and drift targets (docs/human-saccades.md,
 #: "Where the law departs"): such tests are expected to fail, and fail the run when they pass.
-#: The refit of issue 14 lands every amplitude of 1-40 deg within 5 %, and θ(t_end + 0.2 s) is
-#: within 0.1 deg of θ(t_end) at each; but within the window the eye moves by more than 0.1 deg
-#: (it swings back by up to 0.38 deg at 2-7 deg, moves on by up to 0.47 deg at 40 deg) and it
-#: overshoots the target by more than 1 % (up to 1.42 deg at 35-40 deg).
+#: The law whose motoneurons invert the plant meets both at every amplitude (the earlier law
+#: moved by up to 0.47 deg within the window and overshot by up to 1.42 deg).
 LANDING_DEPARTURES: dict[int, str] = {}
-DRIFT_DEPARTURES: dict[int, str] = {
-    a: "the eye moves by more than 0.1 deg within the 200 ms after the saccade "
-       "(docs/human-saccades.md, 'Where the law departs')"
-    for a in [*range(1, 11), *range(14, 41)]}
-OVERSHOOT_DEPARTURES: dict[int, str] = {
-    a: "the eye overshoots the target by more than min(1 % of A, 0.25 deg) after the saccade "
-       "(docs/human-saccades.md, 'Where the law departs')"
-    for a in range(2, 41)}
+DRIFT_DEPARTURES: dict[int, str] = {}
+OVERSHOOT_DEPARTURES: dict[int, str] = {}
 
 
 def departing(amplitudes, departures):
