@@ -262,7 +262,13 @@ impl BurstState {
             c3,
             self.omnipause,
         ];
-        std::array::from_fn(|i| if i < head.len() { head[i] } else { z[i - head.len()] })
+        std::array::from_fn(|i| {
+            if i < head.len() {
+                head[i]
+            } else {
+                z[i - head.len()]
+            }
+        })
     }
 
     /// Inverse of [`BurstState::to_array`].
@@ -416,7 +422,8 @@ impl BurstLoop {
         let k2 = self.plus(&k1, h / 2.0).rates(c, in_flight);
         let k3 = self.plus(&k2, h / 2.0).rates(c, in_flight);
         let k4 = self.plus(&k3, h).rates(c, in_flight);
-        let step = |x: f64, a: f64, b: f64, c: f64, d: f64| x + h / 6.0 * (a + 2.0 * b + 2.0 * c + d);
+        let step =
+            |x: f64, a: f64, b: f64, c: f64, d: f64| x + h / 6.0 * (a + 2.0 * b + 2.0 * c + d);
         BurstLoop {
             displacement: step(
                 self.displacement,
@@ -688,7 +695,8 @@ impl BurstGenerator {
                 h = step - elapsed;
             }
             let (in_flight, agonist) = (self.in_flight, self.agonist);
-            let rk4 = |x: &BurstState, h: f64| Self::rk4(c, primary_drive, x, in_flight, agonist, h);
+            let rk4 =
+                |x: &BurstState, h: f64| Self::rk4(c, primary_drive, x, in_flight, agonist, h);
             let after = rk4(&self.state, h);
             match in_flight {
                 Some(desired) if BurstLoop::of(&after).closing(c, desired) * desired <= 0.0 => {
@@ -800,7 +808,11 @@ impl BurstGenerator {
 /// `F_t1 − F_t2 = J θ̈ + B θ̇ + K θ` with its first two derivatives; tendon 1 (S7) then sets node
 /// 1's position (through the tendon's invariant, that of the primary position), velocity and
 /// acceleration.
-fn agonist_kinematics(plant: &Parameters, command: &[f64; 5], antagonist: &MuscleState) -> MuscleState {
+fn agonist_kinematics(
+    plant: &Parameters,
+    command: &[f64; 5],
+    antagonist: &MuscleState,
+) -> MuscleState {
     let [theta, velocity, acceleration, jerk, snap] = *command;
     let (inertia, damping, stiffness) = (
         plant.globe_inertia,
@@ -921,7 +933,12 @@ mod tests {
 
     /// The nominal plant driven by `g`'s drives, held over 0.1 ms steps (as a master holds
     /// them), integrated by RK4 in 10 us substeps: its eye angle after each step, with E.
-    fn through_the_plant(g: &mut BurstGenerator, from: f64, to: f64, z: &mut PlantState) -> Vec<(f64, f64)> {
+    fn through_the_plant(
+        g: &mut BurstGenerator,
+        from: f64,
+        to: f64,
+        z: &mut PlantState,
+    ) -> Vec<(f64, f64)> {
         let plant = C.nominal_plant(N0);
         let n = ((to - from) / 1e-4).round() as usize;
         let mut out = Vec::with_capacity(n);
@@ -1023,13 +1040,20 @@ mod tests {
             assert_eq!(g.state.omnipause, 1.0);
             let e = g.state.eye_position;
             assert!((e - amplitude).abs() < 1e-9, "{amplitude}: E = {e}");
-            assert!(g.state.burst.abs() < 1e-6, "{amplitude}: B = {}", g.state.burst);
+            assert!(
+                g.state.burst.abs() < 1e-6,
+                "{amplitude}: B = {}",
+                g.state.burst
+            );
             // the antagonist is on its tonic step, and the drives hold the nominal plant on E:
             // at its equilibrium there (the agonist's state as the inverse has it) every rate
             // is 0
             let (_, antagonist) = human_step(e, N0);
             let (n1, n2) = g.drives(&C, N0);
-            assert!((n2 - antagonist).abs() < 1e-6, "{amplitude}: {n2} vs {antagonist}");
+            assert!(
+                (n2 - antagonist).abs() < 1e-6,
+                "{amplitude}: {n2} vs {antagonist}"
+            );
             let plant = C.nominal_plant(N0);
             let agonist = g.agonist_muscle(&C, N0);
             let m = g.state.antagonist;
@@ -1045,7 +1069,14 @@ mod tests {
                 activation1: n1,
                 activation2: n2,
             };
-            let rate = model::derivative(&plant, &rest, &Drives { muscle1: n1, muscle2: n2 });
+            let rate = model::derivative(
+                &plant,
+                &rest,
+                &Drives {
+                    muscle1: n1,
+                    muscle2: n2,
+                },
+            );
             for (i, r) in rate.to_array().into_iter().enumerate() {
                 assert!(r.abs() < 1e-6, "{amplitude}: rate {i} is {r}");
             }

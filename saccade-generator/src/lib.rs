@@ -204,12 +204,8 @@ impl fmi2::Model for Generator {
             ));
             self.programmed_target = self.target;
         }
-        self.burst.advance(
-            &self.command.human,
-            self.command.primary_drive,
-            time,
-            step,
-        );
+        self.burst
+            .advance(&self.command.human, self.command.primary_drive, time, step);
         Ok(outcome)
     }
 
@@ -428,7 +424,9 @@ mod tests {
         generator.burst = BurstGenerator::at_rest(&generator.command.human, 20.6);
         generator.burst.program(0.01, 5.0);
         generator.burst.program(0.5, 7.0);
-        generator.burst.advance(&generator.command.human, 20.6, 0.0, 0.03);
+        generator
+            .burst
+            .advance(&generator.command.human, 20.6, 0.0, 0.03);
         assert!(generator.burst.in_flight.is_some());
         let mut out = StateWriter::default();
         generator.save(&mut out);
