@@ -841,7 +841,7 @@ fn agonist_kinematics(
 }
 
 /// The activation of muscle 1, g, with which the plant `plant` follows the eye trajectory
-/// `command` given muscle 2's state `antagonist` ([`agonist_kinematics`]): node 1 (S3, S4)
+/// `command` given muscle 2's state `antagonist` (through `agonist_kinematics`): node 1 (S3, S4)
 /// needs the muscle force `F_t1 + M s̈1`, which the activation makes through the force–length
 /// and force–velocity factors.
 pub fn agonist_activation(plant: &Parameters, command: &[f64; 5], antagonist: &MuscleState) -> f64 {
