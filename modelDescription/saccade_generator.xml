@@ -122,35 +122,35 @@
     </ScalarVariable>
     <!-- index 17 -->
     <ScalarVariable name="human_burst_max" valueReference="120" description="Human law (docs/human-saccades.md eq. B1): the burst&apos;s saturated rate B_max, as the eye velocity it commands" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="AngularVelocity" unit="deg/s" start="522.3" min="5e-324"/>
+      <Real declaredType="AngularVelocity" unit="deg/s" start="513.3" min="5e-324"/>
     </ScalarVariable>
     <!-- index 18 -->
     <ScalarVariable name="human_error_scale" valueReference="121" description="Human law (eq. B1): motor error e_0 at which the burst reaches half its saturated rate, g(e) = B_max |e|^p / (|e|^p + e_0^p)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Angle" unit="deg" start="1.37" min="5e-324"/>
+      <Real declaredType="Angle" unit="deg" start="1.267" min="5e-324"/>
     </ScalarVariable>
     <!-- index 19 -->
     <ScalarVariable name="human_burst_exponent" valueReference="135" description="Human law (eq. B1): the exponent p of the burst&apos;s rate in the motor error" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Dimensionless" unit="1" start="0.8949" min="0.1" max="4.0"/>
+      <Real declaredType="Dimensionless" unit="1" start="0.9663" min="0.1" max="4.0"/>
     </ScalarVariable>
     <!-- index 20 -->
     <ScalarVariable name="human_burst_time_constant" valueReference="122" description="Human law (eq. B2): time constant tau_b of the burst neurons&apos; synapse" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Time" unit="s" start="0.001143" min="5e-324"/>
+      <Real declaredType="Time" unit="s" start="0.001188" min="5e-324"/>
     </ScalarVariable>
     <!-- index 21 -->
     <ScalarVariable name="human_premotor_time_constant" valueReference="136" description="Human law (eq. B4): time constant tau_f of each of the three synapses from the burst to the motoneurons" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Time" unit="s" start="0.001577" min="5e-324"/>
+      <Real declaredType="Time" unit="s" start="0.001562" min="5e-324"/>
     </ScalarVariable>
     <!-- index 22 -->
     <ScalarVariable name="human_inhibition_gain" valueReference="126" description="Human law (eq. B6): antagonist inhibition per commanded speed: the pause T_an exp(-human_inhibition_gain |dE/dt| / T_an)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="DrivePerVelocity" unit="gf.s/deg" start="0.2419" min="0.0"/>
+      <Real declaredType="DrivePerVelocity" unit="gf.s/deg" start="0.2472" min="0.0"/>
     </ScalarVariable>
     <!-- index 23 -->
     <ScalarVariable name="human_tau_act" valueReference="127" description="Human law: activation time constant of both muscles, whatever the amplitude and direction (the plant&apos;s tau1_act, tau2_act, and the internal model&apos;s)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Time" unit="s" start="0.01042" min="5e-324"/>
+      <Real declaredType="Time" unit="s" start="0.01094" min="5e-324"/>
     </ScalarVariable>
     <!-- index 24 -->
     <ScalarVariable name="human_tau_deact" valueReference="128" description="Human law: deactivation time constant of both muscles (the plant&apos;s tau1_deact, tau2_deact, and the internal model&apos;s)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Time" unit="s" start="0.001789" min="5e-324"/>
+      <Real declaredType="Time" unit="s" start="0.00176" min="5e-324"/>
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable name="human_latch_lead" valueReference="129" description="Human law (eq. B7): the omnipause neurons resume when the motor error falls to human_latch_lead tau_b B" causality="parameter" variability="fixed" initial="exact">
@@ -158,7 +158,7 @@
     </ScalarVariable>
     <!-- index 26 -->
     <ScalarVariable name="human_release_time_constant" valueReference="130" description="Human law (eq. B9): time constant tau_p of the omnipause neurons&apos; release at the start of a saccade" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Time" unit="s" start="0.005199" min="5e-324"/>
+      <Real declaredType="Time" unit="s" start="0.005124" min="5e-324"/>
     </ScalarVariable>
     <!-- index 27 -->
     <ScalarVariable name="tau1_act" valueReference="200" description="Plant time constant: bind to the plant&apos;s tau1_act (seed law, per saccade: (11.7 - 0.2|A|) ms if muscle 1 is the agonist, else 1.9 ms; human law: human_tau_act)" causality="calculatedParameter" variability="fixed" initial="calculated">

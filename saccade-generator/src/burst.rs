@@ -60,16 +60,16 @@ pub struct BurstCoefficients {
 impl BurstCoefficients {
     /// The shipped coefficients (docs/human-saccades.md: fitted through the FMUs).
     pub const FITTED: BurstCoefficients = BurstCoefficients {
-        burst_max: 522.3,
-        error_scale: 1.370,
-        burst_exponent: 0.8949,
-        burst_time_constant: 0.001143,
-        premotor_time_constant: 0.001577,
-        inhibition_gain: 0.2419,
-        activation: 0.01042,
-        deactivation: 0.001789,
+        burst_max: 513.3,
+        error_scale: 1.267,
+        burst_exponent: 0.9663,
+        burst_time_constant: 0.001188,
+        premotor_time_constant: 0.001562,
+        inhibition_gain: 0.2472,
+        activation: 0.01094,
+        deactivation: 0.00176,
         latch_lead: 1.0,
-        release_time_constant: 0.005199,
+        release_time_constant: 0.005124,
     };
 
     /// The number of coefficients.
