@@ -321,10 +321,10 @@ pub const MAX_PROGRAMS: usize = 64;
 /// (during a saccade and until they are [`QUIET`] after it), s.
 pub const SUBSTEP: f64 = 2e-5;
 
-/// Largest integration substep once they are quiet (fixation), s: the internal model then moves
-/// only with its slow modes (the fastest, the muscle nodes', has a time constant of 0.22 ms, well
-/// inside RK4's stability at this step).
-pub const FIXATION_SUBSTEP: f64 = 1e-4;
+/// Largest integration substep once they are quiet (fixation), s: the antagonist's model then
+/// moves only with its slow modes; its fastest (the node's, about 0.12 ms at rest) stays inside
+/// RK4's stability (|λ h| = 1.6 of 2.78 at this step).
+pub const FIXATION_SUBSTEP: f64 = 2e-4;
 
 /// The burst and synapse rates below which the generator counts as quiet, deg/s.
 pub const QUIET: f64 = 1e-3;
