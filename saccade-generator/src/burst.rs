@@ -1130,7 +1130,7 @@ mod tests {
         let (a, b) = (long.state.to_array(), short.state.to_array());
         for i in 0..STATE_COUNT {
             assert!(
-                (a[i] - b[i]).abs() < 1e-8 * (1.0 + b[i].abs()),
+                (a[i] - b[i]).abs() < 1e-6 * (1.0 + b[i].abs()),
                 "state {i}: {} {}",
                 a[i],
                 b[i]

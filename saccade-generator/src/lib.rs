@@ -39,6 +39,19 @@ pub enum GeneratorError {
         /// The substeps it would need.
         substeps: f64,
     },
+    /// The human law's states left the finite numbers in a step (a time constant far below its
+    /// substeps makes RK4 unstable); the instance keeps the state before the step.
+    #[error(
+        "the burst generator's states left the finite numbers in the step from {time} s: a time \
+         constant of the human law (human_burst_time_constant, human_premotor_time_constant, \
+         human_release_time_constant, human_tau_act, human_tau_deact) is too short for its \
+         substeps of {} s; the state before the step is kept",
+        burst::SUBSTEP
+    )]
+    Diverged {
+        /// Where the step started, s.
+        time: f64,
+    },
     /// A pulse cap at or below the agonist step would make the "pulse" no pulse at all.
     #[error(
         "pulse_max = {pulse_max} gf must be 0 (no cap) or above the agonist step \
@@ -206,6 +219,9 @@ impl fmi2::Model for Generator {
         }
         self.burst
             .advance(&self.command.human, self.command.primary_drive, time, step);
+        if !self.burst.state.to_array().iter().all(|v| v.is_finite()) {
+            return Err(GeneratorError::Diverged { time });
+        }
         Ok(outcome)
     }
 
@@ -403,6 +419,47 @@ mod tests {
         assert!((at(0.05) - 0.07).abs() < 1e-15);
         assert!((at(0.0705) - 0.076).abs() < 1e-15);
         assert_eq!(at(0.08), f64::MAX);
+    }
+
+    #[test]
+    fn a_human_law_that_diverges_is_refused_and_the_state_kept() {
+        // a premotor time constant of 1 ns: RK4 in 20 us substeps blows up once the burst starts
+        let mut instance = fmi2::Instance::<Generator>::new(
+            "g".into(),
+            fmi2::FmiVersion::Fmi2,
+            Interface::CoSimulation,
+            Logger::new(None, false),
+        );
+        instance
+            .setup_experiment(&fmi2::functions::SETUP_EXPERIMENT, None, 0.0, None)
+            .unwrap();
+        instance
+            .set_integer(&fmi2::functions::SET_INTEGER, &[106], &[2])
+            .unwrap(); // law = human
+        instance
+            .set_real(&fmi2::functions::SET_REAL, &[136], &[1e-9])
+            .unwrap();
+        instance
+            .enter_initialization_mode(&fmi2::functions::ENTER_INITIALIZATION_MODE)
+            .unwrap();
+        instance
+            .exit_initialization_mode(&fmi2::functions::EXIT_INITIALIZATION_MODE)
+            .unwrap();
+        let mut t = 0.0;
+        let kept = loop {
+            let before = instance.model().clone();
+            if instance
+                .do_step(&fmi2::functions::DO_STEP, t, 1e-3)
+                .is_err()
+            {
+                break before;
+            }
+            t += 1e-3;
+            assert!(t < 0.2, "no divergence noticed");
+        };
+        assert!(t >= 0.05, "refused once the saccade starts, at {t}");
+        assert_eq!(instance.model(), &kept, "the state before the step is kept");
+        assert!(kept.burst.state.to_array().iter().all(|v| v.is_finite()));
     }
 
     #[test]
