@@ -1,35 +1,46 @@
 """Independent SciPy reference of the generator's human law (docs/human-saccades.md, section
-"The burst generator": B1-B10, the tonic step, the B6 lag-free drives and the B9 drives, the
-sequence rules), coupled to the plant reference (reference.py) the way a fixed-step
-co-simulation master couples saccade_generator.fmu to eye.fmu.
+"The burst generator": B1-B9, the command x_0..x_4, B6a the antagonist's drive, B8 its
+muscle model, B6b the agonist's inverse; and "Sequences: the input `target`"), coupled to the
+plant reference (reference.py) the way a fixed-step co-simulation master couples
+saccade_generator.fmu to eye.fmu.
 
 Written from the document only, not from saccade-generator/src. The coefficients are the
-generator FMU's start values (modelDescription.xml), read by ``read_coefficients``; nothing is
-hard-coded but the constants that the document gives as numbers: B6's A_H, b_H, k_ecc and the
-tonic step's 3.19 gf/deg and c = (0.74 / 3.09) 3.19.
+generator FMU's start values (modelDescription.xml), read by ``read_coefficients``; the
+internal model's plant (J, B_g, K_g, K_t, M, B_m, F_pe, F_l, F_v, s0) is the plant reference's
+(``reference.DEFAULT_PARAMS``, ``reference.F_pe`` ...) with the generator's N0 and time
+constants. Nothing is hard-coded but the numbers the document gives: the tonic step's
+3.19 gf/deg and c = (0.74 / 3.09) 3.19, and B6b's floor 1e-3 of F_l F_v.
 
-B9 needs dÑ/dt, the derivative of B6 along the states' rates. Here it is exact: the chain rule
-through B6 (``lag_free_drives``, which returns Ñ and dÑ/dt together), not a difference
-quotient; ``lag_free_drives_numeric`` is an independent check of it (a Richardson-extrapolated
-central difference along the rates). The antagonist's drive is smooth,
-Ñ_an = T_an exp(-k_i v / T_an) (0 where T_an = 0), with the rate
-dÑ_an/dt = exp(-x) ((1 + x) dT_an/dt - k_i w), x = k_i v / T_an.
+The generator's continuous state (``GEN_STATES``)::
 
-Where B6 still has a kink (the agonist's max(0, .) switching, B or E through 0: sign(B) swaps
-agonist and antagonist and v = |B|, sign(E) swaps the tonic step's branches), dÑ/dt and so
-B9's N jump. ``simulate_generator`` marks the samples within +-h of one (``kink``) and, with
-``kink_rate_step`` = h, takes the central difference over +-h there (the FMU's way, by the
-document, with h = 1e-6 s), the exact rate elsewhere. In fixation the generator is linear and
-is solved in closed form (``fixation_solution``): B -> 0 there, and sign(B) selects the agonist
-and the sign of l, s in B6, so a numerical B that wanders through 0 at an absolute tolerance
-would switch the drives by ~0.5 gf.
+    y = [E, D, B, C1, C2, C3, P, s, v, F, a]
+
+(E, D, B, C_k, P of B2-B5, B9; s, v, F, a the antagonist's node displacement and velocity,
+tendon force and activation of B8, in the agonist's terms). Its discrete state: the saccade in
+flight (its ΔE, or None), the agonist sigma_a (+1, -1; 0 before the first saccade) and the
+programs.
+
+B6b needs da*/dt, the derivative of a* along the rates. ``agonist`` gives it exactly (the chain
+rule through B6b, with the rates B2-B5, B8, B9: x_5 = d x_4/dt from dB/dt, dC_k/dt; F''' from
+f' of B8); ``agonist_rate_numeric`` is an independent check of it (a Richardson-extrapolated
+central difference along the rates). The document says the FMU takes a central difference over
++-1 us along the rates: ``drives(..., rate_step=1e-6)`` does that (``N1_cd``, ``N2_cd``
+of ``simulate_generator``). The two differ by the
+difference quotient's O(h^2) error, and, within +-h of a kink of a* along the rates, by much
+more: a* is only C^1 where the node velocities cross zero (F_v's kink at zero velocity, in f of
+B8 at v = 0 and in B6b's F_v(s_1') at s_1' = 0), so da*/dt, and N_ag, jump there.
+``simulate_generator`` marks the samples within +-h of such a kink (``kink``) and, with
+``kink_rate_step`` = h, takes the central difference over +-h there (the FMU's way), the exact
+rate elsewhere.
 
 Main entry points
 -----------------
 ``read_coefficients(fmu, **overrides)``   ``Coefficients`` from the FMU's start values
-``tonic_step(E, c)``                      (T1, T2): the static law, by muscle
-``lag_free_drives(y, dy, c)``             ((Ñ1, Ñ2), (dÑ1/dt, dÑ2/dt)): eq. B6 and its rate
-``drives(y, flight, c)``                  (N1, N2): eq. B9 (Ñ, its lead, the k_a w term)
+``tonic_step(a, c)``                      (T-(a), T+(a)): the static law
+``command(y, sigma_a, c)``                x_0..x_4
+``gen_rhs(t, y, flight, sigma_a, c)``     B1-B5, B8, B9
+``agonist(y, dy, sigma_a, c)``            B6b: s_1, s_1', F_1, a*, da*/dt (exact)
+``drives(y, flight, sigma_a, c)``         (N1, N2) and the parts (N_ag, N_an, a*, da*/dt)
 ``simulate_generator(times, c, ...)``     the generator's states and outputs at ``times``
 ``coupled_reference(amplitude, ...)``     generator -> zero-order hold -> plant
 """
@@ -45,34 +56,27 @@ import numpy as np
 
 import reference
 
-# B6: the nominal plant's force-velocity laws, as numbers in the document
-A_H = 1.25          # -
-B_H = 1000.0        # deg/s
-K_ECC = 3e-3        # s/deg
 # the static law (tonic step): T-(a) = N0 exp(-c a / N0), T+(a) = T-(a) + 3.19 a
 STEP_GAIN = 3.19    # gf/deg
 #: c, exactly as the document gives it: (0.74 / 3.09) 3.19 = 0.76394822... gf/deg
 STEP_DECAY = (0.74 / 3.09) * STEP_GAIN
-#: c to three digits (what an earlier version of the document printed); for the sensitivity test
+#: c to three digits; for the sensitivity test
 STEP_DECAY_3_DIGITS = 0.764
+#: B6b: a* = (...) / max(F_l(-s_1) F_v(s_1'), 1e-3)
+DEN_FLOOR = 1e-3
 
 #: Coefficients field -> generator FMU parameter
 FMU_NAMES = {
     "B_max": "human_burst_max",
     "e_0": "human_error_scale",
+    "p": "human_burst_exponent",
     "tau_b": "human_burst_time_constant",
-    "k_p": "human_pulse_gain",
-    "k_s": "human_slide_gain",
-    "tau_s": "human_slide_time_constant",
+    "tau_f": "human_premotor_time_constant",
     "k_i": "human_inhibition_gain",
     "tau_act": "human_tau_act",
     "tau_deact": "human_tau_deact",
     "lam": "human_latch_lead",
     "tau_p": "human_release_time_constant",
-    "kappa": "human_activation_lead",
-    "k_a": "human_acceleration_gain",
-    "k_S": "human_slow_slide_gain",
-    "tau_S": "human_slow_slide_time_constant",
     "latency": "latency",
     "N0": "N0",
 }
@@ -82,27 +86,23 @@ FMU_NAMES = {
 class Coefficients:
     B_max: float
     e_0: float
+    p: float
     tau_b: float
-    k_p: float
-    k_s: float
-    tau_s: float
+    tau_f: float
     k_i: float
     tau_act: float
     tau_deact: float
     lam: float
     tau_p: float
-    kappa: float
-    k_a: float
-    k_S: float
-    tau_S: float
     latency: float
     N0: float
     #: the tonic step's c (not a generator parameter): STEP_DECAY, or STEP_DECAY_3_DIGITS
     step_decay: float = STEP_DECAY
 
     def plant_params(self) -> dict[str, float]:
-        """The plant's parameters under the human law: one set of time constants for both
-        muscles, and the generator's N0."""
+        """The plant's parameters under the human law (model.md table 4.1 with one set of
+        time constants for both muscles and the generator's N0): the plant that the FMUs
+        drive, and the nominal plant that B6b and B8 model."""
         return reference.make_params({
             "tau1_act": self.tau_act, "tau2_act": self.tau_act,
             "tau1_deact": self.tau_deact, "tau2_deact": self.tau_deact,
@@ -115,7 +115,7 @@ class Coefficients:
 
 def read_coefficients(generator_fmu: str | Path, **overrides: float) -> Coefficients:
     """The coefficients from the generator FMU's start values; ``overrides`` by FMU name
-    (e.g. ``human_slide_gain=0.1``) or by field name."""
+    (e.g. ``human_burst_exponent=1.0``) or by field name."""
     from fmpy import read_model_description
 
     md = read_model_description(str(generator_fmu))
@@ -132,215 +132,240 @@ def read_coefficients(generator_fmu: str | Path, **overrides: float) -> Coeffici
 
 
 # --------------------------------------------------------------------------
-# The generator's continuous state and its rates (B1-B5, B8, B10)
+# State layout
 # --------------------------------------------------------------------------
 
-# continuous state y = [E, D, B, L, S, P]
-E_, D_, B_, L_, S_, P_ = range(6)
-GEN_STATES = ("E", "D", "B", "L", "S", "P")
+GEN_STATES = ("E", "D", "B", "C1", "C2", "C3", "P", "s", "v", "F", "a")
+E_, D_, B_, C1_, C2_, C3_, P_, S_, V_, F_, A_ = range(11)
 
+
+def initial_state(c: Coefficients) -> np.ndarray:
+    """At rest at the primary position: E = D = B = C_k = 0, P = 1, the antagonist's model at
+    the plant's primary equilibrium (s = -s0, v = 0, F = T0, a = N0)."""
+    p = c.plant_params()
+    return np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0,
+                     -p["s0"], 0.0, reference.T0_of(p), p["N0"]])
+
+
+def _sig(sigma_a: int) -> float:
+    """sigma_a' = sigma_a, +1 when sigma_a = 0."""
+    return -1.0 if sigma_a < 0 else 1.0
+
+
+# --------------------------------------------------------------------------
+# The static law, the command, B6a
+# --------------------------------------------------------------------------
+
+def tonic_step(a: float, c: Coefficients, decay: float | None = None) -> tuple[float, float]:
+    """(T-(a), T+(a)) for a = |E| >= 0: T-(a) = N0 exp(-c a / N0), T+(a) = T-(a) + 3.19 a."""
+    k = c.step_decay if decay is None else decay
+    Tm = c.N0 * math.exp(-k * a / c.N0)
+    return Tm, Tm + STEP_GAIN * a
+
+
+def command(y: Sequence[float], sigma_a: int, c: Coefficients) -> tuple[float, ...]:
+    """(x_0, x_1, x_2, x_3, x_4): the eye-position command and its first four derivatives in
+    the agonist's terms."""
+    sg = _sig(sigma_a)
+    tf = c.tau_f
+    E, B, C1, C2, C3 = y[E_], y[B_], y[C1_], y[C2_], y[C3_]
+    return (sg * E, sg * C3, sg * (C2 - C3) / tf, sg * (C1 - 2.0 * C2 + C3) / tf ** 2,
+            sg * (B - 3.0 * C1 + 3.0 * C2 - C3) / tf ** 3)
+
+
+def antagonist_drive(y: Sequence[float], sigma_a: int, c: Coefficients) -> float:
+    """B6a: N_an = T exp(-k_i |x_1| / T) (0 where T <= 0), T = T-(|x_0|) if x_0 >= 0, else
+    T+(|x_0|)."""
+    x0, x1 = command(y, sigma_a, c)[:2]
+    Tm, Tp = tonic_step(abs(x0), c)
+    T = Tm if x0 >= 0.0 else Tp
+    if T <= 0.0:
+        return 0.0
+    return T * math.exp(-c.k_i * abs(x1) / T)
+
+
+# --------------------------------------------------------------------------
+# The rates: B1-B5, B9 and the antagonist's muscle B8
+# --------------------------------------------------------------------------
 
 def _g(x: float, c: Coefficients) -> float:
-    """B1: g(x) = B_max x / (x + e_0)."""
-    return c.B_max * x / (x + c.e_0)
+    """B1: g(x) = B_max x^p / (x^p + e_0^p)."""
+    xp = x ** c.p
+    return c.B_max * xp / (xp + c.e_0 ** c.p)
 
 
-def gen_rhs(t: float, y: Sequence[float], dE: float | None, c: Coefficients) -> np.ndarray:
-    """B1-B5, B8, B10 for a saccade in flight with desired displacement dE, or fixation (None)."""
-    E, D, B, L, S, P = y
-    if dE is None:                      # fixation: u = 0, P held (= 1)
+def _antagonist_force(y, p) -> float:
+    """B8: f = a F_l(s) F_v(-v) + F_pe(s) + B_m v."""
+    s, v, a = y[S_], y[V_], y[A_]
+    return a * reference.F_l(s, p) * reference.F_v(-v, p) + reference.F_pe(s, p) + p["Bm"] * v
+
+
+def gen_rhs(t: float, y: Sequence[float], flight: float | None, sigma_a: int,
+            c: Coefficients, p: Mapping[str, float] | None = None) -> np.ndarray:
+    """B1-B5, B8, B9 for a saccade in flight with desired displacement ``flight`` (None:
+    fixation, u = 0 and P held) and the agonist ``sigma_a``."""
+    p = c.plant_params() if p is None else p
+    E, D, B, C1, C2, C3, P, s, v, F, a = (float(q) for q in y)
+    if flight is None:
         u, dP = 0.0, 0.0
     else:
-        sig = 1.0 if dE > 0.0 else -1.0
-        e = dE - D
-        u = sig * _g(abs(e), c) * (1.0 - P) if sig * e > 0.0 else 0.0   # B1
-        dP = -P / c.tau_p                                                # B8
-    return np.array([B,                       # B4  dE/dt
-                     B,                       # B3  dD/dt
-                     (u - B) / c.tau_b,       # B2  dB/dt
-                     (B - L) / c.tau_s,       # B5  dL/dt
-                     (B - S) / c.tau_S,       # B10 dS/dt
-                     dP])                     # B8  dP/dt
+        sig = 1.0 if flight > 0.0 else -1.0
+        e = flight - D
+        u = sig * _g(abs(e), c) * (1.0 - P) if sig * e > 0.0 else 0.0      # B1
+        dP = -P / c.tau_p                                                  # B9
+    tf = c.tau_f
+    x1 = _sig(sigma_a) * C3
+    N_an = antagonist_drive(y, sigma_a, c)
+    tau = c.tau_act if N_an > a else c.tau_deact
+    f = _antagonist_force(y, p)
+    return np.array([
+        C3,                             # B5  dE/dt
+        B,                              # B3  dD/dt
+        (u - B) / c.tau_b,              # B2  dB/dt
+        (B - C1) / tf,                  # B4
+        (C1 - C2) / tf,
+        (C2 - C3) / tf,
+        dP,                             # B9
+        v,                              # B8  ds/dt
+        (F - f) / p["M"],               #     dv/dt
+        p["Kt"] * (x1 - v),             #     dF/dt
+        (N_an - a) / tau,               #     da/dt
+    ])
 
 
 # --------------------------------------------------------------------------
-# Static law, B6 (lag-free drives and their exact rate), B9 (the drives)
+# B6b: the agonist's inverse, exactly with its rate
 # --------------------------------------------------------------------------
 
-def tonic_step(E: float, c: Coefficients, decay: float | None = None) -> tuple[float, float]:
-    """(T1, T2): the tonic drives of muscle 1 and muscle 2 for the eye-position signal E.
-    For a = |E|: T-(a) = N0 exp(-c a / N0), T+(a) = T-(a) + 3.19 a; muscle 1 takes T+ when
-    E >= 0, else T-; muscle 2 the other."""
-    return _tonic_step_and_rate(E, 0.0, c, decay)[0]
+@dataclass(frozen=True)
+class Agonist:
+    s1: float       # node 1's displacement (deg-eq), in the agonist's terms
+    ds1: float      # s_1'
+    dds1: float     # s_1''
+    F1: float       # tendon 1's force (g)
+    a_star: float   # the activation with which the plant follows the command (g)
+    rate: float     # da*/dt (g/s), exact along the rates dy (nan when dy is None)
+    den: float      # F_l(-s_1) F_v(s_1') before the floor
 
 
-def _tonic_step_and_rate(E: float, dE: float, c: Coefficients, decay: float | None = None):
-    """((T1, T2), (dT1/dt, dT2/dt)) for E and its rate dE/dt (the branch E >= 0 at E = 0)."""
-    k = c.step_decay if decay is None else decay
-    sE = 1.0 if E >= 0.0 else -1.0
-    a = abs(E)
-    da = sE * dE
-    ex = math.exp(-k * a / c.N0)
-    T_minus = c.N0 * ex
-    dT_minus = -k * ex * da
-    T_plus = T_minus + STEP_GAIN * a
-    dT_plus = dT_minus + STEP_GAIN * da
-    if E >= 0.0:
-        return (T_plus, T_minus), (dT_plus, dT_minus)
-    return (T_minus, T_plus), (dT_minus, dT_plus)
-
-
-def F_v(v: float) -> float:
-    return 1.0 - A_H * v / (B_H + v)
-
-
-def _dF_v(v: float) -> float:
-    return -A_H * B_H / (B_H + v) ** 2
-
-
-def _pause(T: float, dT: float, v: float, w: float, k_i: float) -> tuple[float, float]:
-    """B6's antagonist drive and its exact rate: Ñ_an = T exp(-k_i v / T) (0 where T = 0;
-    T < 0 does not occur, the tonic step is positive for N0 > 0, and is treated as 0), and
-    dÑ_an/dt = exp(-x) ((1 + x) dT/dt - k_i w) with x = k_i v / T, dv/dt = w."""
-    if T <= 0.0:
-        return 0.0, 0.0
-    x = k_i * v / T
-    ex = math.exp(-x)
-    return T * ex, ex * ((1.0 + x) * dT - k_i * w)
-
-
-def _max0(x: float, dx: float) -> tuple[float, float]:
-    """max(0, x) and its rate (the one-sided rate forward in time at x = 0)."""
-    if x > 0.0 or (x == 0.0 and dx > 0.0):
-        return x, dx
-    return 0.0, 0.0
-
-
-def lag_free_drives(y: Sequence[float], dy: Sequence[float], c: Coefficients):
-    """B6 and its exact rate along dy: ((Ñ1, Ñ2), (dÑ1/dt, dÑ2/dt)).
-
-    In the burst's terms (agonist muscle 1 when B >= 0, else muscle 2; sign(0) = +1):
-    v = |B|, l = L sign(B), s = S sign(B); dv/dt = sign(B) dB/dt = w, likewise dl/dt, ds/dt
-    (the sign is constant except at B = 0)."""
-    E, B, L, S = y[E_], y[B_], y[L_], y[S_]
-    dE, dB, dL, dS = dy[E_], dy[B_], dy[L_], dy[S_]
-    (T1, T2), (dT1, dT2) = _tonic_step_and_rate(E, dE, c)
-    sB = 1.0 if B >= 0.0 else -1.0
-    v, w = sB * B, sB * dB
-    l, dl = sB * L, sB * dL
-    s, ds = sB * S, sB * dS
-    if B >= 0.0:
-        T_ag, T_an, dT_ag, dT_an = T1, T2, dT1, dT2
+def agonist(y: Sequence[float], dy: Sequence[float] | None, sigma_a: int, c: Coefficients,
+            p: Mapping[str, float] | None = None) -> Agonist:
+    """B6b at the state y, and da*/dt along the rates dy (None: a* only)."""
+    p = c.plant_params() if p is None else p
+    J, Bg, Kg, Kt, M, Bm, kl = p["J"], p["B"], p["K"], p["Kt"], p["M"], p["Bm"], p["fl_k"]
+    x0, x1, x2, x3, x4 = command(y, sigma_a, c)
+    s, v, F, a = (float(y[i]) for i in (S_, V_, F_, A_))
+    f = _antagonist_force(y, p)
+    dv = (F - f) / M
+    Fn = J * x2 + Bg * x1 + Kg * x0               # net tendon force (S2) and its rates
+    dFn = J * x3 + Bg * x2 + Kg * x1
+    ddFn = J * x4 + Bg * x3 + Kg * x2
+    dF = Kt * (x1 - v)                            # the antagonist's tendon
+    ddF = Kt * (x2 - dv)
+    F1, dF1, ddF1 = F + Fn, dF + dFn, ddF + ddFn
+    c_inv = reference.T0_of(p) - Kt * p["s0"]     # tendon 1's invariant (S7)
+    s1 = x0 + (F1 - c_inv) / Kt
+    ds1 = x1 + dF1 / Kt
+    dds1 = x2 + ddF1 / Kt
+    num = F1 + M * dds1 - reference.F_pe(-s1, p) + Bm * ds1
+    den0 = reference.F_l(-s1, p) * reference.F_v(ds1, p)
+    den = max(den0, DEN_FLOOR)
+    a_star = num / den
+    if dy is None:
+        return Agonist(s1, ds1, dds1, F1, a_star, math.nan, den0)
+    # the rates: x_5 from dB/dt and dC_k/dt; the antagonist's from B8
+    sg = _sig(sigma_a)
+    tf = c.tau_f
+    dB, dC1, dC2, dC3 = (float(dy[i]) for i in (B_, C1_, C2_, C3_))
+    x5 = sg * (dB - 3.0 * dC1 + 3.0 * dC2 - dC3) / tf ** 3
+    da = float(dy[A_])
+    Fl_s, Fv_v = reference.F_l(s, p), reference.F_v(-v, p)
+    df = (da * Fl_s * Fv_v + a * kl * v * Fv_v + a * Fl_s * reference._dF_v(-v, p) * (-dv)
+          + reference._dF_pe(s, p) * v + Bm * dv)
+    dddF = Kt * (x3 - (dF - df) / M)
+    dddFn = J * x5 + Bg * x4 + Kg * x3
+    dddF1 = dddF + dddFn
+    ddds1 = x3 + dddF1 / Kt
+    dnum = dF1 + M * ddds1 + reference._dF_pe(-s1, p) * ds1 + Bm * dds1
+    if den0 > DEN_FLOOR:
+        dden = (-kl * ds1) * reference.F_v(ds1, p) + reference.F_l(-s1, p) * \
+            reference._dF_v(ds1, p) * dds1
     else:
-        T_ag, T_an, dT_ag, dT_an = T2, T1, dT2, dT1
-    N_an, dN_an = _pause(T_an, dT_an, v, w, c.k_i)
-    X = T_ag - T_an + N_an * (1.0 + K_ECC * v) + c.k_p * v + c.k_s * l + c.k_S * s
-    dX = (dT_ag - dT_an + dN_an * (1.0 + K_ECC * v) + N_an * K_ECC * w + c.k_p * w
-          + c.k_s * dl + c.k_S * ds)
-    F = F_v(v)
-    dF = _dF_v(v) * w
-    N_ag, dN_ag = _max0(X / F, (dX * F - X * dF) / (F * F))
-    if B >= 0.0:
-        return (N_ag, N_an), (dN_ag, dN_an)
-    return (N_an, N_ag), (dN_an, dN_ag)
+        dden = 0.0
+    rate = (dnum * den - num * dden) / (den * den)
+    return Agonist(s1, ds1, dds1, F1, a_star, rate, den0)
 
 
-def lag_free_drives_numeric(y: Sequence[float], dy: Sequence[float], c: Coefficients,
-                            h: float = 1e-5) -> tuple[float, float]:
-    """(dÑ1/dt, dÑ2/dt) by central differences of B6 along dy (steps h and h/2, Richardson-
-    extrapolated): an independent check of ``lag_free_drives``' chain rule, valid away from
-    the kinks (the agonist's max(0, .), B = 0, E = 0)."""
+def agonist_rate_numeric(y: Sequence[float], dy: Sequence[float], sigma_a: int,
+                         c: Coefficients, h: float = 1e-5,
+                         p: Mapping[str, float] | None = None) -> float:
+    """da*/dt by central differences of a* along dy (steps h and h/2, Richardson-extrapolated):
+    an independent check of ``agonist``'s chain rule, valid away from a*'s kinks."""
+    p = c.plant_params() if p is None else p
     y = np.asarray(y, float)
     dy = np.asarray(dy, float)
 
-    def N(t):
-        return np.array(lag_free_drives(y + t * dy, dy, c)[0])
-
     def cd(hh):
-        return (N(hh) - N(-hh)) / (2.0 * hh)
+        return (agonist(y + hh * dy, None, sigma_a, c, p).a_star
+                - agonist(y - hh * dy, None, sigma_a, c, p).a_star) / (2.0 * hh)
 
-    d = (4.0 * cd(h / 2.0) - cd(h)) / 3.0
-    return float(d[0]), float(d[1])
+    return (4.0 * cd(h / 2.0) - cd(h)) / 3.0
 
 
-def b6_smooth(y: Sequence[float], dy: Sequence[float], c: Coefficients, h: float) -> bool:
-    """True if B6 is smooth on [y - h dy, y + h dy] (and so dÑ/dt continuous): sign(B),
-    sign(E) and whether the agonist's max(0, .) is active are the same at both ends and in
-    the middle. (The antagonist's drive T_an exp(-k_i v / T_an) is smooth in v and T_an;
-    T_an > 0 for N0 > 0.)"""
+def agonist_smooth(y: Sequence[float], dy: Sequence[float], sigma_a: int, c: Coefficients,
+                   h: float, p: Mapping[str, float] | None = None) -> bool:
+    """True if a* is smooth on [y - h dy, y + h dy] (so da*/dt is continuous there): the signs
+    of v (F_v(-v) in B8's f) and of s_1' (F_v(s_1') in B6b), and whether B6b's floor is in
+    force, are the same at both ends and in the middle."""
+    p = c.plant_params() if p is None else p
     y = np.asarray(y, float)
     dy = np.asarray(dy, float)
     cases = set()
     for t in (-h, 0.0, h):
-        p = y + t * dy
-        B = p[B_]
-        N = lag_free_drives(p, dy, c)[0]
-        ag = 0 if B >= 0.0 else 1
-        cases.add((B >= 0.0, p[E_] >= 0.0, N[ag] > 0.0))
+        q = y + t * dy
+        ag = agonist(q, None, sigma_a, c, p)
+        cases.add((q[V_] > 0.0, ag.ds1 >= 0.0, ag.den > DEN_FLOOR))
     return len(cases) == 1
 
 
-def drives(y: Sequence[float], flight: float | None, c: Coefficients,
-           rate_step: float | None = None) -> tuple[float, float]:
-    """(N1, N2), eq. B9, at the generator state y with the saccade in flight ``flight``
-    (its desired displacement; None: fixation), which sets the rates (B1, B8).
+@dataclass(frozen=True)
+class Drives:
+    N1: float
+    N2: float
+    N_ag: float
+    N_an: float
+    a_star: float
+    rate: float     # the da*/dt used in N_ag
 
-    dÑ/dt is exact (``lag_free_drives``) unless ``rate_step`` = h is given: then it is the
-    central difference (Ñ(y + h dy) - Ñ(y - h dy)) / 2h along the rates, the document's
-    description of the FMU's way (h = 1e-6 s), for diagnosing the FMU's deviation only."""
+
+def drives(y: Sequence[float], flight: float | None, sigma_a: int, c: Coefficients,
+           rate_step: float | None = None, p: Mapping[str, float] | None = None) -> Drives:
+    """The drives at the generator state y (the saccade in flight ``flight``, which sets the
+    rates): N_ag = max(0, a* + tau da*/dt), tau = tau_act if da*/dt > 0 else tau_deact;
+    N_an of B6a; muscle 1's drive N_ag when sigma_a >= 0, else N_an, muscle 2's the other.
+
+    da*/dt is exact unless ``rate_step`` = h is given: then it is the central difference
+    (a*(y + h dy) - a*(y - h dy)) / 2h along the rates dy at y, the document's description
+    of the FMU's way (h = 1e-6 s)."""
+    p = c.plant_params() if p is None else p
     y = np.asarray(y, float)
-    dy = gen_rhs(0.0, y, flight, c)
-    (N1t, N2t), (dN1, dN2) = lag_free_drives(y, dy, c)
+    dy = gen_rhs(0.0, y, flight, sigma_a, c, p)
+    ag = agonist(y, dy, sigma_a, c, p)
+    rate = ag.rate
     if rate_step is not None:
         h = float(rate_step)
-        Np = lag_free_drives(y + h * dy, dy, c)[0]
-        Nm = lag_free_drives(y - h * dy, dy, c)[0]
-        dN1, dN2 = (Np[0] - Nm[0]) / (2.0 * h), (Np[1] - Nm[1]) / (2.0 * h)
-    N = []
-    for Nt, dNt in ((N1t, dN1), (N2t, dN2)):
-        tau = c.tau_act if dNt > 0.0 else c.tau_deact
-        N.append(max(0.0, Nt + c.kappa * tau * dNt))
-    B = y[B_]
-    sB = 1.0 if B >= 0.0 else -1.0
-    w = sB * dy[B_]
-    ag = 0 if B >= 0.0 else 1
-    N[ag] = max(0.0, N[ag] + c.k_a * w)
-    return N[0], N[1]
+        rate = (agonist(y + h * dy, None, sigma_a, c, p).a_star
+                - agonist(y - h * dy, None, sigma_a, c, p).a_star) / (2.0 * h)
+    tau = c.tau_act if rate > 0.0 else c.tau_deact
+    N_ag = max(0.0, ag.a_star + tau * rate)
+    N_an = antagonist_drive(y, sigma_a, c)
+    N1, N2 = (N_ag, N_an) if sigma_a >= 0 else (N_an, N_ag)
+    return Drives(N1, N2, N_ag, N_an, ag.a_star, rate)
 
 
 # --------------------------------------------------------------------------
 # The generator's discrete state (B7, sequences)
 # --------------------------------------------------------------------------
-
-def _decay_convolution(t: np.ndarray, a: float, b: float) -> np.ndarray:
-    """(exp(-a t) - exp(-b t)) / (b - a), stable for a close to b (limit t exp(-a t))."""
-    m, d = min(a, b), abs(b - a)
-    if d * float(np.max(t, initial=0.0)) < 1e-300:
-        return t * np.exp(-m * t)
-    return np.exp(-m * t) * (-np.expm1(-d * t)) / d
-
-
-def fixation_solution(y0: Sequence[float], t0: float, c: Coefficients):
-    """The generator in fixation from y0 at t0 in closed form (B2 with u = 0, B3, B4, B5, B10,
-    P held): a function of the times (array) returning the states, shape (6, n)."""
-    E0, D0, B0, L0, S0, P0 = (float(v) for v in y0)
-    a = 1.0 / c.tau_b
-
-    def sol(ts):
-        t = np.asarray(ts, float) - t0
-        eB = np.exp(-a * t)
-        grow = -np.expm1(-a * t) * c.tau_b          # integral of exp(-a t)
-        out = np.empty((6, t.size))
-        out[E_] = E0 + B0 * grow
-        out[D_] = D0 + B0 * grow
-        out[B_] = B0 * eB
-        for i, x0, tau in ((L_, L0, c.tau_s), (S_, S0, c.tau_S)):
-            b = 1.0 / tau
-            out[i] = x0 * np.exp(-b * t) + B0 * b * _decay_convolution(t, a, b)
-        out[P_] = P0
-        return out
-    return sol
-
 
 def _latch(dE: float, c: Coefficients):
     """B7: the saccade ends when sigma (e - lambda tau_b B) <= 0 (a terminal event)."""
@@ -360,53 +385,169 @@ class Program:
     order: int          # larger = newer
 
 
+def start_saccade(y: np.ndarray, target: float, sigma_a: int, c: Coefficients,
+                  p: Mapping[str, float] | None = None):
+    """The start of a program's saccade from the state y (in fixation): ΔE = target -
+    (E + tau_f (C1 + C2 + C3)), D := 0; if sign ΔE differs from sigma_a the antagonist's model
+    takes the agonist's state (s_1, s_1', F_1, a*) mirrored (-s_1, -s_1', F_1, a*) and
+    sigma_a := sign ΔE. Returns (y, ΔE, sigma_a); ΔE = 0: nothing starts (y, sigma_a as
+    they were)."""
+    p = c.plant_params() if p is None else p
+    dE = target - (y[E_] + c.tau_f * (y[C1_] + y[C2_] + y[C3_]))
+    if dE == 0.0:
+        return y, 0.0, sigma_a
+    y = np.array(y, float)
+    y[D_] = 0.0
+    y[P_] = 1.0
+    sig = 1 if dE > 0.0 else -1
+    if sig != sigma_a:
+        ag = agonist(y, None, sigma_a, c, p)
+        y[S_], y[V_], y[F_], y[A_] = -ag.s1, -ag.ds1, ag.F1, ag.a_star
+        sigma_a = sig
+    return y, dE, sigma_a
+
+
+#: the document's integration of the generator in the FMU (for ``integrator="rk4"``): RK4
+#: substeps of at most 20 us while the burst or its synapses are active (a saccade in flight,
+#: or |B| or a |C_k| at least 1e-3 deg/s), of at most 0.1 ms otherwise, landing on every
+#: communication point and due time, the end of a saccade located to 1e-13 s
+RK4_ACTIVE_STEP = 20e-6
+RK4_QUIET_STEP = 1e-4
+RK4_QUIET_BELOW = 1e-3
+RK4_LATCH_TOL = 1e-13
+#: the document's central difference of da*/dt in the FMU: +-1 us along the rates
+FMU_RATE_STEP = 1e-6
+
+
+def _piece_solve_ivp(fun, t, tb, y, event, method, rtol, atol, max_step):
+    """One piece by solve_ivp; returns (dense output, end time, end state, ended by B7)."""
+    from scipy.integrate import solve_ivp
+
+    sol = solve_ivp(fun, (t, tb), y, method=method, rtol=rtol, atol=atol, dense_output=True,
+                    events=[event] if event is not None else None, max_step=max_step)
+    if not sol.success:
+        raise RuntimeError(f"generator reference failed on [{t}, {tb}]: {sol.message}")
+    if sol.status == 1:
+        return sol.sol, float(sol.t_events[0][0]), sol.y_events[0][0].copy(), True
+    return sol.sol, float(sol.t[-1]), sol.y[:, -1].copy(), False
+
+
+def _piece_rk4(fun, t, tb, y, event, grid, partition):
+    """One piece by the document's RK4 scheme (RK4_* above), landing on the grid points in
+    (t, tb) and on tb; returns (the states at those points, end time, end state, ended by
+    B7). The substep's bound is chosen afresh from each substep's start state. The document
+    does not say how a stretch between two landing points is cut: ``partition="greedy"``
+    takes substeps of the bound from the last landing point and a shorter last one (this is
+    what reproduces the FMU to round-off after a B7 end within a communication step, where
+    the stretch to the next point is no longer a multiple of 20 us), "equal" equal
+    substeps."""
+    def rk4(yy, h):
+        k1 = fun(0.0, yy)
+        k2 = fun(0.0, yy + 0.5 * h * k1)
+        k3 = fun(0.0, yy + 0.5 * h * k2)
+        k4 = fun(0.0, yy + h * k3)
+        return yy + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+
+    def active(yy):
+        return event is not None or max(abs(yy[B_]), abs(yy[C1_]), abs(yy[C2_]),
+                                        abs(yy[C3_])) >= RK4_QUIET_BELOW
+
+    states = {}
+    marks = [g for g in grid if t < g < tb] + [tb]
+    y = np.array(y, float)
+    for m in marks:
+        while t < m:
+            hmax = RK4_ACTIVE_STEP if active(y) else RK4_QUIET_STEP
+            if partition == "equal":
+                n = max(1, math.ceil((m - t) / hmax - 1e-9))
+            else:                               # "greedy"
+                n = 1 if m - (t + hmax) < 1e-14 * max(m, 1.0) else 2
+            h = (m - t) / n if partition == "equal" or n == 1 else hmax
+            yn = rk4(y, h)
+            if event is not None and event(t + h, yn) <= 0.0:
+                lo, hi = 0.0, h                 # B7 within this substep: bisection
+                while hi - lo > RK4_LATCH_TOL:
+                    mid = 0.5 * (lo + hi)
+                    if event(t + mid, rk4(y, mid)) > 0.0:
+                        lo = mid
+                    else:
+                        hi = mid
+                te = t + hi
+                return _lookup(states), te, rk4(y, hi), True
+            y, t = yn, (m if n == 1 else t + h)
+        states[m] = y.copy()
+    return _lookup(states), t, y, False
+
+
+def _lookup(states):
+    def sol(ts):
+        return np.array([states[float(tt)] for tt in ts]).T
+    return sol
+
+
 def simulate_generator(times: Sequence[float], c: Coefficients, amplitude: float = 0.0,
                        onset: float = 0.05, target_changes: Sequence[tuple[float, float]] = (),
                        method: str = "DOP853", rtol: float = 1e-12, atol: float = 1e-12,
-                       rate_step: float | None = None, kink_rate_step: float | None = None
-                       ) -> dict[str, np.ndarray]:
-    """The generator's states E, D, B, L, S, P, the motor error, the lag-free drives
-    (Ñ1, Ñ2: ``N1_lag_free``, ``N2_lag_free``) and the drives N1, N2 at ``times``
-    (increasing, from the start time), plus the list of saccades (``"saccades"``:
-    (start, end, dE); end None if still in flight at the last time).
+                       max_step: float = np.inf, integrator: str = "solve_ivp",
+                       kink_rate_step: float | None = None,
+                       cd_step: float = FMU_RATE_STEP, rk4_partition: str = "greedy") -> dict:
+    """The generator's states (``GEN_STATES``), the motor error, ``sigma_a`` and ``flight``
+    at ``times`` (increasing, from the start time), the drives, and the list of saccades
+    (``"saccades"``: (start, end, ΔE); end None if still in flight at the last time) with
+    the generator's state just before each start (``"start_states"``).
 
-    ``amplitude`` (from the primary position) starts at ``onset`` (0: none).
-    ``target_changes``: (t, new target) as seen at communication points; each programs a
-    saccade due at t + latency, started (when due, or at the end of the saccade in flight)
-    from where the eye is: dE = target - E, D := 0; of several due at once only the newest.
-    Outputs at a time where the discrete state changes are those after the change.
-    ``rate_step``: see ``drives`` (None, the default: the exact dÑ/dt).
-    ``kink_rate_step`` = h: the exact dÑ/dt except at the samples where B6 has a kink within
-    +-h along the rates (``b6_smooth``), which take the central difference over +-h (there B9
-    is discontinuous, and a difference quotient over +-h, the FMU's way by the document, blends
-    the two sides); ``kink`` (bool, per sample) marks them in either case (with h = 1e-6 s
-    when not given).
-    """
-    from scipy.integrate import solve_ivp
+    ``amplitude`` (from the primary position) is the first program, due at ``onset``
+    (0: none). ``target_changes``: (t, new target) as set at communication points; a target
+    different from the last programmed one programs a saccade due at t + latency. A program
+    starts when due if the generator is in fixation, else at the end of the saccade in flight;
+    of several due at once only the newest. Outputs at a time where the discrete state changes
+    are those after the change.
 
+    ``integrator="solve_ivp"`` (the reference): solve_ivp (``method``, ``rtol``, ``atol``,
+    ``max_step``) in pieces, restarted at each start of a saccade, ended at B7 by a terminal
+    event (solve_ivp's root finder on the dense output), stopped at each due time; the outputs
+    from the dense output. ``integrator="rk4"``: the document's description of the FMU's
+    integration (RK4_* above, ``rk4_partition``: see ``_piece_rk4``), landing on ``times``
+    (the communication points) - a diagnostic that separates the FMU's numerical error from
+    the equations.
+
+    The drives: ``N1``, ``N2`` (and ``N_ag``, ``N_an``, ``a_star``, ``rate``) with the exact
+    da*/dt, except, with ``kink_rate_step`` = h, at the samples where a* has a kink within +-h
+    along the rates (``agonist_smooth``), which take the central difference over +-h there;
+    ``N1_cd``, ``N2_cd`` (``rate_cd``) with the central difference over +-``cd_step`` (the
+    document's description of the FMU's way) at every sample. ``kink`` (bool, per sample)
+    marks the samples within +-h of a kink (h = 1e-6 s when not given)."""
+    p = c.plant_params()
     times = np.asarray(times, dtype=float)
     t_end = float(times[-1])
     programs: list[Program] = []
     order = 0
+    last_target = 0.0
     if amplitude != 0.0:
-        # modelled as a program whose target is the amplitude, from the primary position
         programs.append(Program(float(onset), float(amplitude), order))
         order += 1
+        last_target = float(amplitude)
     for tc, target in target_changes:
+        if float(target) == last_target:
+            continue
         programs.append(Program(float(tc) + c.latency, float(target), order))
         order += 1
+        last_target = float(target)
 
-    y = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 1.0])
+    y = initial_state(c)
     dE: float | None = None
+    sigma_a = 0
     t = float(times[0])
-    out = np.full((len(times), 6), np.nan)
+    out = np.full((len(times), len(GEN_STATES)), np.nan)
     err = np.full(len(times), np.nan)
     flights: list[float | None] = [None] * len(times)
+    sigmas = np.zeros(len(times), dtype=int)
     saccades: list[list] = []
+    start_states: list[np.ndarray] = []
     k = 0                                   # next output index
 
     def record_until(sol_fun, ta, tb, include_end):
-        """Outputs at the times in [ta, tb) (or [ta, tb]) from the dense output."""
+        """Outputs at the times in [ta, tb) (or [ta, tb]) from the piece's solution."""
         nonlocal k
         j = k
         while j < len(times) and (times[j] < tb or (include_end and times[j] <= tb)):
@@ -423,72 +564,71 @@ def simulate_generator(times: Sequence[float], c: Coefficients, amplitude: float
         out[k:j] = yy
         err[k:j] = 0.0 if dE is None else dE - yy[:, D_]
         flights[k:j] = [dE] * (j - k)
+        sigmas[k:j] = sigma_a
         k = j
 
     while True:
-        # start the newest due program, if the generator is in fixation
         if dE is None:
-            due = [p for p in programs if p.due <= t]
+            due = [q for q in programs if q.due <= t]
             if due:
-                newest = max(due, key=lambda p: p.order)
-                programs = [p for p in programs if p.due > t]
-                dE_new = newest.target - y[E_]
-                y = y.copy()
-                y[D_] = 0.0
-                y[P_] = 1.0
-                if dE_new != 0.0 and _latch(dE_new, c)(t, y) > 0.0:
-                    dE = dE_new
+                newest = max(due, key=lambda q: q.order)
+                programs = [q for q in programs if q.due > t]
+                y_new, dE_new, sig_new = start_saccade(y, newest.target, sigma_a, c, p)
+                if dE_new != 0.0:
+                    if _latch(dE_new, c)(t, y_new) <= 0.0:
+                        raise NotImplementedError(
+                            f"t = {t}: a saccade closed by B7 at its start (ΔE = {dE_new}, "
+                            f"B = {y_new[B_]}); the document does not say what happens")
+                    start_states.append(y.copy())
+                    y, sigma_a, dE = y_new, sig_new, dE_new
                     saccades.append([t, None, dE])
-                # else: nothing to do (dE = 0, or closed at once by the latch)
         if t >= t_end:
             record_until(None, t, t, True)
             break
-        # the next stop: a program falling due (fixation only; in flight they wait), or the end
         tb = t_end
         if dE is None:
-            pending = [p.due for p in programs if p.due > t]
+            pending = [q.due for q in programs if q.due > t]
             if pending:
                 tb = min(tb, min(pending))
-        if dE is None:
-            # fixation: linear, solved in closed form (keeps the sign of the vanishing B; a
-            # numerical solution at an absolute tolerance lets it wander through 0, and
-            # sign(B) switches the agonist and the sign of l, s in B6)
-            fix = fixation_solution(y, t, c)
-            record_until(fix, t, tb, False)
-            y, t = fix(np.array([tb]))[:, 0], tb
-            continue
-        events = [_latch(dE, c)]
-        flight = dE
-        sol = solve_ivp(lambda tt, yy: gen_rhs(tt, yy, flight, c), (t, tb), y, method=method,
-                        rtol=rtol, atol=atol, dense_output=True, events=events)
-        if not sol.success:
-            raise RuntimeError(f"generator reference failed on [{t}, {tb}]: {sol.message}")
-        if sol.status == 1:                     # B7: the saccade ends
-            te = float(sol.t_events[0][0])
-            ye = sol.y_events[0][0].copy()
-            record_until(sol.sol, t, te, False)
-            y, t = ye, te
-            y[P_] = 1.0                         # OPN resume
+        event = _latch(dE, c) if dE is not None else None
+        flight, sig_a = dE, sigma_a
+
+        def fun(tt, yy):
+            return gen_rhs(tt, yy, flight, sig_a, c, p)
+        if integrator == "solve_ivp":
+            sol_fun, te, ye, latched = _piece_solve_ivp(fun, t, tb, y, event, method, rtol,
+                                                        atol, max_step)
+        elif integrator == "rk4":
+            sol_fun, te, ye, latched = _piece_rk4(fun, t, tb, y, event, times, rk4_partition)
+        else:
+            raise ValueError(f"unknown integrator {integrator!r}")
+        record_until(sol_fun, t, te, False)
+        y, t = ye, te
+        if latched:                             # B7: the saccade ends, the OPN resume
+            y[P_] = 1.0
             dE = None
             saccades[-1][1] = te
-        else:
-            record_until(sol.sol, t, tb, False)
-            y, t = sol.y[:, -1].copy(), float(sol.t[-1])
     if k != len(times):
         raise RuntimeError("internal error: not all output times reached")
-    lag_free = np.array([lag_free_drives(r, gen_rhs(0.0, r, f, c), c)[0]
-                         for r, f in zip(out, flights)])
-    h_kink = 1e-6 if kink_rate_step is None else float(kink_rate_step)
-    kink = np.array([not b6_smooth(r, gen_rhs(0.0, r, f, c), c, h_kink)
-                     for r, f in zip(out, flights)], dtype=bool)
-    N = np.array([drives(r, f, c, kink_rate_step if (kk and kink_rate_step is not None)
-                         else rate_step)
-                  for r, f, kk in zip(out, flights, kink)])
+
+    h_kink = FMU_RATE_STEP if kink_rate_step is None else float(kink_rate_step)
+    kink = np.zeros(len(times), dtype=bool)
+    rows = []
+    for i, (r, f, sg) in enumerate(zip(out, flights, sigmas)):
+        sg = int(sg)
+        dy = gen_rhs(0.0, r, f, sg, c, p)
+        kink[i] = not agonist_smooth(r, dy, sg, c, h_kink, p)
+        d = drives(r, f, sg, c, kink_rate_step if (kink[i] and kink_rate_step is not None)
+                   else None, p)
+        dc = drives(r, f, sg, c, cd_step, p)
+        rows.append((d.N1, d.N2, d.N_ag, d.N_an, d.a_star, d.rate, dc.N1, dc.N2, dc.rate))
+    rows = np.array(rows)
     res = {name: out[:, i] for i, name in enumerate(GEN_STATES)}
-    res.update(time=times, motor_error=err, N1=N[:, 0], N2=N[:, 1],
-               N1_lag_free=lag_free[:, 0], N2_lag_free=lag_free[:, 1],
+    res.update(time=times, motor_error=err, N1=rows[:, 0], N2=rows[:, 1], N_ag=rows[:, 2],
+               N_an=rows[:, 3], a_star=rows[:, 4], rate=rows[:, 5], N1_cd=rows[:, 6],
+               N2_cd=rows[:, 7], rate_cd=rows[:, 8], sigma_a=sigmas,
                flight=np.array([np.nan if f is None else f for f in flights]), kink=kink,
-               saccades=[tuple(s) for s in saccades])
+               saccades=[tuple(s) for s in saccades], start_states=start_states)
     return res
 
 
@@ -506,9 +646,7 @@ def simulate_plant_zoh(times: Sequence[float], N1: Sequence[float], N2: Sequence
     (before the onset). Returns the states at ``times``, shape (n, 10).
 
     The default DOP853: at these tolerances the step is limited by accuracy, not by the
-    stiffness of the node mass, and DOP853 agrees with Radau (rtol 1e-11, analytic Jacobian)
-    to 1.5e-13 deg in theta over a 10 deg saccade at a sixth of the cost; LSODA at rtol 1e-12
-    is as fast but 4e-9 deg off."""
+    stiffness of the node mass (checked against Radau with the analytic Jacobian)."""
     from scipy.integrate import solve_ivp
 
     times = np.asarray(times, float)
@@ -549,21 +687,28 @@ def simulate_plant_zoh(times: Sequence[float], N1: Sequence[float], N2: Sequence
 
 def coupled_reference(amplitude: float, c: Coefficients, stop_time: float = 0.25,
                       step_size: float = 1e-4, onset: float = 0.05,
+                      target_changes: Sequence[tuple[float, float]] = (),
                       plant_params: Mapping[str, float] | None = None,
                       method: str = "DOP853", rtol: float = 1e-11, atol: float = 1e-11,
-                      kink_rate_step: float | None = None) -> dict[str, np.ndarray]:
+                      drive: str = "exact", kink_rate_step: float | None = None,
+                      **generator_options) -> dict:
     """The coupled saccade as a fixed-step master runs it: at each communication point t_k
     the generator's N1, N2 (from its state at t_k) are held over [t_k, t_k + h] for the
-    plant; the generator evolves continuously. Returns the generator's outputs (as
-    ``simulate_generator``) and the plant's states (``plant``, shape (n, 10)), ``theta`` and
-    ``theta_dot``. The plant's time constants are the generator's (``plant_params``).
-    ``kink_rate_step``: see ``simulate_generator``."""
+    plant; the generator evolves on its own (it does not see the plant). Returns the
+    generator's outputs (as ``simulate_generator``, with ``generator_options``) and the
+    plant's states (``plant``, shape (n, 10)), ``theta`` and ``theta_dot``. The plant's
+    parameters: ``plant_params``, by default the generator's (``Coefficients.plant_params``).
+    ``drive``: "exact" (N1, N2: the exact da*/dt, with ``kink_rate_step`` as in
+    ``simulate_generator``) or "cd" (N1_cd, N2_cd: the central difference)."""
     n = int(round(stop_time / step_size))
     times = np.arange(n + 1) * step_size
     gen = simulate_generator(times, c, amplitude=amplitude, onset=onset,
-                             kink_rate_step=kink_rate_step)
+                             target_changes=target_changes, kink_rate_step=kink_rate_step,
+                             **generator_options)
     p = c.plant_params() if plant_params is None else dict(plant_params)
-    z = simulate_plant_zoh(times, gen["N1"], gen["N2"], p, method=method, rtol=rtol, atol=atol)
+    suffix = {"exact": "", "cd": "_cd"}[drive]
+    z = simulate_plant_zoh(times, gen["N1" + suffix], gen["N2" + suffix], p, method=method,
+                           rtol=rtol, atol=atol)
     out = dict(gen)
     out.update(plant=z, theta=z[:, reference.IDX["theta"]],
                theta_dot=z[:, reference.IDX["theta_dot"]])

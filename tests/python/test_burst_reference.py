@@ -1,43 +1,44 @@
 """The human law's FMUs against the independent reference burst_reference.py (written from
-docs/human-saccades.md "The burst generator" only, coupled to reference.py's plant the way the
+docs/human-saccades.md "The burst generator" only: B1-B9, the command x_0..x_4, B6a, the
+antagonist's muscle B8, the agonist's inverse B6b; coupled to reference.py's plant the way the
 package's fixed-step master couples the two FMUs: the generator's N1, N2 at each
 communication point held over the step).
 
 - the coupled saccade (saccade_generator.fmu driving eye.fmu through
-  ``oculomotor_fmu.master.CoupledSaccade``), 10 deg and -25 deg over 0.25 s with a 1e-4 s
-  step: max |theta_FMU - theta_ref| < 1e-6 deg over the whole trajectory (measured: 1.8e-8
-  and 3.2e-8 deg);
+  ``oculomotor_fmu.master.CoupledSaccade``), 10, -25 and 2 deg over 0.25 s with a 1e-4 s step:
+  max |theta_FMU - theta_ref| < 1e-6 deg over the whole trajectory;
 - the generator FMU alone: its outputs (burst B, eye-position signal E, omnipause P, motor
-  error, N1, N2) at every communication point, with the default coefficients, with other
-  coefficients (B6's slides, B7's latch lead, B9's activation lead and acceleration gain; and
-  kappa = k_a = 0, where B9 is N = Ñ), and a sequence of target changes (latency, programs
-  waiting for the saccade in flight, several due at once: the newest);
-- B9's dÑ/dt: the reference's is exact (the chain rule through B6), which
-  ``test_exact_rate_of_the_lag_free_drives`` checks against Richardson-extrapolated central
-  differences. The FMU takes a central difference over +-1 us (so the document says), whose
-  O(h^2) error, times kappa tau in B9, puts its N off the exact rate's by an amount that
-  depends on the coefficients (measured with the shipped ones: up to 6.2e-6 gf in the single
-  saccades, 2.7e-5 gf in the sequence, where the second saccade reverses the first one's
-  burst). The drives are therefore compared against the exact reference to 1e-7 gf plus,
-  per sample, the difference between the exact reference and the reference with the
-  document's central difference (the latter computed by the reference too), and against the
-  central-difference reference alone to 1e-7 gf
-  (``test_the_fmu_rate_is_the_documented_central_difference``); the eye, 1e-6 deg.
-  The antagonist's drive of B6 is smooth (T_an exp(-k_i v / T_an)), so its pause no longer
-  makes dÑ/dt jump. B9 is still discontinuous where B6 has a kink: the agonist's max(0, .)
-  switching (its argument stays positive in these tests), B through 0 (agonist and antagonist
-  swap; in the sequence below the second saccade starts while the first one's burst still
-  runs, and reverses it) and E through 0. Within +-1 us of one the FMU's difference quotient
-  blends the two sides; at such samples (``kink`` in the reference's output) the references
-  here take the documented central difference (``kink_rate_step=1e-6``); elsewhere the rate
-  is exact. The cases here have none today; a re-tuning may put one within 1 us of a
-  communication point;
+  error, N1, N2, next_switch_time) at every communication point, with the default
+  coefficients, with other coefficients (B1's exponent and scale, B4's tau_f, B6a's k_i, B7's
+  lambda, B9's tau_p, the time constants), and a sequence of target changes (latency,
+  programs waiting for the saccade in flight, several due at once: the newest; ΔE from where
+  the command is going; the muscles' role swap);
+- the FMU's numerical error. The generator FMU integrates with RK4 substeps of 20 us (0.1 ms
+  when quiet) and takes da*/dt by a central difference over +-1 us (so the document says).
+  Against the tight solve_ivp reference its drives are off by up to ~1e-4 gf (measured with
+  the shipped coefficients: 1.3e-4 gf at 10 deg), most of it where the antagonist's node
+  velocity v crosses zero after the saccade (F_v's kink in B8: RK4 is only second order
+  across it); the eye by < 2e-7 deg. ``test_the_fmu_is_the_documented_scheme`` shows that
+  this is the scheme's error and nothing else: the reference's equations integrated by the
+  document's RK4 scheme (``integrator="rk4"``) with its central difference match the FMU to
+  ~1e-9 gf (and the same RK4 with the exact da*/dt is ~3e-6 gf off, the central difference's
+  O(h^2) error). The drives are therefore compared against the tight reference to DRIVE_TOL
+  plus, per sample, |exact - central difference| of the reference;
+- da*/dt: the reference's is exact (the chain rule through B6b), which
+  ``test_exact_rate_of_the_agonist`` checks against Richardson-extrapolated central
+  differences. a* is only C^1 where a node velocity (v of B8, s_1' of B6b) crosses zero
+  (F_v's kink), so da*/dt and N_ag jump there (by up to ~30 gf; the document says the drives
+  jump only at B7). Within +-1 us of such a crossing the FMU's difference quotient blends the
+  two sides; at such samples (``kink`` in the reference's output) the references here take
+  the documented central difference (``kink_rate_step=1e-6``); the 2 deg case has one
+  (0.2 us from the sample at 75.9 ms with the shipped coefficients);
 - the reference alone: amplitude 0 stays at the primary position (and so does the FMU),
-  -A mirrors +A, and the tonic step holds the plant reference within 0.22 % of E.
+  -A mirrors +A, and at rest the drives hold the plant reference exactly on E, the agonist's
+  within 0.22 % of T+.
 
 The coefficients are the generator FMU's start values (read from its modelDescription, so a
 re-tuning changes them here too). The tonic step's c = (0.74 / 3.09) 3.19 = 0.76394822...:
-to three digits (0.764) the drives would be off by 3.6e-4 gf at 10 deg
+to three digits (0.764) the antagonist's drive would be off by ~4e-4 gf at 10 deg
 (``test_the_tonic_step_constant_is_resolved``).
 """
 
@@ -56,11 +57,20 @@ STOP = 0.25
 STEP = 1e-4
 ONSET = 0.05
 THETA_TOL = 1e-6            # deg
-#: drives against the reference with the document's central difference (RK4 error ~1e-8); against
-#: the exact-rate reference, this plus the per-sample difference of the two references (the FMU's
-#: +-1 us central difference of B9's dÑ/dt; see the module's docstring)
-DRIVE_TOL_CD = 1e-7         # gf
-FMU_RATE_STEP = 1e-6        # s, the FMU's central difference of dÑ/dt (docs)
+#: the generator's states (deg, deg/s, 1) against the tight reference (the FMU's RK4 error:
+#: ~4e-8 deg/s in B)
+STATE_TOL = 1e-7
+#: the drives against the tight reference: the FMU's RK4 error (up to 2.3e-3 gf measured, in
+#: the sequence after the role swap; ~1e-4 gf in single saccades; see the module's
+#: docstring), plus, per sample, the reference's |exact - central difference|
+DRIVE_TOL = 5e-3            # gf
+#: against the document's RK4 scheme with its central difference: what is left is round-off
+#: and the location of B7 (~1e-13 s)
+SCHEME_STATE_TOL = 1e-8
+SCHEME_DRIVE_TOL = 1e-7     # gf
+#: next_switch_time from a saccade's start: its predicted end, within about 1e-8 s (docs)
+SWITCH_TOL = 1e-8           # s
+FMU_RATE_STEP = br.FMU_RATE_STEP   # s, the FMU's central difference of da*/dt (docs)
 GENERATOR_OUTPUTS = {"burst": "B", "eye_position_signal": "E", "omnipause": "P",
                      "motor_error": "motor_error", "N1": "N1", "N2": "N2"}
 
@@ -86,39 +96,50 @@ def generator(fmus):
     g.close()
 
 
+def grid(stop):
+    return np.arange(int(round(stop / STEP)) + 1) * STEP
+
+
 _REFERENCES: dict = {}
 
 
 def coupled(coefficients, amplitude):
-    """The coupled reference, computed once per amplitude."""
+    """The coupled reference (tight solve_ivp), computed once per amplitude."""
     if amplitude not in _REFERENCES:
         t0 = time.perf_counter()
-        _REFERENCES[amplitude] = br.coupled_reference(amplitude, coefficients, stop_time=STOP,
-                                                      step_size=STEP, onset=ONSET,
-                                                      kink_rate_step=FMU_RATE_STEP)
+        ref = br.coupled_reference(amplitude, coefficients, stop_time=STOP, step_size=STEP,
+                                   onset=ONSET, kink_rate_step=FMU_RATE_STEP)
+        _REFERENCES[amplitude] = ref
         print(f"\nreference {amplitude:+g} deg: {time.perf_counter() - t0:.1f} s, saccades "
-              f"{_REFERENCES[amplitude]['saccades']}, samples within 1 us of a B6 kink: "
-              f"{_REFERENCES[amplitude]['time'][_REFERENCES[amplitude]['kink']]}")
+              f"{ref['saccades']}, samples within 1 us of a kink of a*: "
+              f"{ref['time'][ref['kink']]}")
     return _REFERENCES[amplitude]
 
 
-_CENTRAL: dict = {}
+_SCHEMES: dict = {}
 
 
-def central(coefficients, amplitude):
-    """The generator reference with the document's central difference for dÑ/dt (+-1 us),
-    once per amplitude, on the coupled reference's times."""
-    if amplitude not in _CENTRAL:
-        times = np.arange(int(round(STOP / STEP)) + 1) * STEP
-        _CENTRAL[amplitude] = br.simulate_generator(times, coefficients, amplitude=amplitude,
-                                                    onset=ONSET, rate_step=FMU_RATE_STEP)
-    return _CENTRAL[amplitude]
+def scheme(coefficients, amplitude):
+    """The reference's generator integrated by the document's RK4 scheme, once per
+    amplitude."""
+    if amplitude not in _SCHEMES:
+        _SCHEMES[amplitude] = br.simulate_generator(grid(STOP), coefficients,
+                                                    amplitude=amplitude, onset=ONSET,
+                                                    integrator="rk4")
+    return _SCHEMES[amplitude]
+
+
+_FMU_RUNS: dict = {}
 
 
 def run_generator(generator, stop_time, options, targets=()):
     """The generator FMU alone, stepped with STEP; ``targets``: {step index: target} set
-    before the step from that communication point. Returns {output: values at the points}."""
-    names = list(GENERATOR_OUTPUTS)
+    before the step from that communication point. Returns {output: values at the points}
+    (cached by its arguments)."""
+    key = (stop_time, tuple(sorted(options.items())), tuple(sorted(dict(targets).items())))
+    if key in _FMU_RUNS:
+        return _FMU_RUNS[key]
+    names = list(GENERATOR_OUTPUTS) + ["next_switch_time"]
     generator.start({"law": "human", **options})
     targets = dict(targets)
     n = int(round(stop_time / STEP))
@@ -130,33 +151,36 @@ def run_generator(generator, stop_time, options, targets=()):
         rows.append(generator.get(names))
     generator.fmu.terminate()
     rows = np.array(rows)
-    return {name: rows[:, i] for i, name in enumerate(names)}
+    _FMU_RUNS[key] = {name: rows[:, i] for i, name in enumerate(names)}
+    return _FMU_RUNS[key]
 
 
-def compare_generator(fmu, ref, label, shift=0.0, after=None, cd=None):
-    """Max differences per output; the tolerances: states to 1e-7 (deg, deg/s, 1), drives to
-    DRIVE_TOL_CD gf (the RK4 error of the FMU's 20 us substeps is about 1e-8) plus, when ``cd``
-    (the same reference with the document's central difference for dÑ/dt) is given, the
-    per-sample |ref - cd| of the drive: the FMU's central difference in B9 against the exact
-    rate of ``ref`` (a reference made with ``kink_rate_step`` has the central difference
-    itself at samples within 1 us of a kink of B6, where B9 jumps). From the time ``after`` on, each sample may also differ by ``shift`` s
-    times the reference's rate of change (a saccade that starts at the end of another: the
-    FMU and the reference locate that end separately, to ~1e-13 s; see
-    test_sequence_of_targets_matches_the_reference). Samples at a start of a saccade are left
-    out for the discontinuous outputs (motor_error, omnipause): whether a program due exactly
-    at a communication point shows there is a matter of the last bit of t + latency."""
+def compare_generator(fmu, ref, label, state_tol=STATE_TOL, drive_tol=DRIVE_TOL, cd=True,
+                      shift=0.0, after=None, drive_keys=("N1", "N2")):
+    """Max differences per output, each asserted within its tolerance: the states
+    ``state_tol`` (deg, deg/s, 1), the drives ``drive_tol`` gf (the reference's ``drive_keys``)
+    plus, with ``cd``, the per-sample |exact - central difference| of the reference (the
+    FMU's central difference against the exact rate; at samples within 1 us of a kink of a*
+    a reference made with ``kink_rate_step`` has the central difference itself). From the
+    time ``after`` on, each sample may also differ by ``shift`` s times the reference's rate
+    of change (a saccade that starts at the end of another: the FMU and the reference locate
+    that end separately, to ~1e-13 s). Samples at a start of a saccade are left out for the
+    discontinuous outputs (motor_error, omnipause): whether a program due exactly at a
+    communication point shows there is a matter of the last bit of t + latency."""
     times = ref["time"]
     starts = np.array([s for s, _, _ in ref["saccades"]] or [np.inf])
     at_start = np.min(np.abs(times[:, None] - starts[None, :]), axis=1) < 1e-12
+    keys = dict(GENERATOR_OUTPUTS, N1=drive_keys[0], N2=drive_keys[1])
     diffs = {}
-    for name, key in GENERATOR_OUTPUTS.items():
+    for name, key in keys.items():
         d = np.abs(fmu[name] - ref[key])
-        tol = np.full(d.shape, DRIVE_TOL_CD if name in ("N1", "N2") else 1e-7)
-        if cd is not None and name in ("N1", "N2"):
-            tol += np.abs(ref[key] - cd[key])
+        drive = name in ("N1", "N2")
+        tol = np.full(d.shape, drive_tol if drive else state_tol)
+        if cd and drive:
+            tol += np.abs(ref[name] - ref[name + "_cd"])
         if shift and after is not None:
             later = times >= after
-            # the steeper one-sided slope (the drives have kinks: max(0, .))
+            # the steeper one-sided slope (the drives have kinks and jumps)
             slope = np.abs(np.diff(ref[key]) / np.diff(times))
             slope = np.maximum(np.r_[slope[:1], slope], np.r_[slope, slope[-1:]])
             tol[later] += shift * slope[later]
@@ -171,108 +195,231 @@ def compare_generator(fmu, ref, label, shift=0.0, after=None, cd=None):
     return diffs
 
 
+def check_next_switch_time(fmu, ref, label, dues=(), known_from=0.0):
+    """next_switch_time, by the document where the drives next jump as far as is known: the
+    start of the next programmed saccade and, from a saccade's start, its end (predicted,
+    within SWITCH_TOL of the reference's B7); 1.8e308 when none is known (before
+    ``known_from``, when the first program is made). ``dues``: the due times of the
+    programs. Where a program falls due during a saccade (it waits for the end)
+    the FMU gives that due time instead, before the end, where nothing jumps (burst.rs
+    ``next_switch_after`` takes every program's due time): those samples are only checked to
+    be no later than the next switch (a master that lands there misses no jump)."""
+    times = ref["time"]
+    nst = fmu["next_switch_time"]
+    switches = np.array(sorted({s for s, _, _ in ref["saccades"]}
+                               | {e for _, e, _ in ref["saccades"] if e is not None}))
+    worst = 0.0
+    early = 0
+    for k, t in enumerate(times):
+        later = switches[switches > t]
+        expected = later[0] if later.size else np.inf
+        waiting = [d for d in dues if t < d < expected - 1e-12]
+        if np.isinf(expected) or t < known_from:
+            assert nst[k] > 1e300, (label, t, nst[k])
+        elif waiting:
+            assert nst[k] <= expected + SWITCH_TOL, (label, t, nst[k], expected)
+            early += 1
+        else:
+            worst = max(worst, abs(nst[k] - expected))
+    print(f"{label}: next_switch_time vs the reference's switches: max {worst:.2e} s"
+          + (f"; {early} samples give a waiting program's due time" if early else ""))
+    assert worst < SWITCH_TOL
+
+
 # --------------------------------------------------------------------------------------------
 # The coupled saccade
 # --------------------------------------------------------------------------------------------
 
-@pytest.mark.parametrize("amplitude", [10.0, -25.0])
+@pytest.mark.parametrize("amplitude", [10.0, -25.0, 2.0])
 def test_coupled_fmus_match_the_reference(master, coefficients, amplitude):
     ref = coupled(coefficients, amplitude)
     t0 = time.perf_counter()
-    r = master.run(amplitude, stop_time=STOP, step_size=STEP, onset=ONSET, law="human")
+    r = master.run(amplitude, stop_time=STOP, step_size=STEP, onset=ONSET, law="human",
+                   generator_outputs=["N1", "N2"])
     fmu_seconds = time.perf_counter() - t0
     assert np.allclose(r["time"], ref["time"], rtol=0, atol=1e-12)
     d = np.abs(r["theta"] - ref["theta"])
     k = int(np.argmax(d))
     dv = float(np.max(np.abs(r["theta_dot"] - ref["theta_dot"])))
+    dn = max(float(np.max(np.abs(r[n] - ref[n]))) for n in ("N1", "N2"))
     print(f"\n{amplitude:+g} deg (FMUs {fmu_seconds:.2f} s): max |theta_FMU - theta_ref| = "
           f"{d[k]:.3e} deg at t = {r['time'][k]:.4f} s; max |theta_dot diff| = {dv:.3e} deg/s;"
-          f" theta(end) = {r['theta'][-1]:.6f} deg")
+          f" drives {dn:.2e} gf; theta(end) = {r['theta'][-1]:.6f} deg")
     assert d[k] < THETA_TOL, f"{amplitude} deg: theta off by {d[k]} deg at t = {r['time'][k]}"
     # the eye moved (the comparison is not trivially at rest), in the saccade's direction
-    assert np.sign(r["theta"][-1]) == np.sign(amplitude) and abs(r["theta"][-1]) > 1.0
+    assert np.sign(r["theta"][-1]) == np.sign(amplitude)
+    assert abs(r["theta"][-1]) > 0.5 * abs(amplitude)
 
 
 @pytest.mark.parametrize("amplitude", [10.0, -25.0])
 def test_generator_fmu_alone_matches_the_reference(generator, coefficients, amplitude):
     ref = coupled(coefficients, amplitude)
     fmu = run_generator(generator, STOP, {"amplitude": amplitude, "onset": ONSET})
-    compare_generator(fmu, ref, f"generator {amplitude:+g} deg",
-                      cd=central(coefficients, amplitude))
+    compare_generator(fmu, ref, f"generator {amplitude:+g} deg")
+    check_next_switch_time(fmu, ref, f"generator {amplitude:+g} deg")
+
+
+@pytest.mark.parametrize("amplitude", [10.0, -25.0])
+def test_the_fmu_is_the_documented_scheme(generator, coefficients, amplitude):
+    """The FMU against the reference's equations integrated by the document's RK4 scheme
+    with its +-1 us central difference of da*/dt: to round-off, so the FMU's deviation from
+    the tight reference is that scheme's error. The same RK4 with the exact da*/dt is further
+    off: the central difference's O(h^2) error (where B6b's drive is smooth, it is the only
+    difference)."""
+    rk = scheme(coefficients, amplitude)
+    fmu = run_generator(generator, STOP, {"amplitude": amplitude, "onset": ONSET})
+    d = compare_generator(fmu, rk, f"generator {amplitude:+g} deg vs the documented RK4 "
+                          "scheme", state_tol=SCHEME_STATE_TOL, drive_tol=SCHEME_DRIVE_TOL,
+                          cd=False, drive_keys=("N1_cd", "N2_cd"))
+    ref = coupled(coefficients, amplitude)
+    d_exact = max(float(np.max(np.abs(fmu[n] - rk[n]))) for n in ("N1", "N2"))
+    d_ref = max(float(np.max(np.abs(fmu[n] - ref[n]))) for n in ("N1", "N2"))
+    d_rk4 = max(float(np.max(np.abs(rk[n + "_cd"] - ref[n + "_cd"]))) for n in ("N1", "N2"))
+    print(f"{amplitude:+g} deg: drives, FMU vs RK4 scheme with the central difference "
+          f"{max(d['N1'], d['N2']):.2e} gf, with the exact rate {d_exact:.2e} gf; FMU vs the "
+          f"tight reference {d_ref:.2e} gf; the RK4 scheme vs the tight reference (both with "
+          f"the central difference) {d_rk4:.2e} gf")
+    assert max(d["N1"], d["N2"]) < 0.01 * d_ref
 
 
 OTHER_COEFFICIENTS = {
-    "changed": {"human_slide_gain": 0.02, "human_slow_slide_gain": 0.015,
-                "human_slow_slide_time_constant": 0.09, "human_latch_lead": 0.5,
-                "human_pulse_gain": 0.2, "human_activation_lead": 0.6,
-                "human_acceleration_gain": 0.001, "human_error_scale": 3.0},
-    "no lead": {"human_activation_lead": 0.0, "human_acceleration_gain": 0.0},
+    "changed": {"human_burst_exponent": 0.8, "human_error_scale": 2.5,
+                "human_premotor_time_constant": 2.5e-3, "human_burst_time_constant": 1.5e-3,
+                "human_inhibition_gain": 0.15, "human_latch_lead": 0.7,
+                "human_release_time_constant": 8e-3, "human_burst_max": 600.0,
+                "human_tau_act": 12e-3, "human_tau_deact": 3e-3},
+    "p = 1": {"human_burst_exponent": 1.0},
     "latch at e = 0": {"human_latch_lead": 0.0},
 }
 
 
+#: "latch at e = 0": B7 sits where the motor error closes, where B1's g(e) ~ e^p (p < 1) has
+#: an infinite slope; the FMU's RK4 substep across it is off by ~3e-6 deg/s in B (and is the
+#: documented scheme to 1e-9 deg/s: the comparison below)
+OTHER_STATE_TOL = {"latch at e = 0": 1e-5}
+
+
 @pytest.mark.parametrize("label", list(OTHER_COEFFICIENTS))
 def test_generator_with_other_coefficients_matches_the_reference(generator, label):
-    """The coefficients moved off their defaults (B1's e_0, B6's slides, B7's lambda, B9's
-    kappa and k_a); "no lead": kappa = k_a = 0, where B9 gives N = Ñ; "latch at e = 0":
-    lambda = 0 (B7 ends the saccade when the motor error closes)."""
+    """The coefficients moved off their defaults; "p = 1": B1's hyperbola; "latch at e = 0":
+    lambda = 0 (B7 ends the saccade when the motor error closes). Against the tight
+    reference and against the document's RK4 scheme. (p > 1 is left out: there the motor
+    error closes only asymptotically, with e - lambda tau_b B > 0, and B7 never ends the
+    saccade.)"""
     options = OTHER_COEFFICIENTS[label]
     c = br.read_coefficients(generator.path, **options)
-    times = np.arange(int(round(0.2 / STEP)) + 1) * STEP
+    times = grid(0.2)
     ref = br.simulate_generator(times, c, amplitude=-15.0, onset=0.03,
                                 kink_rate_step=FMU_RATE_STEP)
-    cd = br.simulate_generator(times, c, amplitude=-15.0, onset=0.03, rate_step=FMU_RATE_STEP)
+    rk = br.simulate_generator(times, c, amplitude=-15.0, onset=0.03, integrator="rk4")
     fmu = run_generator(generator, 0.2, {"amplitude": -15.0, "onset": 0.03, **options})
-    compare_generator(fmu, ref, f"generator -15 deg, {label}: {options}", cd=cd)
+    compare_generator(fmu, ref, f"generator -15 deg, {label}: {options}",
+                      state_tol=OTHER_STATE_TOL.get(label, STATE_TOL))
+    compare_generator(fmu, rk, f"generator -15 deg, {label}, vs the documented RK4 scheme",
+                      state_tol=SCHEME_STATE_TOL, drive_tol=SCHEME_DRIVE_TOL, cd=False,
+                      drive_keys=("N1_cd", "N2_cd"))
     (start, end, dE), = ref["saccades"]
     k = int(np.searchsorted(times, end))
     assert start == 0.03 and dE == -15.0 and end < 0.2
-    # B8: released from 1 at the start (P = exp(-(t - start) / tau_p)), 1 again at the end
+    # B9: released from 1 at the start (P = exp(-(t - start) / tau_p)), 1 again at the end
     assert ref["P"][k] == 1.0 and ref["motor_error"][k] == 0.0
     assert abs(ref["P"][k - 1] - np.exp(-(times[k - 1] - start) / c.tau_p)) < 1e-9
     assert ref["P"][k - 1] < 0.5
-    if c.kappa == 0.0 and c.k_a == 0.0:
-        assert np.array_equal(ref["N1"], ref["N1_lag_free"])
-        assert np.array_equal(ref["N2"], ref["N2_lag_free"])
+    # B7 with lambda: at the end e = lambda tau_b B
+    y_end = br.simulate_generator(np.r_[times[times < end], end], c, amplitude=-15.0,
+                                  onset=0.03)
+    e, B = y_end["flight"][-2] - y_end["D"][-1], y_end["B"][-1]
+    print(f"B7 at {end:.9f} s: e = {e:.3e} deg, lambda tau_b B = {c.lam * c.tau_b * B:.3e}")
+    assert abs(e - c.lam * c.tau_b * B) < 1e-9
+    check_next_switch_time(fmu, ref, f"generator -15 deg, {label}")
+
+
+#: Targets as a master sets them at communication points (step index: deg): 10 deg at 0.01 s
+#: (due 0.21 s, in fixation); -5 deg at 0.015 s and 3 deg at 0.02 s (due 0.215 and 0.22 s,
+#: during the first saccade: both wait for its end, only the newest, 3 deg, is executed: a
+#: saccade back, the muscles swap roles); 20 deg at 0.1 s (due 0.3 s, in fixation: a swap
+#: again)
+SEQUENCE = {100: 10.0, 150: -5.0, 200: 3.0, 1000: 20.0}
+SEQUENCE_STOP = 0.4
+_SEQUENCE: dict = {}
+
+
+def sequence_reference(coefficients):
+    """The coupled reference of SEQUENCE, once."""
+    if not _SEQUENCE:
+        times = grid(SEQUENCE_STOP)
+        t0 = time.perf_counter()
+        _SEQUENCE["ref"] = br.coupled_reference(
+            0.0, coefficients, stop_time=SEQUENCE_STOP, step_size=STEP,
+            target_changes=[(times[k], v) for k, v in SEQUENCE.items()],
+            kink_rate_step=FMU_RATE_STEP)
+        print(f"\nreference, sequence: {time.perf_counter() - t0:.1f} s")
+    return _SEQUENCE["ref"]
 
 
 def test_sequence_of_targets_matches_the_reference(generator, coefficients):
-    """Targets as a master sets them at communication points: 10 deg at 0.01 s (due 0.21 s,
-    in fixation); -5 deg at 0.015 s and 3 deg at 0.02 s (due 0.215 and 0.22 s, during the
-    first saccade: both wait for its end, only the newest, 3 deg, is executed); 20 deg at
-    0.6 s (due 0.8 s)."""
-    stop = 0.9
-    changes = {100: 10.0, 150: -5.0, 200: 3.0, 6000: 20.0}
-    times = np.arange(int(round(stop / STEP)) + 1) * STEP
-    ref = br.simulate_generator(times, coefficients, amplitude=0.0,
-                                target_changes=[(times[k], v) for k, v in changes.items()],
-                                kink_rate_step=FMU_RATE_STEP)
-    cd = br.simulate_generator(times, coefficients, amplitude=0.0,
-                               target_changes=[(times[k], v) for k, v in changes.items()],
-                               rate_step=FMU_RATE_STEP)
-    fmu = run_generator(generator, stop, {"amplitude": 0.0}, targets=changes)
+    """The generator FMU alone through SEQUENCE, against the tight reference and the
+    document's RK4 scheme."""
+    times = grid(SEQUENCE_STOP)
+    ref = sequence_reference(coefficients)
+    rk = br.simulate_generator(times, coefficients, amplitude=0.0, integrator="rk4",
+                               target_changes=[(times[k], v) for k, v in SEQUENCE.items()])
+    fmu = run_generator(generator, SEQUENCE_STOP, {"amplitude": 0.0}, targets=SEQUENCE)
     saccades = ref["saccades"]
     # the second saccade starts at the end of the first, which both locate (B7) to ~1e-13 s:
     # from then on allow a 1e-11 s shift
-    compare_generator(fmu, ref, "generator, sequence 10, (-5), 3, 20 deg", shift=1e-11,
-                      after=saccades[0][1], cd=cd)
-    print("drives, exact rate vs central difference: max "
-          f"{max(float(np.max(np.abs(ref[n] - cd[n]))) for n in ('N1', 'N2')):.2e} gf")
-    print("reference saccades (start, end, dE):", saccades, "; samples within 1 us of a B6 "
-          "kink:", times[ref["kink"]])
+    label = "generator, sequence 10, (-5), 3, 20 deg"
+    compare_generator(fmu, ref, label, shift=1e-11, after=saccades[0][1])
+    compare_generator(fmu, rk, label + ", vs the documented RK4 scheme",
+                      state_tol=SCHEME_STATE_TOL, drive_tol=SCHEME_DRIVE_TOL, cd=False,
+                      drive_keys=("N1_cd", "N2_cd"), shift=1e-11, after=saccades[0][1])
+    check_next_switch_time(fmu, ref, label,
+                           dues=[times[k] + coefficients.latency for k in SEQUENCE],
+                           known_from=times[min(SEQUENCE) + 1])
+    print("reference saccades (start, end, dE):", saccades, "; samples within 1 us of a kink "
+          "of a*:", times[ref["kink"]])
     assert len(saccades) == 3
     (s1, e1, d1), (s2, e2, d2), (s3, e3, d3) = saccades
     assert abs(s1 - 0.21) < 1e-12 and d1 == 10.0
     assert e1 > 0.22 and s2 == e1            # the programs waited for the end
-    assert abs(s3 - 0.8) < 1e-12 and e2 < s3
+    assert abs(s3 - 0.3) < 1e-12 and e2 < s3
+    # the newest, from where the command is going (E and what the synapses still carry)
+    y2, y3 = ref["start_states"][1], ref["start_states"][2]
+    pending = coefficients.tau_f * (y2[br.C1_] + y2[br.C2_] + y2[br.C3_])
+    assert abs(pending) > 1e-3               # the synapses were not empty at the first's end
+    assert d2 == 3.0 - (y2[br.E_] + pending)
+    assert d3 == 20.0 - (y3[br.E_] + coefficients.tau_f * (y3[br.C1_] + y3[br.C2_]
+                                                            + y3[br.C3_]))
+    # the agonist: muscle 1, then muscle 2 (the saccade back), then muscle 1
+    assert [int(ref["sigma_a"][np.searchsorted(times, s)]) for s in (s1 + 1e-3, s2 + 1e-3,
+                                                                       s3 + 1e-3)] \
+        == [1, -1, 1]
+    # lambda = 1: after each saccade the command goes exactly to the target (E and what the
+    # synapses still carry to it, tau_f sum C_k + tau_b B); E nears it
+    for target, t_after in ((3.0, s3 - 1e-3), (20.0, SEQUENCE_STOP)):
+        j = int(np.searchsorted(times, t_after - 1e-12))
+        going = (ref["E"][j] + coefficients.tau_f * (ref["C1"][j] + ref["C2"][j] + ref["C3"][j])
+                 + coefficients.tau_b * ref["B"][j])
+        if coefficients.lam == 1.0:
+            assert abs(going - target) < 1e-9, (target, going)
+        assert abs(ref["E"][j] - target) < 1e-5
+        assert abs(fmu["eye_position_signal"][j] - target) < 1e-5
 
-    def E_at(t):
-        ts = np.r_[times[times < t], t]
-        return float(br.simulate_generator(
-            ts, coefficients, amplitude=0.0,
-            target_changes=[(times[k], v) for k, v in changes.items()])["E"][-1])
-    assert abs(d2 - (3.0 - E_at(s2))) < 1e-9   # the newest, from where the eye is
-    assert abs(d3 - (20.0 - E_at(s3))) < 1e-9
+
+def test_coupled_sequence_matches_the_reference(master, coefficients):
+    """The eye through SEQUENCE (the master sets the targets at the same points)."""
+    ref = sequence_reference(coefficients)
+    times = grid(SEQUENCE_STOP)
+    r = master.run(0.0, stop_time=SEQUENCE_STOP, step_size=STEP, law="human",
+                   targets=[(times[k], v) for k, v in SEQUENCE.items()],
+                   generator_outputs=["N1", "N2"])
+    d = np.abs(r["theta"] - ref["theta"])
+    k = int(np.argmax(d))
+    dn = max(float(np.max(np.abs(r[n] - ref[n]))) for n in ("N1", "N2"))
+    print(f"\nsequence: max |theta_FMU - theta_ref| = {d[k]:.3e} deg at t = {times[k]:.4f} s;"
+          f" drives {dn:.2e} gf; theta(end) = {r['theta'][-1]:.6f} deg")
+    assert d[k] < THETA_TOL
+    assert abs(r["theta"][-1] - 20.0) < 0.5
 
 
 # --------------------------------------------------------------------------------------------
@@ -282,107 +429,132 @@ def test_sequence_of_targets_matches_the_reference(generator, coefficients):
 def test_amplitude_zero_stays_at_the_primary_position(master, coefficients):
     ref = br.coupled_reference(0.0, coefficients, stop_time=0.1, step_size=STEP, onset=ONSET)
     assert ref["saccades"] == []
-    assert np.all(ref["N1"] == coefficients.N0) and np.all(ref["N2"] == coefficients.N0)
-    assert np.all(ref["plant"] == reference.equilibrium(coefficients.plant_params()))
+    N0 = coefficients.N0
+    assert np.max(np.abs(ref["N1"] - N0)) < 1e-12 and np.max(np.abs(ref["N2"] - N0)) < 1e-12
+    assert np.max(np.abs(ref["theta"])) < 1e-12
     r = master.run(0.0, stop_time=0.1, step_size=STEP, onset=ONSET, law="human")
-    print(f"\namplitude 0: max |theta_FMU| = {np.max(np.abs(r['theta'])):.2e} deg")
+    print(f"\namplitude 0: max |theta_FMU| = {np.max(np.abs(r['theta'])):.2e} deg, "
+          f"max |N - N0| (reference) = "
+          f"{max(np.max(np.abs(ref['N1'] - N0)), np.max(np.abs(ref['N2'] - N0))):.2e} gf")
     assert np.max(np.abs(r["theta"])) < 1e-12
     assert np.max(np.abs(r["theta_dot"])) < 1e-9
 
 
 @pytest.mark.parametrize("amplitude", [10.0, 25.0])
 def test_reference_minus_a_mirrors_plus_a(coefficients, amplitude):
-    times = np.arange(int(round(0.2 / STEP)) + 1) * STEP
+    times = grid(0.2)
     plus = br.simulate_generator(times, coefficients, amplitude=amplitude, onset=ONSET)
     minus = br.simulate_generator(times, coefficients, amplitude=-amplitude, onset=ONSET)
-    for key in ("E", "D", "B", "L", "S", "motor_error"):
+    for key in ("E", "D", "B", "C1", "C2", "C3", "motor_error"):
         assert np.max(np.abs(plus[key] + minus[key])) < 1e-12, key
-    assert np.max(np.abs(plus["P"] - minus["P"])) < 1e-12
+    # P and the antagonist's model (in the agonist's terms) are the same
+    for key in ("P", "s", "v", "F", "a"):
+        assert np.max(np.abs(plus[key] - minus[key])) < 1e-9, key
     assert np.max(np.abs(plus["N1"] - minus["N2"])) < 1e-9
     assert np.max(np.abs(plus["N2"] - minus["N1"])) < 1e-9
     (s, e, d), = plus["saccades"]
     (sm, em, dm), = minus["saccades"]
-    assert s == sm and d == -dm and (e == em or abs(e - em) < 1e-12)
+    assert s == sm and d == -dm and abs(e - em) < 1e-12
     # a burst towards muscle 1, the antagonist paused at its peak
     k = int(np.argmax(plus["B"]))
     assert plus["B"][k] > 100.0 and plus["N1"][k] > plus["N2"][k]
+    assert plus["N2"][k] < 0.5 * coefficients.N0
+
+
+def rest_state(E: float, sigma_a: int, c: br.Coefficients) -> np.ndarray:
+    """The generator at rest at E with the agonist sigma_a: B = C_k = 0, P = 1, and the
+    antagonist's model static under N_an (a = N_an, v = 0, its tendon on the invariant
+    F = c_inv + K_t (x_0 - s) of dF/dt = K_t (x_1 - v), and F = f)."""
+    from scipy.optimize import brentq
+
+    p = c.plant_params()
+    y = np.zeros(len(br.GEN_STATES))
+    y[br.E_] = E
+    y[br.P_] = 1.0
+    x0 = br.command(y, sigma_a, c)[0]
+    a = br.antagonist_drive(y, sigma_a, c)
+    c_inv = reference.T0_of(p) - p["Kt"] * p["s0"]
+
+    def res(s):
+        return (c_inv + p["Kt"] * (x0 - s)) - (a * reference.F_l(s, p) + reference.F_pe(s, p))
+    s = brentq(res, -500.0, 500.0, xtol=1e-15, rtol=1e-15)
+    y[br.S_], y[br.V_], y[br.F_], y[br.A_] = s, 0.0, c_inv + p["Kt"] * (x0 - s), a
+    return y
 
 
 @pytest.mark.parametrize("E", [1.0, 5.0, 10.0, 20.0, 30.0, 40.0, 50.0])
-def test_tonic_step_holds_the_plant_reference_on_e(coefficients, E):
-    """docs: the static law holds the eye within 0.22 % of E over 1-50 deg; with B = 0 the
-    drives are the tonic step exactly."""
-    T1, T2 = br.tonic_step(E, coefficients)
-    rest = [E, 0.0, 0.0, 0.0, 0.0, 1.0]            # E, D, B = L = S = 0, P = 1 (fixation)
-    assert br.drives(rest, None, coefficients) == (T1, T2)
-    assert br.lag_free_drives(rest, br.gen_rhs(0.0, rest, None, coefficients),
-                              coefficients) == ((T1, T2), (0.0, 0.0))
-    theta = reference.static_position(T1, T2, coefficients.plant_params(), guess=E)["theta"]
-    assert abs(theta - E) <= 0.0022 * E, (E, theta)
-    T1m, T2m = br.tonic_step(-E, coefficients)
-    assert (T1m, T2m) == (T2, T1)
+def test_rest_drives_hold_the_plant_reference_on_e(coefficients, E):
+    """docs: at rest the antagonist gets the tonic step T-(|E|) (T+ when the eye is on its
+    side), the agonist whatever holds the plant on E against it (the inverse at rest),
+    within 0.22 % of T+ over 1-50 deg. Checked with the plant reference's statics, for both
+    agonists at E and for -E."""
+    c = coefficients
+    p = c.plant_params()
+    Tm, Tp = br.tonic_step(E, c)
+    for sign, sigma_a in ((1.0, 1), (-1.0, -1), (1.0, -1), (-1.0, 1)):
+        y = rest_state(sign * E, sigma_a, c)
+        dy = br.gen_rhs(0.0, y, None, sigma_a, c, p)
+        dy[br.V_] *= p["M"]                     # as a force: F - f
+        assert np.max(np.abs(dy)) < 1e-12, (sign, sigma_a, dy)     # an equilibrium
+        d = br.drives(y, None, sigma_a, c, p=p)
+        assert abs(d.rate) < 1e-6
+        theta = reference.static_position(d.N1, d.N2, p, guess=sign * E)["theta"]
+        assert abs(theta - sign * E) < 1e-9, (sign, sigma_a, theta)
+        towards_agonist = sign * sigma_a > 0
+        assert d.N_an == (Tm if towards_agonist else Tp)
+        if towards_agonist:
+            assert abs(d.N_ag - Tp) <= 0.0022 * Tp, (E, d.N_ag, Tp)
+    # the mirror: -E with the other agonist gives the same drives, muscles exchanged
+    dp = br.drives(rest_state(E, 1, c), None, 1, c, p=p)
+    dm = br.drives(rest_state(-E, -1, c), None, -1, c, p=p)
+    assert abs(dp.N1 - dm.N2) < 1e-12 and abs(dp.N2 - dm.N1) < 1e-12
 
 
 def test_the_tonic_step_constant_is_resolved(generator, coefficients):
-    """c = (0.74 / 3.09) 3.19 to three digits (0.764) against the generator FMU's drives: an
-    offset of ~1e-3 gf (with the shipped coefficients) in the antagonist's drive. This pins
-    down that the reference's full-precision constant is the FMU's (compared with the
-    reference that takes the FMU's central difference for dÑ/dt, so that the rate's O(h^2)
-    error, ~5e-6 gf, does not mask it)."""
-    times = np.arange(int(round(STOP / STEP)) + 1) * STEP
+    """c = (0.74 / 3.09) 3.19 to three digits (0.764) against the generator FMU's antagonist
+    drive (B6a: T-(|x_0|) exp(...); N2 at 10 deg, which depends on E and C_3 only, so the
+    FMU's RK4 error in the antagonist's muscle does not mask it): an offset of ~4e-4 gf."""
+    times = grid(STOP)
     coarse = br.simulate_generator(
         times, replace(coefficients, step_decay=br.STEP_DECAY_3_DIGITS),
         amplitude=10.0, onset=ONSET)
     fmu = run_generator(generator, STOP, {"amplitude": 10.0, "onset": ONSET})
     off = float(np.max(np.abs(fmu["N2"] - coarse["N2"])))
-    exact = float(np.max(np.abs(fmu["N2"] - central(coefficients, 10.0)["N2"])))
+    exact = float(np.max(np.abs(fmu["N2"] - coupled(coefficients, 10.0)["N2"])))
     print(f"\nN2: with 0.764 off by {off:.2e} gf, with (0.74/3.09) 3.19 by {exact:.2e} gf")
-    assert off > 1e-4 and exact < 1e-6
+    assert off > 1e-4 and exact < 1e-7
 
 
 # --------------------------------------------------------------------------------------------
-# B9's rate of the lag-free drives
+# B6b's rate of a*
 # --------------------------------------------------------------------------------------------
 
 @pytest.mark.parametrize("amplitude", [10.0, -25.0])
-def test_exact_rate_of_the_lag_free_drives(coefficients, amplitude):
-    """lag_free_drives' chain rule against Richardson-extrapolated central differences of B6
-    along the rates (h = 1e-5 s), at every communication point of the saccade away from B6's
-    kinks."""
+def test_exact_rate_of_the_agonist(coefficients, amplitude):
+    """``agonist``'s chain rule against Richardson-extrapolated central differences of a*
+    along the rates (h = 1e-5 s), at every communication point away from a*'s kinks, and
+    the central difference over +-1 us (``rate_cd``) against it: its O(h^2) error."""
     ref = coupled(coefficients, amplitude)
     c = coefficients
+    p = c.plant_params()
     h = 1e-5
-    worst = 0.0
+    worst = worst_cd = 0.0
     checked = 0
     for k in range(len(ref["time"])):
         y = np.array([ref[n][k] for n in br.GEN_STATES])
         f = ref["flight"][k]
-        dy = br.gen_rhs(0.0, y, None if np.isnan(f) else float(f), c)
-        if not br.b6_smooth(y, dy, c, h):
+        sg = int(ref["sigma_a"][k])
+        dy = br.gen_rhs(0.0, y, None if np.isnan(f) else float(f), sg, c, p)
+        if not br.agonist_smooth(y, dy, sg, c, h, p):
             continue
-        exact = np.array(br.lag_free_drives(y, dy, c)[1])
-        numeric = np.array(br.lag_free_drives_numeric(y, dy, c, h))
-        err = np.abs(exact - numeric)
-        assert np.all(err <= 1e-6 + 1e-9 * np.abs(exact)), (ref["time"][k], exact, numeric)
-        worst = max(worst, float(err.max()))
+        exact = br.agonist(y, dy, sg, c, p).rate
+        numeric = br.agonist_rate_numeric(y, dy, sg, c, h, p)
+        err = abs(exact - numeric)
+        assert err <= 1e-6 + 1e-9 * abs(exact), (ref["time"][k], exact, numeric)
+        assert exact == ref["rate"][k]
+        worst = max(worst, err)
+        worst_cd = max(worst_cd, abs(ref["rate_cd"][k] - exact))
         checked += 1
-    print(f"\n{amplitude:+g} deg: dÑ/dt exact vs numeric at {checked} points: max "
-          f"{worst:.2e} gf/s")
+    print(f"\n{amplitude:+g} deg: da*/dt exact vs numeric at {checked} points: max "
+          f"{worst:.2e} gf/s; the +-1 us central difference off by up to {worst_cd:.2e} gf/s")
     assert checked > 0.95 * len(ref["time"])
-
-
-@pytest.mark.parametrize("amplitude", [10.0, -25.0])
-def test_the_fmu_rate_is_the_documented_central_difference(generator, coefficients,
-                                                           amplitude):
-    """The FMU's drives against the reference with the exact dÑ/dt (the other tests) and with
-    the document's central difference over +-1 us: the latter to 1e-7 gf, showing that the
-    FMU's deviation from the exact rate is that difference quotient's O(h^2) error."""
-    cd = central(coefficients, amplitude)
-    exact = coupled(coefficients, amplitude)
-    fmu = run_generator(generator, STOP, {"amplitude": amplitude, "onset": ONSET})
-    d_cd = compare_generator(fmu, cd, f"generator {amplitude:+g} deg vs central difference")
-    d_ex = max(float(np.max(np.abs(fmu[n] - exact[n]))) for n in ("N1", "N2"))
-    d_ref = max(float(np.max(np.abs(cd[n] - exact[n]))) for n in ("N1", "N2"))
-    print(f"{amplitude:+g} deg: drives, FMU vs exact rate {d_ex:.2e} gf, vs 1 us central "
-          f"difference {max(d_cd['N1'], d_cd['N2']):.2e} gf; reference exact vs central "
-          f"difference {d_ref:.2e} gf")
