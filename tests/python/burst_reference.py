@@ -18,29 +18,42 @@ The generator's continuous state (``GEN_STATES``)::
 (E, D, B, C_k, P of B2-B5, B9; s, v, F, a the antagonist's node displacement and velocity,
 tendon force and activation of B8, in the agonist's terms). Its discrete state: the saccade in
 flight (its ΔE, or None), the agonist sigma_a (+1, -1; 0 before the first saccade) and the
-programs.
+programs. It is integrated by solve_ivp (DOP853, rtol = atol = 1e-12) in pieces: restarted at
+each start of a saccade (D := 0, the role swap), ended at B7 by a terminal event, stopped at
+each due time. The kinks of the rates (F_v at v = 0 in B8, the activation's tau switch, |x_1|,
+the sign of x_0) are left to the error control (a run at rtol 1e-13 agrees to ~1e-8 gf).
 
 B6b needs da*/dt, the derivative of a* along the rates. ``agonist`` gives it exactly (the chain
 rule through B6b, with the rates B2-B5, B8, B9: x_5 = d x_4/dt from dB/dt, dC_k/dt; F''' from
 f' of B8); ``agonist_rate_numeric`` is an independent check of it (a Richardson-extrapolated
 central difference along the rates). The document says the FMU takes a central difference over
-+-1 us along the rates: ``drives(..., rate_step=1e-6)`` does that (``N1_cd``, ``N2_cd``
-of ``simulate_generator``). The two differ by the
-difference quotient's O(h^2) error, and, within +-h of a kink of a* along the rates, by much
-more: a* is only C^1 where the node velocities cross zero (F_v's kink at zero velocity, in f of
-B8 at v = 0 and in B6b's F_v(s_1') at s_1' = 0), so da*/dt, and N_ag, jump there.
-``simulate_generator`` marks the samples within +-h of such a kink (``kink``) and, with
-``kink_rate_step`` = h, takes the central difference over +-h there (the FMU's way), the exact
-rate elsewhere.
++-1 us along the rates: ``drives(..., rate_step=1e-6)`` does that (``N1_cd``, ``N2_cd`` of
+``simulate_generator``). The two differ by the difference quotient's O(h^2) error and, within
++-h of a kink of a* along the rates, by much more: a* is only C^1 where a node velocity
+crosses zero (F_v's kink at zero velocity: in f of B8 at v = 0, in B6b's F_v(s_1') at
+s_1' = 0), so da*/dt, and N_ag, jump there. ``simulate_generator`` marks the samples within
++-h of such a kink (``kink``) and, with ``kink_rate_step`` = h, takes the central difference
+over +-h there (the FMU's way), the exact rate elsewhere.
+
+``simulate_generator(..., integrator="rk4")`` integrates the same equations by the document's
+description of the FMU's scheme (RK4 substeps of 20 us while active, 0.1 ms quiet, landing on
+the communication points): a diagnostic that separates the FMU's numerical error from the
+equations, not a reference.
+
+Not covered by the document, and refused here: a saccade whose latch B7 is already closed at
+its start (NotImplementedError). With B1's exponent p > 1 the motor error closes only
+asymptotically and B7 may never end the saccade.
 
 Main entry points
 -----------------
 ``read_coefficients(fmu, **overrides)``   ``Coefficients`` from the FMU's start values
 ``tonic_step(a, c)``                      (T-(a), T+(a)): the static law
 ``command(y, sigma_a, c)``                x_0..x_4
+``antagonist_drive(y, sigma_a, c)``       B6a
 ``gen_rhs(t, y, flight, sigma_a, c)``     B1-B5, B8, B9
 ``agonist(y, dy, sigma_a, c)``            B6b: s_1, s_1', F_1, a*, da*/dt (exact)
 ``drives(y, flight, sigma_a, c)``         (N1, N2) and the parts (N_ag, N_an, a*, da*/dt)
+``start_saccade(y, target, sigma_a, c)``  a program's start: ΔE, D := 0, the role swap
 ``simulate_generator(times, c, ...)``     the generator's states and outputs at ``times``
 ``coupled_reference(amplitude, ...)``     generator -> zero-order hold -> plant
 """

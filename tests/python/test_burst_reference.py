@@ -1,44 +1,48 @@
 """The human law's FMUs against the independent reference burst_reference.py (written from
 docs/human-saccades.md "The burst generator" only: B1-B9, the command x_0..x_4, B6a, the
-antagonist's muscle B8, the agonist's inverse B6b; coupled to reference.py's plant the way the
-package's fixed-step master couples the two FMUs: the generator's N1, N2 at each
-communication point held over the step).
+antagonist's muscle B8, the agonist's inverse B6b, the sequences' rules; coupled to
+reference.py's plant the way the package's fixed-step master couples the two FMUs: the
+generator's N1, N2 at each communication point held over the step).
 
 - the coupled saccade (saccade_generator.fmu driving eye.fmu through
-  ``oculomotor_fmu.master.CoupledSaccade``), 10, -25 and 2 deg over 0.25 s with a 1e-4 s step:
+  ``oculomotor_fmu.master.CoupledSaccade``), 10 and -25 deg over 0.25 s with a 1e-4 s step,
+  a sequence of targets, and a saccade with a kink of a* next to a communication point:
   max |theta_FMU - theta_ref| < 1e-6 deg over the whole trajectory;
 - the generator FMU alone: its outputs (burst B, eye-position signal E, omnipause P, motor
   error, N1, N2, next_switch_time) at every communication point, with the default
-  coefficients, with other coefficients (B1's exponent and scale, B4's tau_f, B6a's k_i, B7's
-  lambda, B9's tau_p, the time constants), and a sequence of target changes (latency,
-  programs waiting for the saccade in flight, several due at once: the newest; ΔE from where
-  the command is going; the muscles' role swap);
+  coefficients, with other coefficients (B1's exponent and scale, B_max, B2's tau_b, B4's
+  tau_f, B6a's k_i, B7's lambda, B9's tau_p, the time constants), and a sequence of target
+  changes (latency, programs waiting for the saccade in flight, several due at once: the
+  newest; ΔE from where the command is going; the muscles' role swap);
 - the FMU's numerical error. The generator FMU integrates with RK4 substeps of 20 us (0.1 ms
   when quiet) and takes da*/dt by a central difference over +-1 us (so the document says).
-  Against the tight solve_ivp reference its drives are off by up to ~1e-4 gf (measured with
-  the shipped coefficients: 1.3e-4 gf at 10 deg), most of it where the antagonist's node
-  velocity v crosses zero after the saccade (F_v's kink in B8: RK4 is only second order
-  across it); the eye by < 2e-7 deg. ``test_the_fmu_is_the_documented_scheme`` shows that
-  this is the scheme's error and nothing else: the reference's equations integrated by the
-  document's RK4 scheme (``integrator="rk4"``) with its central difference match the FMU to
-  ~1e-9 gf (and the same RK4 with the exact da*/dt is ~3e-6 gf off, the central difference's
-  O(h^2) error). The drives are therefore compared against the tight reference to DRIVE_TOL
-  plus, per sample, |exact - central difference| of the reference;
+  Against the tight solve_ivp reference its drives are off by ~1e-4 gf in single saccades and
+  ~2e-3 gf in the sequence (after the role swap), most of it where the antagonist's node
+  velocity v crosses zero (F_v's kink in B8: RK4 is only second order across it); the eye by
+  ~1e-7 deg. The tests show that this is the scheme's error and nothing else: the reference's
+  equations integrated by the document's RK4 scheme (``integrator="rk4"``) with its central
+  difference match the FMU to ~1e-9 gf (SCHEME_*), and the same RK4 with the exact da*/dt is
+  ~3e-6 gf off (the central difference's O(h^2) error). The drives are therefore compared
+  against the tight reference to DRIVE_TOL plus, per sample, the reference's
+  |exact - central difference|;
 - da*/dt: the reference's is exact (the chain rule through B6b), which
   ``test_exact_rate_of_the_agonist`` checks against Richardson-extrapolated central
   differences. a* is only C^1 where a node velocity (v of B8, s_1' of B6b) crosses zero
-  (F_v's kink), so da*/dt and N_ag jump there (by up to ~30 gf; the document says the drives
-  jump only at B7). Within +-1 us of such a crossing the FMU's difference quotient blends the
-  two sides; at such samples (``kink`` in the reference's output) the references here take
-  the documented central difference (``kink_rate_step=1e-6``); the 2 deg case has one
-  (0.2 us from the sample at 75.9 ms with the shipped coefficients);
-- the reference alone: amplitude 0 stays at the primary position (and so does the FMU),
-  -A mirrors +A, and at rest the drives hold the plant reference exactly on E, the agonist's
-  within 0.22 % of T+.
+  (F_v's kink at zero velocity), so da*/dt and N_ag jump there (by 0.3-3 gf at v = 0 and by
+  10-46 gf at s_1' = 0 over 2-40 deg, measured: not only at B7, as the document says). Within
+  +-1 us of such a crossing the FMU's difference quotient blends the two sides; at such
+  samples (``kink`` in the reference's output) the references here take the documented
+  central difference (``kink_rate_step=1e-6``). ``test_a_kink_next_to_a_communication_point``
+  puts one 0.3 us after a point (by moving the onset); there the exact rate would move the
+  eye by ~3e-3 deg;
+- the reference alone: it is converged, amplitude 0 stays at the primary position (and so
+  does the FMU), -A mirrors +A, and at rest the drives hold the plant reference exactly on E,
+  the agonist's within 0.22 % of T+.
 
 The coefficients are the generator FMU's start values (read from its modelDescription, so a
-re-tuning changes them here too). The tonic step's c = (0.74 / 3.09) 3.19 = 0.76394822...:
-to three digits (0.764) the antagonist's drive would be off by ~4e-4 gf at 10 deg
+re-tuning changes them here too; the numbers above are from the fit of B_max 513.3 deg/s).
+The tonic step's c = (0.74 / 3.09) 3.19 = 0.76394822...: to three digits (0.764) the
+antagonist's drive would be off by ~4e-4 gf at 10 deg
 (``test_the_tonic_step_constant_is_resolved``).
 """
 
@@ -230,7 +234,7 @@ def check_next_switch_time(fmu, ref, label, dues=(), known_from=0.0):
 # The coupled saccade
 # --------------------------------------------------------------------------------------------
 
-@pytest.mark.parametrize("amplitude", [10.0, -25.0, 2.0])
+@pytest.mark.parametrize("amplitude", [10.0, -25.0])
 def test_coupled_fmus_match_the_reference(master, coefficients, amplitude):
     ref = coupled(coefficients, amplitude)
     t0 = time.perf_counter()
@@ -280,6 +284,86 @@ def test_the_fmu_is_the_documented_scheme(generator, coefficients, amplitude):
           f"tight reference {d_ref:.2e} gf; the RK4 scheme vs the tight reference (both with "
           f"the central difference) {d_rk4:.2e} gf")
     assert max(d["N1"], d["N2"]) < 0.01 * d_ref
+
+
+# --------------------------------------------------------------------------------------------
+# A kink of a* within 1 us of a communication point
+# --------------------------------------------------------------------------------------------
+
+#: the saccade of the kink case, and how far after a communication point its kink is put
+KINK_AMPLITUDE = 10.0
+KINK_AFTER_POINT = 0.3e-6   # s
+_KINK: dict = {}
+
+
+def kink_case(coefficients):
+    """A 10 deg saccade whose onset is moved so that the agonist's node velocity s_1' crosses
+    zero (the first time, in the deceleration) KINK_AFTER_POINT after a communication point:
+    there a* has a kink and N_ag jumps (F_v's kink at zero velocity, in B6b's F_v(s_1')).
+    The crossing is located from a first reference run by the Hermite cubic through s_1' and
+    s_1'' at the two samples around it; the system is time-invariant from rest, so moving the
+    onset moves the crossing with it. Returns (onset, crossing, the coupled reference)."""
+    if not _KINK:
+        from scipy.optimize import brentq
+
+        c = coefficients
+        p = c.plant_params()
+        first = br.simulate_generator(grid(0.15), c, amplitude=KINK_AMPLITUDE, onset=ONSET)
+        times = first["time"]
+
+        def s1_rates(k):
+            y = np.array([first[n][k] for n in br.GEN_STATES])
+            ag = br.agonist(y, None, int(first["sigma_a"][k]), c, p)
+            return ag.ds1, ag.dds1
+        ds1 = np.array([s1_rates(k)[0] for k in range(len(times))])
+        # the last sample before the first s_1' < 0 (it is > 0 from the onset on)
+        k = int(np.nonzero((times > ONSET + 1e-3) & (ds1 < 0.0))[0][0]) - 1
+        assert np.all(ds1[(times > ONSET + 1e-3) & (times <= times[k])] > 0.0)
+        (v0, a0), (v1, a1) = s1_rates(k), s1_rates(k + 1)
+        h = STEP
+
+        def hermite(x):          # x in [0, 1] over [times[k], times[k + 1]]
+            return ((2 * x**3 - 3 * x**2 + 1) * v0 + (x**3 - 2 * x**2 + x) * h * a0
+                    + (-2 * x**3 + 3 * x**2) * v1 + (x**3 - x**2) * h * a1)
+        crossing = times[k] + h * brentq(hermite, 0.0, 1.0, xtol=1e-15)
+        onset = ONSET + (times[k] + KINK_AFTER_POINT - crossing)
+        ref = br.coupled_reference(KINK_AMPLITUDE, c, stop_time=STOP, step_size=STEP,
+                                   onset=onset, kink_rate_step=FMU_RATE_STEP)
+        _KINK.update(onset=onset, crossing=crossing - ONSET + onset, ref=ref, point=times[k])
+    return _KINK
+
+
+def test_a_kink_next_to_a_communication_point(master, generator, coefficients):
+    """The FMU's central difference over +-1 us blends the two sides of a kink of a* (N_ag
+    jumps there, by ~17 gf with the shipped coefficients); the reference takes the same
+    difference at that one sample (``kink_rate_step``), the exact rate elsewhere. The
+    generator against the tight reference and against the document's RK4 scheme, and the
+    coupled eye within 1e-6 deg."""
+    case = kink_case(coefficients)
+    ref, onset = case["ref"], case["onset"]
+    times = ref["time"]
+    k = int(round(case["point"] / STEP))
+    print(f"\nkink case: onset {onset:.9f} s, s_1' = 0 at {case['crossing']:.9f} s, "
+          f"{(case['crossing'] - times[k]) * 1e6:.3f} us after the point {times[k]:.4f} s; "
+          f"samples flagged: {times[ref['kink']]}")
+    assert ref["kink"][k] and np.count_nonzero(ref["kink"]) == 1
+    exact = br.drives(np.array([ref[n][k] for n in br.GEN_STATES]), ref["flight"][k], 1,
+                      coefficients)
+    print(f"N1 at that point: exact rate {exact.N1:.6f} gf, central difference "
+          f"{ref['N1_cd'][k]:.6f} gf (the reference takes the latter)")
+    assert ref["N1"][k] == ref["N1_cd"][k] and abs(exact.N1 - ref["N1"][k]) > 1.0
+    fmu = run_generator(generator, STOP, {"amplitude": KINK_AMPLITUDE, "onset": onset})
+    compare_generator(fmu, ref, "generator, kink case")
+    rk = br.simulate_generator(times, coefficients, amplitude=KINK_AMPLITUDE, onset=onset,
+                               integrator="rk4")
+    compare_generator(fmu, rk, "generator, kink case, vs the documented RK4 scheme",
+                      state_tol=SCHEME_STATE_TOL, drive_tol=SCHEME_DRIVE_TOL, cd=False,
+                      drive_keys=("N1_cd", "N2_cd"))
+    r = master.run(KINK_AMPLITUDE, stop_time=STOP, step_size=STEP, onset=onset, law="human")
+    d = np.abs(r["theta"] - ref["theta"])
+    j = int(np.argmax(d))
+    print(f"kink case: max |theta_FMU - theta_ref| = {d[j]:.3e} deg at t = {times[j]:.4f} s")
+    assert d[j] < THETA_TOL
 
 
 OTHER_COEFFICIENTS = {
@@ -425,6 +509,20 @@ def test_coupled_sequence_matches_the_reference(master, coefficients):
 # --------------------------------------------------------------------------------------------
 # The reference alone (and the FMU at rest)
 # --------------------------------------------------------------------------------------------
+
+def test_the_reference_is_converged(coefficients):
+    """The generator reference at its tolerances (DOP853, rtol = atol = 1e-12) against a
+    tighter run (rtol 1e-13, atol 1e-14): far below what the FMUs are compared to (the F_v
+    kinks of B8 and the other kinks of the rates are not restarted at; the error control
+    handles them). (Radau at rtol 1e-12 agrees as well, to 1e-8 gf; not run here, it is slow.)"""
+    times = grid(0.15)
+    ref = br.simulate_generator(times, coefficients, amplitude=10.0, onset=ONSET)
+    tight = br.simulate_generator(times, coefficients, amplitude=10.0, onset=ONSET,
+                                  rtol=1e-13, atol=1e-14)
+    d = {k: float(np.max(np.abs(tight[k] - ref[k]))) for k in ("E", "B", "v", "N1", "N2")}
+    print("\nreference vs rtol 1e-13: " + ", ".join(f"{n} {v:.1e}" for n, v in d.items()))
+    assert d["E"] < 1e-11 and d["B"] < 1e-8 and max(d["N1"], d["N2"]) < 1e-7, d
+
 
 def test_amplitude_zero_stays_at_the_primary_position(master, coefficients):
     ref = br.coupled_reference(0.0, coefficients, stop_time=0.1, step_size=STEP, onset=ONSET)
