@@ -129,8 +129,8 @@
       <Real declaredType="Angle" unit="deg" start="1.267" min="5e-324"/>
     </ScalarVariable>
     <!-- index 19 -->
-    <ScalarVariable name="human_burst_exponent" valueReference="135" description="Human law (eq. B1): the exponent p of the burst&apos;s rate in the motor error" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Dimensionless" unit="1" start="0.9663" min="0.1" max="4.0"/>
+    <ScalarVariable name="human_burst_exponent" valueReference="135" description="Human law (eq. B1): the exponent p of the burst&apos;s rate in the motor error (at most 1: above, the motor error closes only asymptotically and the latch never ends the saccade)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Dimensionless" unit="1" start="0.9663" min="0.1" max="1.0"/>
     </ScalarVariable>
     <!-- index 20 -->
     <ScalarVariable name="human_burst_time_constant" valueReference="122" description="Human law (eq. B2): time constant tau_b of the burst neurons&apos; synapse" causality="parameter" variability="fixed" initial="exact">

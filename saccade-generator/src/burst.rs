@@ -314,6 +314,10 @@ pub struct Program {
     pub target: f64,
 }
 
+/// A program whose desired displacement is at most this (deg) starts no saccade: the eye is
+/// already going there (to rounding).
+pub const NO_SACCADE: f64 = 1e-9;
+
 /// The most programs waiting at once; a further target change drops the oldest.
 pub const MAX_PROGRAMS: usize = 64;
 
@@ -510,7 +514,13 @@ impl BurstGenerator {
     /// change: the end of the saccade in flight ([`BurstGenerator::ends_at`]) or the due time
     /// of a programmed saccade, if any.
     pub fn next_switch_after(&self, time: f64) -> Option<f64> {
-        self.programs
+        // a program due during a saccade waits for its end, which is the switch
+        let waiting = if self.in_flight.is_some() {
+            &[][..]
+        } else {
+            &self.programs[..]
+        };
+        waiting
             .iter()
             .map(|p| p.due)
             .chain(self.ends_at)
@@ -635,7 +645,7 @@ impl BurstGenerator {
             // from where the command is going: E and what the synapses still carry to it
             let pending = c.premotor_time_constant * self.state.premotor.iter().sum::<f64>();
             let desired = target - (self.state.eye_position + pending);
-            if desired != 0.0 {
+            if desired.abs() > NO_SACCADE {
                 self.in_flight = Some(desired);
                 if self.agonist != 0.0 && desired.signum() != self.agonist {
                     // the muscles swap roles: the agonist, as the plant has it, becomes the

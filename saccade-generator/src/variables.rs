@@ -254,12 +254,12 @@ pub static VARIABLES: [Variable<Generator>; VARIABLE_COUNT] = [
         "human_burst_exponent",
         135,
         Fixed,
-        "Human law (eq. B1): the exponent p of the burst's rate in the motor error",
+        "Human law (eq. B1): the exponent p of the burst's rate in the motor error (at most 1: above, the motor error closes only asymptotically and the latch never ends the saccade)",
     )
     .real(
         "Dimensionless",
         C.human.burst_exponent,
-        Bound::Range(0.1, 4.0),
+        Bound::Range(0.1, 1.0),
         |g: &Generator| g.command.human.burst_exponent,
         |g, v| g.command.human.burst_exponent = v,
     ),
