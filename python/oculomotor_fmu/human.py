@@ -4,15 +4,25 @@ and the figures of the law (velocity profiles, main sequence against the literat
 burst, tonic and pause signals of one saccade, a scanpath).
 
 The law is a burst generator in a local feedback loop (saccade-generator/src/burst.rs,
-docs/human-saccades.md): a burst ``B`` that saturates with the motor error,
-``g(e) = human_burst_max (1 - exp(-|e| / human_error_scale))``, filtered with
-``human_burst_time_constant``, fed back through a resettable displacement integrator and gated
-by the omnipause neurons; a neural integrator makes the tonic step; the motoneurons' drives are
-the tonic step plus a pulse ``human_pulse_gain |B|`` (agonist, through the inverted Hill factor)
-and a pause ``human_inhibition_gain |B|`` (antagonist). Its drive is continuous (no switch
-times) and the plant's activation time constants are the constants ``human_tau_act`` and
-``human_tau_deact``. The seed law (``law = seed``) has a rectangular pulse and pause whose
-switch times ``simulate`` puts on the communication grid.
+docs/human-saccades.md, "The burst generator", eqs. B1-B9). Burst neurons fire at a rate that
+saturates with the motor error e, ``g(e) = human_burst_max |e|^p / (|e|^p +
+human_error_scale^p)`` with ``p = human_burst_exponent``, while the omnipause neurons are
+released (``human_release_time_constant``); their output ``B`` (the output ``burst``, through
+a synapse of ``human_burst_time_constant``) is fed back through a resettable displacement
+integrator, and the saccade ends, the omnipause neurons resuming, when the motor error falls
+to ``human_latch_lead`` times what the synapse still holds. The burst reaches the neural
+integrator, whose output ``E`` (``eye_position_signal``) is the eye-position command, through
+three synapses of ``human_premotor_time_constant`` each. The motoneurons invert the plant
+along ``E``: the agonist's drive is the activation with which the nominal plant (docs/model.md)
+follows ``E``, led by its activation lag (``human_tau_act``, ``human_tau_deact``, which are also
+the plant's time constants of both muscles), so that the pulse, the slide and the step come out
+of the inverse; the antagonist gets its tonic step paused by the inhibitory burst,
+``T exp(-human_inhibition_gain |dE/dt| / T)``. The eye therefore follows ``E``, which ends on
+the target when ``human_latch_lead`` is 1 (the shipped value). The drives change smoothly but
+for a jump of a few gf where the saccade ends (the generator's output ``next_switch_time``
+announces it from the saccade's start); ``simulate`` runs the law on a fixed communication
+grid. The seed law (``law = seed``) has a rectangular
+pulse and pause whose switch times ``simulate`` puts on the communication grid.
 """
 
 from __future__ import annotations
@@ -31,27 +41,33 @@ from .plotting import PngWriter
 COEFFICIENTS = (
     ("human_burst_max", "deg/s", 20.0, (50.0, 3000.0)),
     ("human_error_scale", "deg", 0.5, (0.1, 100.0)),
+    ("human_burst_exponent", "1", 0.05, (0.1, 4.0)),
     ("human_burst_time_constant", "s", 2e-4, (2e-4, 0.05)),
-    ("human_pulse_gain", "gf.s/deg", 0.02, (0.0, 5.0)),
-    ("human_slide_gain", "gf.s/deg", 0.01, (-5.0, 5.0)),
-    ("human_slide_time_constant", "s", 1e-3, (1e-3, 0.5)),
+    ("human_premotor_time_constant", "s", 2e-4, (1e-4, 0.05)),
     ("human_inhibition_gain", "gf.s/deg", 0.05, (0.0, 10.0)),
     ("human_tau_act", "s", 2e-4, (1e-4, 0.05)),
     ("human_tau_deact", "s", 2e-4, (1e-4, 0.05)),
     ("human_latch_lead", "1", 0.05, (0.0, 2.0)),
     ("human_release_time_constant", "s", 2e-4, (1e-4, 0.05)),
-    ("human_activation_lead", "1", 0.05, (0.0, 1.0)),
-    ("human_acceleration_gain", "gf.s2/deg", 5e-5, (-0.01, 0.01)),
-    ("human_slow_slide_gain", "gf.s/deg", 0.001, (-5.0, 5.0)),
-    ("human_slow_slide_time_constant", "s", 1e-2, (1e-3, 2.0)),
 )
 NAMES = tuple(name for name, *_ in COEFFICIENTS)
 UNITS = {name: unit for name, unit, *_ in COEFFICIENTS}
 
-#: The coefficients the main sequence determines (what `oculomotor-fmu fit` fits by default):
-#: the burst's saturated rate and its error scale (peak velocity and duration) and the pulse
-#: gain (where the eye lands). The others stay at the FMU's (or the start file's) values.
-MAIN_SEQUENCE_NAMES = ("human_burst_max", "human_error_scale", "human_pulse_gain")
+#: The coefficients the main sequence and the landing determine (what `oculomotor-fmu fit`
+#: fits by default): the three of the burst's rate g(e) (eq. B1), which together set a
+#: saturating main sequence: human_burst_max the peak velocity of large saccades (the
+#: asymptote) and, with it, their duration; human_error_scale the amplitude at which the peak
+#: velocity bends towards it; human_burst_exponent how steeply it rises over the smallest
+#: amplitudes. The landing needs no coefficient of its own: the motoneurons invert the plant, so
+#: the eye follows E, and E ends on the target (human_latch_lead 1) whatever these three are;
+#: the fit's landing residuals keep it so. The others stay at the FMU's (or the start file's)
+#: values: the time constants of the synapses and of the omnipause release
+#: (human_burst_time_constant, human_premotor_time_constant, human_release_time_constant)
+#: shape the velocity profile (its skewness, rise and fall) and add a nearly constant
+#: duration, which a main sequence of peak velocities and durations alone trades off against
+#: human_error_scale and human_burst_exponent; the activation time constants and
+#: human_inhibition_gain set the drives, not the eye's movement (the inverse takes them in).
+MAIN_SEQUENCE_NAMES = ("human_burst_max", "human_error_scale", "human_burst_exponent")
 
 #: The generator's ``law`` items.
 HUMAN_LAW = "human"
@@ -153,11 +169,13 @@ def simulate(master: CoupledSaccade, amplitude: float, stop_time: float = STOP_T
     """One coupled saccade through the master's generator and eye instances. ``options`` are
     generator parameters (onset default ONSET; ``law`` default the FMU's, seed).
 
-    Human law: communication points every ``step`` s (its drive is continuous: the generator
-    integrates it with substeps that land on every communication point). Seed law: the grid
-    plus the pulse's and the pause's switch times, so that they last exactly as long as the
-    law says and the main-sequence numbers change smoothly with the widths. A record array:
-    time, the eye's outputs and ``generator_outputs``."""
+    Human law: communication points every ``step`` s (its drives change smoothly, the
+    generator integrating them with substeps that land on every communication point, but for
+    a jump of a few gf at the saccade's end, which falls within a step and is held from the
+    step's start like the rest). Seed law: the grid plus the pulse's and the pause's switch
+    times, so that they last exactly as long as the law says and the main-sequence numbers
+    change smoothly with the widths. A record array: time, the eye's outputs and
+    ``generator_outputs``."""
     start = {"amplitude": float(amplitude), "onset": ONSET, **options}
     return drive(master, start, stop_time, step, generator_outputs=generator_outputs,
                  switch_times=not is_human(options.get("law")))
@@ -402,9 +420,12 @@ SCANPATH_TARGETS = ((0.0, 0.0), (0.4, 10.0), (0.8, -5.0), (1.2, 20.0))
 SCANPATH_STOP = 1.8
 #: A scanpath saccade: where the speed exceeds this, deg/s.
 SCANPATH_SPEED = 30.0
-#: The static law of docs/human-saccades.md (the tonic step drawn under N1 and N2).
-STEP_GAIN = 3.19           # gf/deg
-STEP_DECAY = 0.764         # gf/deg
+#: The static law of docs/human-saccades.md (the tonic step drawn under N1 and N2): the
+#: antagonist's T-(a) = N0 exp(-STEP_DECAY a / N0), the agonist's T+(a) = T-(a) + STEP_GAIN a
+#: (the generator's agonist holds the plant on E against that antagonist: within 0.22 % of
+#: T+ over 1-50 deg).
+STEP_GAIN = 3.19                           # gf/deg
+STEP_DECAY = (0.74 / 3.09) * STEP_GAIN     # gf/deg, 0.76394822...
 
 
 def tonic_step(eye_position_signal, primary_drive: float = 20.6):
@@ -603,20 +624,26 @@ def plot_figures(numbers: dict, traces: dict, out_dir: Path,
     s = numbers["signals"]
     t = (r["time"] - ONSET) * 1e3
     fig, ax = plt.subplots(3, 1, sharex=True, figsize=(8, 9))
-    ax[0].plot(t, r["burst"], color="C3", label="burst B (generator output burst), deg/s")
-    ax[0].plot(t, r["theta_dot"], color="k", lw=1, label="eye velocity θ̇, deg/s")
+    ax[0].plot(t, r["burst"], color="C3",
+               label="burst B (generator output burst, at the burst neurons' synapse), deg/s")
+    ax[0].plot(t, r["theta_dot"], color="k", lw=1,
+               label="eye velocity θ̇ (dE/dt: B after three premotor synapses), deg/s")
     ax[0].set_ylabel("velocity (deg/s)")
     ax[0].set_title(f"A {s['amplitude']:g} deg saccade of the human law: burst, tonic "
                     "and pause\n(generator outputs)")
     tonic1, tonic2 = tonic_step(r["eye_position_signal"])
-    ax[1].plot(t, r["N1"], color="C0", label="N1, agonist: tonic + burst (pulse), gf")
-    ax[1].plot(t, r["N2"], color="C1", label="N2, antagonist: tonic − inhibition (pause), gf")
-    ax[1].plot(t, tonic1, color="C0", ls="--", lw=1, label="tonic step of E, muscle 1, gf")
-    ax[1].plot(t, tonic2, color="C1", ls="--", lw=1, label="tonic step of E, muscle 2, gf")
+    ax[1].plot(t, r["N1"], color="C0",
+               label="N1, agonist: the plant's inverse along E (pulse, slide, step), gf")
+    ax[1].plot(t, r["N2"], color="C1",
+               label="N2, antagonist: its tonic step paused by the inhibitory burst, gf")
+    ax[1].plot(t, tonic1, color="C0", ls="--", lw=1,
+               label="tonic step of E (static law), muscle 1, gf")
+    ax[1].plot(t, tonic2, color="C1", ls="--", lw=1,
+               label="tonic step of E (static law), muscle 2, gf")
     ax[1].set_ylabel("motoneuron drive (gf)")
-    ax[2].plot(t, r["eye_position_signal"], color="C2",
-               label="eye-position signal E (neural integrator), deg")
     ax[2].plot(t, r["theta"], color="k", lw=1, label="eye angle θ, deg")
+    ax[2].plot(t, r["eye_position_signal"], color="C2", ls="--",
+               label="eye-position signal E (neural integrator; the eye follows it), deg")
     ax[2].set_ylabel("angle (deg)")
     ax[2].set_xlabel("time from onset (ms)")
     twin = ax[2].twinx()
@@ -627,6 +654,7 @@ def plot_figures(numbers: dict, traces: dict, out_dir: Path,
     for a in ax:
         a.grid(alpha=0.3)
         a.legend(fontsize=7, loc="upper right")
+    ax[2].legend(fontsize=7, loc="lower right")
     twin.legend(fontsize=7, loc="center right")
     save(fig, "human_burst_signals.png")
 
