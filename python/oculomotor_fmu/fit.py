@@ -7,20 +7,24 @@ FILE.csv: a header row with ``amplitude`` (deg), ``peak_velocity`` (deg/s) and o
 comments. The package ships human data (oculomotor_fmu/data/human_main_sequence.csv:
 ``--main-sequence shipped``; its 5, 15 and 30 deg values are 220 Hz video means, lower bounds).
 
-What is fitted: the law (docs/human-saccades.md) has 15 coefficients, and every evaluation of
+What is fitted: the law (docs/human-saccades.md) has 10 coefficients, and every evaluation of
 the residuals runs a saccade per amplitude through fmpy, so the fit is restricted to the ones
-the main sequence determines: human_burst_max and human_error_scale (the saturating burst:
-peak velocity and duration) and human_pulse_gain (the pulse: where the eye lands); with
-``--fit NAME,...`` another set (e.g. add human_burst_time_constant). The other coefficients
-(human_slide_gain, human_slide_time_constant, human_inhibition_gain, human_tau_act,
-human_tau_deact, human_latch_lead, human_release_time_constant, and human_burst_time_constant
-unless named) stay at the FMU's start values, or at those of ``--start FILE``.
+the main sequence determines: human_burst_max, human_error_scale and human_burst_exponent, the
+burst's saturating rate in the motor error (the peak velocity of large saccades, the amplitude
+where it bends, how steeply it rises over small ones; with them the durations). The landing
+needs none of its own: the motoneurons invert the plant, so the eye follows the eye-position
+command, which ends on the target. With ``--fit NAME,...`` another set (e.g. add
+human_premotor_time_constant, which shapes the profile and the duration of small saccades).
+The other coefficients (human_burst_time_constant, human_premotor_time_constant,
+human_inhibition_gain, human_tau_act, human_tau_deact, human_latch_lead,
+human_release_time_constant, unless named) stay at the FMU's start values, or at those of
+``--start FILE``.
 
 The fit is SciPy's least squares over coupled saccades (saccade_generator.fmu driving eye.fmu,
 law = human): residuals are the peak velocities and durations minus the data, each divided by
 its SD (by 10 % of the mean where a file has no SD column), and the landing error of saccades
 of 1 to 50 deg divided by 2 % of the amplitude, so that a refitted law still lands on target.
-It prints the coefficients and the residuals, writes all 15 coefficients and law = human as a
+It prints the coefficients and the residuals, writes all 10 coefficients and law = human as a
 start-values file (NAME=VALUE lines, for ``--set`` of `oculomotor-fmu saccade|sweep` or, with
 '=' as a space, fmpy's ``--start-values``) and draws the fitted main sequence against the data
 (``--plot``).
@@ -297,9 +301,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--fit", default=None, metavar="NAME,...",
                    help="the coefficients to fit (default "
                         f"{','.join(human.MAIN_SEQUENCE_NAMES)}: what the main sequence "
-                        "determines; e.g. add human_burst_time_constant). The other "
-                        "coefficients of the law stay at their start values: fitting all 15 "
-                        "through fmpy is slow")
+                        "determines; e.g. add human_premotor_time_constant). The other "
+                        "coefficients of the law stay at their start values: fitting all "
+                        f"{len(human.NAMES)} through fmpy is slow")
     p.add_argument("--step", type=float, default=FIT_STEP,
                    help=f"communication step of the coupled system, s (default {FIT_STEP:g})")
     p.add_argument("--max-evaluations", type=int, default=100,

@@ -1,8 +1,8 @@
 """`oculomotor-fmu fit --main-sequence FILE.csv` (python/oculomotor_fmu/fit.py) through the
 packaged FMUs: a synthetic main sequence made through the FMUs from known coefficients gives
-them back, the CLI's fit of the shipped data writes a start-values file (all 15 coefficients
-and law = human) that the generator accepts, and bad files are refused with a clear
-message."""
+them back, the CLI's fit of the shipped data writes a start-values file (all the law's
+coefficients and law = human) that the generator accepts, and bad files are refused with a
+clear message."""
 
 from __future__ import annotations
 
@@ -23,6 +23,13 @@ def coefficients_of(path: Path) -> dict[str, str]:
     return dict(line.split("=", 1) for line in path.read_text().splitlines()
                 if line and not line.startswith("#"))
 
+
+#: The coefficients the default fit refits: the burst's rate in the motor error (eq. B1).
+MAIN_SEQUENCE = ("human_burst_max", "human_error_scale", "human_burst_exponent")
+#: Coefficients of earlier laws, gone from the generator: no help text or file names them.
+REMOVED = ("human_pulse_gain", "human_slide_gain", "human_slide_time_constant",
+           "human_activation_lead", "human_acceleration_gain", "human_slow_slide_gain",
+           "human_slow_slide_time_constant")
 
 #: Evaluations allowed to the CLI's fit of the shipped data (each Jacobian costs 3 more):
 #: enough to see it run and lower the cost, not to converge (the file, not the fit, is tested).
@@ -51,8 +58,9 @@ def shipped_fit(tmp_path_factory, fmus):
 
 
 def test_the_cli_fits_the_main_sequence_coefficients_and_keeps_the_others(shipped_fit, fmus):
-    """The written file holds law = human (its integer) and all 15 coefficients; only
-    human_burst_max, human_error_scale and human_pulse_gain differ from the start."""
+    """The written file holds law = human (its integer) and every human_* coefficient of the
+    generator's modelDescription; only human_burst_max, human_error_scale and
+    human_burst_exponent differ from the start."""
     status, out = shipped_fit
     assert status == 0
     written = coefficients_of(out / "c.txt")
@@ -60,7 +68,7 @@ def test_the_cli_fits_the_main_sequence_coefficients_and_keeps_the_others(shippe
     shipped = shipped_values(fmus.generator)
     assert sorted(written) == sorted(shipped)
     start = {**shipped, "human_burst_max": shipped["human_burst_max"] * 1.1}
-    fitted = ("human_burst_max", "human_error_scale", "human_pulse_gain")
+    fitted = MAIN_SEQUENCE
     for name, value in written.items():
         if name not in fitted:
             assert float(value) == start[name], name
@@ -72,10 +80,11 @@ def test_the_help_says_what_is_fitted(capsys):
     with pytest.raises(SystemExit):
         run_cli("fit", "--help")
     text = " ".join(capsys.readouterr().out.split())
-    for name in ("human_burst_max", "human_error_scale", "human_pulse_gain",
-                 "human_burst_time_constant"):
+    for name in (*MAIN_SEQUENCE, "human_premotor_time_constant", "human_burst_time_constant"):
         assert name in text, name
     assert "stay at the FMU's start values" in text
+    for name in REMOVED:
+        assert name not in text, name
 
 
 def test_fit_draws_the_fitted_main_sequence(shipped_fit):
@@ -106,10 +115,11 @@ def test_the_start_values_file_is_accepted_by_the_generator(shipped_fit, capsys)
     assert done.returncode == 0, done.stderr
     result = np.genfromtxt(out / "fmpy.csv", delimiter=",", names=True)
     values = {k: float(v) for k, v in coefficients_of(path).items() if k != "law"}
-    # the human law ran: a burst, the neural integrator near the target (its approach is
-    # asymptotic, slower the larger human_error_scale), the constant tau_act
+    # the human law ran: a burst, the neural integrator on the target (it ends there: the
+    # omnipause neurons resume as the burst still held at its synapse closes the motor error,
+    # human_latch_lead 1), the constant tau_act
     assert np.max(result["burst"]) > 50.0
-    assert result["eye_position_signal"][-1] == pytest.approx(10.0, abs=0.5)
+    assert result["eye_position_signal"][-1] == pytest.approx(10.0, abs=1e-3)
     assert result["tau1_act"][0] == pytest.approx(values["human_tau_act"], rel=1e-12)
 
 
@@ -119,16 +129,15 @@ def write_csv(path: Path, header: str, rows) -> Path:
 
 
 def test_synthetic_main_sequence_gives_back_its_coefficients(fmus, tmp_path):
-    """Data made through the FMUs (peak velocity and duration at 5-50 deg, SD 2 %) from known
-    coefficients, the shipped ones with human_burst_max 10 % higher and human_error_scale
-    10 % lower, refitted from the shipped values (burst_max and error_scale, the two the main
-    sequence determines; no landing residuals: the synthetic law need not land on target, and
-    without them the pulse gain trades off against burst_max, which the default fit's landing
-    residuals resolve): burst_max comes back within 1 % and error_scale within 8 % (the two
-    trade off, as V_max and C of any saturating main sequence do, main-sequence.md; the peak
-    velocity, the largest of the samples on the fit's grid, is not smooth in them at the 0.1 %
-    level, which sets the fit's floor), with a cost within 0.3 of the known coefficients'.
-    About 10-20 s."""
+    """Data made through the FMUs (peak velocity and duration at 1-40 deg, SD 2 %) from known
+    coefficients, the shipped ones with human_burst_max and human_burst_exponent 10 % higher
+    and human_error_scale 10 % lower, refitted as `oculomotor-fmu fit` does (its default
+    coefficients, human.MAIN_SEQUENCE_NAMES, and its landing residuals at 1-50 deg) from the
+    shipped values: each of the three comes back within 1 % (the 1 and 2 deg saccades tell
+    the exponent from the error scale), the others stay as they were, and the cost is no
+    higher than the known coefficients' (their landing residuals are the same kind as the
+    fit's, not zero: the eye lands a little short where its speed falls below 5 %). About
+    20-30 s."""
     from oculomotor_fmu import fit, human
     from oculomotor_fmu.master import CoupledSaccade
 
@@ -136,8 +145,9 @@ def test_synthetic_main_sequence_gives_back_its_coefficients(fmus, tmp_path):
     try:
         shipped = human.shipped_coefficients(fmus.generator)
         known = {**shipped, "human_burst_max": 1.1 * shipped["human_burst_max"],
-                 "human_error_scale": 0.9 * shipped["human_error_scale"]}
-        amplitudes = [5, 10, 20, 30, 40, 50]
+                 "human_error_scale": 0.9 * shipped["human_error_scale"],
+                 "human_burst_exponent": 1.1 * shipped["human_burst_exponent"]}
+        amplitudes = [1, 2, 5, 10, 20, 40]
         rows = human.main_sequence(master, amplitudes, fit.FIT_STEP, fit.FIT_STOP_TIME,
                                    law="human", **known)
         path = write_csv(tmp_path / "synthetic.csv",
@@ -145,24 +155,23 @@ def test_synthetic_main_sequence_gives_back_its_coefficients(fmus, tmp_path):
                          [(r["amplitude"], r["peak_velocity"], 0.02 * r["peak_velocity"],
                            r["duration_ms"], 0.02 * r["duration_ms"]) for r in rows])
         data = human.read_main_sequence(path)
-        names = ("human_burst_max", "human_error_scale")
-        result = fit.fit(master, data, shipped, landing_amplitudes=(), max_evaluations=60,
-                         names=names)
-        cost_of_known = 0.5 * np.sum(fit.evaluate(master, data, known,
-                                                  landing_amplitudes=())[0] ** 2)
+        result = fit.fit(master, data, shipped, max_evaluations=60)
+        cost_of_known = 0.5 * np.sum(fit.evaluate(master, data, known)[0] ** 2)
+        cost_of_start = 0.5 * np.sum(fit.evaluate(master, data, shipped)[0] ** 2)
     finally:
         master.close()
     print(f"\nrefit of synthetic data: {result.evaluations} evaluations, {result.seconds:.1f} s, "
-          f"cost {result.cost:.3g} (known coefficients: {cost_of_known:.3g})")
-    assert tuple(result.fitted) == names
+          f"cost {result.cost:.3g} (known coefficients: {cost_of_known:.3g}, start "
+          f"{cost_of_start:.3g})")
+    assert tuple(result.fitted) == MAIN_SEQUENCE
+    assert cost_of_start > 10 * (cost_of_known + 1)     # the start is far off: a real refit
     for name in result.fitted:
         print(f"  {name}: known {known[name]:.6g}, start {shipped[name]:.6g}, "
               f"fitted {result.coefficients[name]:.6g}")
-        tolerance = {"human_burst_max": 0.01, "human_error_scale": 0.08}[name]
-        assert result.coefficients[name] == pytest.approx(known[name], rel=tolerance), name
+        assert result.coefficients[name] == pytest.approx(known[name], rel=0.01), name
     for name in set(human.NAMES) - set(result.fitted):
         assert result.coefficients[name] == shipped[name], name
-    assert result.cost < cost_of_known + 0.3
+    assert result.cost < cost_of_known + 0.05
 
 
 def test_the_landing_residuals_are_kept(fmus):
