@@ -8,8 +8,9 @@ Its communication points (``Steps``): a fixed step (``Steps.fixed(h)``, at k h, 
 ``CoupledSaccade``), or adaptive (``Steps.ADAPTIVE``, the sweep's default): 0.1 ms while the eye
 moves (faster than 0.05 deg/s) or a drive changed by more than 1e-3 gf over the last step,
 doubling up to 20 ms while both hold still, and always a point on the generator's next switch
-(its output ``next_switch_time``: the seed law's pulse and pause ends, the human law's next
-saccade), so that a piecewise-constant drive is applied exactly.
+(its output ``next_switch_time``: the seed law's pulse and pause ends; the human law's next
+saccade and the end of the one in flight, where its drives jump by a few gf), so that the
+drives are held exactly across each jump.
 """
 
 from __future__ import annotations

@@ -113,7 +113,8 @@ def tidy(x: float) -> str:
 def switch_times(fmus: FmuFiles, amplitude: float, options: dict) -> dict[str, float]:
     """The times, s, at which the generator's drive switches for one saccade: its onset and,
     for the seed law, the ends of the agonist pulse and of the antagonist pause (the human
-    law's burst is continuous after the onset)."""
+    law's drives change smoothly after the onset but for a jump of a few gf at the saccade's
+    end, which is known only once the saccade runs: the generator's next_switch_time)."""
     from .master import generator_values
 
     space = ParameterSpace.of(fmus)
