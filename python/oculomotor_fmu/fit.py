@@ -57,9 +57,16 @@ DEFAULT_RELATIVE_SD = 0.10
 DIFF_STEP = 1e-2
 #: least_squares' xtol, ftol and gtol.
 TOLERANCE = 1e-6
-#: The fit's communication step, s: the human law's main-sequence numbers at 0.2 ms agree with
-#: those at 0.1 ms to 0.01 deg/s and 0.01 ms, at half the cost.
-FIT_STEP = 2e-4
+#: The fit's communication step, s. The human law's drives jump where the saccade ends and,
+#: the agonist's, at other moments too (seen at the end of a 1 deg saccade: 11 gf within 3 us
+#: before the omnipause neurons resume, 4-6 gf after); a fixed grid holds each jump until the
+#: next communication point, so that the eye's trajectory changes by a step whenever a jump
+#: crosses a grid point (the landing of a 1 deg saccade by about 1 % of its amplitude at
+#: 0.2 ms). At 0.2 ms those steps stopped the
+#: fit of the shipped data far from its minimum (cost 5.5 where 0.5 was reachable) and a
+#: refit of synthetic data 2 % off; at 0.1 ms both converge. The main-sequence numbers at
+#: 0.1 ms agree with those at 0.02 ms to 0.05 deg/s, 0.06 ms and 0.003 deg.
+FIT_STEP = 1e-4
 #: How long each saccade of the fit runs, s (a 50 deg saccade is over by 0.2 s).
 FIT_STOP_TIME = 0.25
 

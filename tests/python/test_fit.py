@@ -137,7 +137,7 @@ def test_synthetic_main_sequence_gives_back_its_coefficients(fmus, tmp_path):
     the exponent from the error scale), the others stay as they were, and the cost is no
     higher than the known coefficients' (their landing residuals are the same kind as the
     fit's, not zero: the eye lands a little short where its speed falls below 5 %). About
-    20-30 s."""
+    30-45 s."""
     from oculomotor_fmu import fit, human
     from oculomotor_fmu.master import CoupledSaccade
 
