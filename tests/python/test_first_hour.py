@@ -60,7 +60,8 @@ def test_one_default_step_for_every_subcommand():
         for action in sub._actions:
             if "--step" in action.option_strings:
                 steps[name] = action.default
-    assert steps.pop("fit") == 2e-4        # the fit's own, documented in fit --help
+    # the fit's is the same 0.1 ms (its FIT_STEP: at 0.2 ms the grid's steps in the human
+    # law's residuals stop the fit), shown in fit --help
     # the sweep's: the compiled master's adaptive steps (0.1 ms while anything moves), or
     # DEFAULT_STEP where it cannot run (FMI 3.0), documented in sweep --help
     assert steps.pop("sweep") is None
