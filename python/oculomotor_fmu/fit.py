@@ -58,7 +58,7 @@ DIFF_STEP = 1e-2
 #: least_squares' xtol, ftol and gtol.
 TOLERANCE = 1e-6
 #: The fit's communication step, s. The human law's drives jump where the saccade ends and,
-#: the agonist's, at other moments too (seen at the end of a 1 deg saccade: 11 gf within 3 us
+#: the agonist's, at other moments too (seen at the end of a 1 deg saccade: 11 gf within 2 us
 #: before the omnipause neurons resume, 4-6 gf after); a fixed grid holds each jump until the
 #: next communication point, so that the eye's trajectory changes by a step whenever a jump
 #: crosses a grid point (the landing of a 1 deg saccade by about 1 % of its amplitude at

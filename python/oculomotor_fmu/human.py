@@ -18,11 +18,12 @@ follows ``E``, led by its activation lag (``human_tau_act``, ``human_tau_deact``
 the plant's time constants of both muscles), so that the pulse, the slide and the step come out
 of the inverse; the antagonist gets its tonic step paused by the inhibitory burst,
 ``T exp(-human_inhibition_gain |dE/dt| / T)``. The eye therefore follows ``E``, which ends on
-the target when ``human_latch_lead`` is 1 (the shipped value). The drives change smoothly but
-for a jump of a few gf where the saccade ends (the generator's output ``next_switch_time``
-announces it from the saccade's start); ``simulate`` runs the law on a fixed communication
-grid. The seed law (``law = seed``) has a rectangular
-pulse and pause whose switch times ``simulate`` puts on the communication grid.
+the target when ``human_latch_lead`` is 1 (the shipped value). The drives jump by a few gf
+where the saccade ends (the generator's output ``next_switch_time`` announces it from the
+saccade's start) and, the agonist's, at other moments too (fit.FIT_STEP); ``simulate`` runs
+the law on a fixed communication grid, which holds each jump until its next point. The seed
+law (``law = seed``) has a rectangular pulse and pause whose switch times ``simulate`` puts on
+the communication grid.
 """
 
 from __future__ import annotations
@@ -169,13 +170,12 @@ def simulate(master: CoupledSaccade, amplitude: float, stop_time: float = STOP_T
     """One coupled saccade through the master's generator and eye instances. ``options`` are
     generator parameters (onset default ONSET; ``law`` default the FMU's, seed).
 
-    Human law: communication points every ``step`` s (its drives change smoothly, the
-    generator integrating them with substeps that land on every communication point, but for
-    a jump of a few gf at the saccade's end, which falls within a step and is held from the
-    step's start like the rest). Seed law: the grid plus the pulse's and the pause's switch
-    times, so that they last exactly as long as the law says and the main-sequence numbers
-    change smoothly with the widths. A record array: time, the eye's outputs and
-    ``generator_outputs``."""
+    Human law: communication points every ``step`` s (the generator integrates with substeps
+    that land on every communication point; the jumps of its drives, at the saccade's end and
+    elsewhere, fall within a step and are held from the step's start like the rest). Seed law:
+    the grid plus the pulse's and the pause's switch times, so that they last exactly as long
+    as the law says and the main-sequence numbers change smoothly with the widths. A record
+    array: time, the eye's outputs and ``generator_outputs``."""
     start = {"amplitude": float(amplitude), "onset": ONSET, **options}
     return drive(master, start, stop_time, step, generator_outputs=generator_outputs,
                  switch_times=not is_human(options.get("law")))

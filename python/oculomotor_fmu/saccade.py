@@ -113,8 +113,8 @@ def tidy(x: float) -> str:
 def switch_times(fmus: FmuFiles, amplitude: float, options: dict) -> dict[str, float]:
     """The times, s, at which the generator's drive switches for one saccade: its onset and,
     for the seed law, the ends of the agonist pulse and of the antagonist pause (the human
-    law's drives change smoothly after the onset but for a jump of a few gf at the saccade's
-    end, which is known only once the saccade runs: the generator's next_switch_time)."""
+    law's drives jump where the saccade ends, which is known only once the saccade runs: the
+    generator's next_switch_time; the agonist's also at moments nothing announces)."""
     from .master import generator_values
 
     space = ParameterSpace.of(fmus)
