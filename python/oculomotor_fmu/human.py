@@ -42,7 +42,7 @@ from .plotting import PngWriter
 COEFFICIENTS = (
     ("human_burst_max", "deg/s", 20.0, (50.0, 3000.0)),
     ("human_error_scale", "deg", 0.5, (0.1, 100.0)),
-    ("human_burst_exponent", "1", 0.05, (0.1, 4.0)),
+    ("human_burst_exponent", "1", 0.05, (0.1, 1.0)),
     ("human_burst_time_constant", "s", 2e-4, (2e-4, 0.05)),
     ("human_premotor_time_constant", "s", 2e-4, (1e-4, 0.05)),
     ("human_inhibition_gain", "gf.s/deg", 0.05, (0.0, 10.0)),
