@@ -421,9 +421,9 @@ mod tests {
         assert_eq!(at(0.08), f64::MAX);
     }
 
-    #[test]
-    fn a_human_law_that_diverges_is_refused_and_the_state_kept() {
-        // a premotor time constant of 1 ns: RK4 in 20 us substeps blows up once the burst starts
+    /// A co-simulation instance of the human law (`law` = 2) with the reals `values` set at
+    /// the value references `vrs`, initialized at t = 0.
+    fn initialized_human(vrs: &[u32], values: &[f64]) -> fmi2::Instance<Generator> {
         let mut instance = fmi2::Instance::<Generator>::new(
             "g".into(),
             fmi2::FmiVersion::Fmi2,
@@ -435,9 +435,9 @@ mod tests {
             .unwrap();
         instance
             .set_integer(&fmi2::functions::SET_INTEGER, &[106], &[2])
-            .unwrap(); // law = human
+            .unwrap();
         instance
-            .set_real(&fmi2::functions::SET_REAL, &[136], &[1e-9])
+            .set_real(&fmi2::functions::SET_REAL, vrs, values)
             .unwrap();
         instance
             .enter_initialization_mode(&fmi2::functions::ENTER_INITIALIZATION_MODE)
@@ -445,6 +445,13 @@ mod tests {
         instance
             .exit_initialization_mode(&fmi2::functions::EXIT_INITIALIZATION_MODE)
             .unwrap();
+        instance
+    }
+
+    #[test]
+    fn a_human_law_that_diverges_is_refused_and_the_state_kept() {
+        // a premotor time constant of 1 ns: RK4 in 20 us substeps blows up once the burst starts
+        let mut instance = initialized_human(&[136], &[1e-9]);
         let mut t = 0.0;
         let kept = loop {
             let before = instance.model().clone();
@@ -499,27 +506,8 @@ mod tests {
 
     #[test]
     fn target_changes_start_saccades_after_the_latency_and_bad_targets_are_refused() {
-        let mut instance = fmi2::Instance::<Generator>::new(
-            "g".into(),
-            fmi2::FmiVersion::Fmi2,
-            Interface::CoSimulation,
-            Logger::new(None, false),
-        );
-        instance
-            .setup_experiment(&fmi2::functions::SETUP_EXPERIMENT, None, 0.0, None)
-            .unwrap();
-        instance
-            .set_integer(&fmi2::functions::SET_INTEGER, &[106], &[2])
-            .unwrap(); // law = human
-        instance
-            .set_real(&fmi2::functions::SET_REAL, &[100, 107], &[0.0, 0.15])
-            .unwrap(); // no amplitude saccade, latency
-        instance
-            .enter_initialization_mode(&fmi2::functions::ENTER_INITIALIZATION_MODE)
-            .unwrap();
-        instance
-            .exit_initialization_mode(&fmi2::functions::EXIT_INITIALIZATION_MODE)
-            .unwrap();
+        // no amplitude saccade, latency 0.15 s
+        let mut instance = initialized_human(&[100, 107], &[0.0, 0.15]);
         let read = |instance: &fmi2::Instance<Generator>, vr: u32| {
             let mut value = [0.0];
             instance
@@ -571,24 +559,7 @@ mod tests {
 
     #[test]
     fn a_human_law_step_beyond_the_substep_limit_is_refused_and_the_state_kept() {
-        let mut instance = fmi2::Instance::<Generator>::new(
-            "g".into(),
-            fmi2::FmiVersion::Fmi2,
-            Interface::CoSimulation,
-            Logger::new(None, false),
-        );
-        instance
-            .setup_experiment(&fmi2::functions::SETUP_EXPERIMENT, None, 0.0, None)
-            .unwrap();
-        instance
-            .set_integer(&fmi2::functions::SET_INTEGER, &[106], &[2])
-            .unwrap();
-        instance
-            .enter_initialization_mode(&fmi2::functions::ENTER_INITIALIZATION_MODE)
-            .unwrap();
-        instance
-            .exit_initialization_mode(&fmi2::functions::EXIT_INITIALIZATION_MODE)
-            .unwrap();
+        let mut instance = initialized_human(&[], &[]);
         instance
             .do_step(&fmi2::functions::DO_STEP, 0.0, 0.06)
             .unwrap();
