@@ -366,27 +366,7 @@ mod tests {
         // An experiment starting at 2 s: with the onset (vr 101) at 1 s the saccade is over
         // before the start, so the outputs in initialization are already the 10 deg step; with
         // the onset at 2.05 s they are at rest until then, then the pulse.
-        let initialized = |onset: f64| {
-            let mut instance = fmi2::Instance::<Generator>::new(
-                "g".into(),
-                fmi2::FmiVersion::Fmi2,
-                Interface::CoSimulation,
-                Logger::new(None, false),
-            );
-            instance
-                .setup_experiment(&fmi2::functions::SETUP_EXPERIMENT, None, 2.0, None)
-                .unwrap();
-            instance
-                .set_real(&fmi2::functions::SET_REAL, &[101], &[onset])
-                .unwrap();
-            instance
-                .enter_initialization_mode(&fmi2::functions::ENTER_INITIALIZATION_MODE)
-                .unwrap();
-            instance
-                .exit_initialization_mode(&fmi2::functions::EXIT_INITIALIZATION_MODE)
-                .unwrap();
-            instance
-        };
+        let initialized = |onset: f64| initialized(Law::Seed, 2.0, &[101], &[onset]);
         let drives = |instance: &fmi2::Instance<Generator>| {
             let mut values = [0.0; 2];
             instance
@@ -421,9 +401,9 @@ mod tests {
         assert_eq!(at(0.08), f64::MAX);
     }
 
-    /// A co-simulation instance of the human law (`law` = 2) with the reals `values` set at
-    /// the value references `vrs`, initialized at t = 0.
-    fn initialized_human(vrs: &[u32], values: &[f64]) -> fmi2::Instance<Generator> {
+    /// A co-simulation instance of `law` with the reals `values` set at the value references
+    /// `vrs`, initialized for an experiment that starts at `start` s.
+    fn initialized(law: Law, start: f64, vrs: &[u32], values: &[f64]) -> fmi2::Instance<Generator> {
         let mut instance = fmi2::Instance::<Generator>::new(
             "g".into(),
             fmi2::FmiVersion::Fmi2,
@@ -431,10 +411,10 @@ mod tests {
             Logger::new(None, false),
         );
         instance
-            .setup_experiment(&fmi2::functions::SETUP_EXPERIMENT, None, 0.0, None)
+            .setup_experiment(&fmi2::functions::SETUP_EXPERIMENT, None, start, None)
             .unwrap();
         instance
-            .set_integer(&fmi2::functions::SET_INTEGER, &[106], &[2])
+            .set_integer(&fmi2::functions::SET_INTEGER, &[106], &[law.value()])
             .unwrap();
         instance
             .set_real(&fmi2::functions::SET_REAL, vrs, values)
@@ -446,6 +426,11 @@ mod tests {
             .exit_initialization_mode(&fmi2::functions::EXIT_INITIALIZATION_MODE)
             .unwrap();
         instance
+    }
+
+    /// [`initialized`] for the human law from t = 0.
+    fn initialized_human(vrs: &[u32], values: &[f64]) -> fmi2::Instance<Generator> {
+        initialized(Law::Human, 0.0, vrs, values)
     }
 
     #[test]
