@@ -42,6 +42,7 @@ import argparse
 import collections
 import hashlib
 import itertools
+import logging
 import math
 import os
 import sys
@@ -529,6 +530,9 @@ def run_sweep(fmus: FmuFiles, grid: Grid, stop_time: float, step: float | None,
     client_log = logging.getLogger("distributed.client")
     client_level = client_log.level
     client_log.setLevel(logging.CRITICAL)
+    tornado_log = logging.getLogger("tornado.application")
+    if not any(isinstance(f, _InterruptedSyncRace) for f in tornado_log.filters):
+        tornado_log.addFilter(_InterruptedSyncRace())
     try:
         client = connect(scheduler, workers, timeout)
         if scheduler is not None:
@@ -679,6 +683,18 @@ def run_sweep(fmus: FmuFiles, grid: Grid, stop_time: float, step: float | None,
             finally:
                 client_log.setLevel(client_level)
     return collected.rows if collected is not None else stats
+
+
+class _InterruptedSyncRace(logging.Filter):
+    """Drops one record of Dask's: when Ctrl-C interrupts the client's ``sync()`` before the
+    future it waits for exists, the ``cancel`` callback that ``sync()`` leaves on the event loop
+    fails with ``NameError: ... 'future'`` and tornado logs that with a traceback. Nothing is
+    lost (the sweep is being interrupted, and says so with its --resume command); any other
+    record passes."""
+
+    def filter(self, record) -> bool:
+        error = record.exc_info[1] if record.exc_info else None
+        return not (isinstance(error, NameError) and "'future'" in str(error))
 
 
 def write_rows(path: Path, columns: list[str], rows: list[dict]) -> None:

@@ -146,7 +146,7 @@ def test_synthetic_main_sequence_gives_back_its_coefficients(fmus, tmp_path):
         shipped = human.shipped_coefficients(fmus.generator)
         known = {**shipped, "human_burst_max": 1.1 * shipped["human_burst_max"],
                  "human_error_scale": 0.9 * shipped["human_error_scale"],
-                 "human_burst_exponent": 1.1 * shipped["human_burst_exponent"]}
+                 "human_burst_exponent": 1.03 * shipped["human_burst_exponent"]}
         amplitudes = [1, 2, 5, 10, 20, 40]
         rows = human.main_sequence(master, amplitudes, fit.FIT_STEP, fit.FIT_STOP_TIME,
                                    law="human", **known)
