@@ -789,10 +789,12 @@ impl BurstGenerator {
     fn agonist_muscle(&self, c: &BurstCoefficients, primary_drive: f64) -> MuscleState {
         let plant = c.nominal_plant(primary_drive);
         let command = self.state.command(c).map(|v| self.agonist.signum() * v);
-        let agonist = agonist_kinematics(&plant, &command, &self.state.antagonist);
+        let agonist = AgonistKinematics::of(&plant, &command, &self.state.antagonist);
         MuscleState {
-            activation: agonist_activation(&plant, &command, &self.state.antagonist),
-            ..agonist
+            node: agonist.node,
+            node_velocity: agonist.node_velocity,
+            tendon_force: agonist.tendon_force,
+            activation: agonist.activation(&plant),
         }
     }
 
@@ -811,58 +813,71 @@ impl BurstGenerator {
     }
 }
 
-/// Muscle 1's node (position, velocity; deg-eq, deg-eq/s), tendon force (g) and node
-/// acceleration (deg-eq/s², in `activation`'s place) with which the plant `plant` follows the
-/// eye trajectory `command = [θ, θ̇, θ̈, θ⁽³⁾, θ⁽⁴⁾]` (deg, deg/s, ...), given muscle 2's state
-/// `antagonist`: model.md §2 solved backwards. The globe (S1, S2) needs the net tendon force
-/// `F_t1 − F_t2 = J θ̈ + B θ̇ + K θ` with its first two derivatives; tendon 1 (S7) then sets node
-/// 1's position (through the tendon's invariant, that of the primary position), velocity and
-/// acceleration.
-fn agonist_kinematics(
-    plant: &Parameters,
-    command: &[f64; 5],
-    antagonist: &MuscleState,
-) -> MuscleState {
-    let [theta, velocity, acceleration, jerk, snap] = *command;
-    let (inertia, damping, stiffness) = (
-        plant.globe_inertia,
-        plant.globe_damping,
-        plant.globe_stiffness,
-    );
-    let tendon = plant.tendon_stiffness;
-    let net = inertia * acceleration + damping * velocity + stiffness * theta;
-    let net_rate = inertia * jerk + damping * acceleration + stiffness * velocity;
-    let net_acceleration = inertia * snap + damping * jerk + stiffness * acceleration;
-    // muscle 2 (S6, S8 with the eye on its command)
-    let model = antagonist.with_eye(command);
-    let (_, muscle_force2) = model::muscle_forces(plant, &model);
-    let node2_acceleration = (antagonist.tendon_force - muscle_force2) / plant.node_mass;
-    let force2_rate = tendon * (velocity - antagonist.node_velocity);
-    let force2_acceleration = tendon * (acceleration - node2_acceleration);
-    // tendon 1 and node 1
-    let force1 = antagonist.tendon_force + net;
-    let (invariant1, _) = plant.primary_equilibrium().tendon_invariants(plant);
-    MuscleState {
-        node: theta + (force1 - invariant1) / tendon,
-        node_velocity: velocity + (force2_rate + net_rate) / tendon,
-        tendon_force: force1,
-        activation: acceleration + (force2_acceleration + net_acceleration) / tendon,
+/// Muscle 1's node and tendon as the plant has them when it follows a command (the backward
+/// solution of model.md §2 up to node 1's acceleration).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct AgonistKinematics {
+    /// Node 1's displacement, deg-eq.
+    node: f64,
+    /// Its velocity, deg-eq/s.
+    node_velocity: f64,
+    /// Its acceleration, deg-eq/s².
+    node_acceleration: f64,
+    /// Tendon 1's tension, g.
+    tendon_force: f64,
+}
+
+impl AgonistKinematics {
+    /// Muscle 1's node and tendon with which the plant `plant` follows the eye trajectory
+    /// `command = [θ, θ̇, θ̈, θ⁽³⁾, θ⁽⁴⁾]` (deg, deg/s, ...), given muscle 2's state `antagonist`.
+    /// The globe (S1, S2) needs the net tendon force `F_t1 − F_t2 = J θ̈ + B θ̇ + K θ` with its
+    /// first two derivatives; tendon 1 (S7) then sets node 1's position (through the tendon's
+    /// invariant, that of the primary position), velocity and acceleration.
+    fn of(plant: &Parameters, command: &[f64; 5], antagonist: &MuscleState) -> AgonistKinematics {
+        let [theta, velocity, acceleration, jerk, snap] = *command;
+        let (inertia, damping, stiffness) = (
+            plant.globe_inertia,
+            plant.globe_damping,
+            plant.globe_stiffness,
+        );
+        let tendon = plant.tendon_stiffness;
+        let net = inertia * acceleration + damping * velocity + stiffness * theta;
+        let net_rate = inertia * jerk + damping * acceleration + stiffness * velocity;
+        let net_acceleration = inertia * snap + damping * jerk + stiffness * acceleration;
+        // muscle 2 (S6, S8 with the eye on its command)
+        let model = antagonist.with_eye(command);
+        let (_, muscle_force2) = model::muscle_forces(plant, &model);
+        let node2_acceleration = (antagonist.tendon_force - muscle_force2) / plant.node_mass;
+        let force2_rate = tendon * (velocity - antagonist.node_velocity);
+        let force2_acceleration = tendon * (acceleration - node2_acceleration);
+        // tendon 1 and node 1
+        let force1 = antagonist.tendon_force + net;
+        let (invariant1, _) = plant.primary_equilibrium().tendon_invariants(plant);
+        AgonistKinematics {
+            node: theta + (force1 - invariant1) / tendon,
+            node_velocity: velocity + (force2_rate + net_rate) / tendon,
+            node_acceleration: acceleration + (force2_acceleration + net_acceleration) / tendon,
+            tendon_force: force1,
+        }
+    }
+
+    /// The activation, g, that makes these kinematics (node 1, S3, S4): the muscle force
+    /// `F_t1 + M s̈1` through the force–length and force–velocity factors.
+    fn activation(&self, plant: &Parameters) -> f64 {
+        let muscle_force = self.tendon_force + plant.node_mass * self.node_acceleration;
+        let lengthening = -self.node;
+        let factor = plant.force_length(lengthening) * plant.force_velocity(self.node_velocity);
+        (muscle_force - plant.passive_force(lengthening)
+            + plant.muscle_viscosity * self.node_velocity)
+            / factor.max(MIN_ACTIVE_FACTOR)
     }
 }
 
 /// The activation of muscle 1, g, with which the plant `plant` follows the eye trajectory
-/// `command` given muscle 2's state `antagonist` (through `agonist_kinematics`): node 1 (S3, S4)
-/// needs the muscle force `F_t1 + M s̈1`, which the activation makes through the force–length
-/// and force–velocity factors.
+/// `command` given muscle 2's state `antagonist`: model.md §2 solved backwards, from the globe
+/// through tendon 1 to node 1 and its muscle.
 pub fn agonist_activation(plant: &Parameters, command: &[f64; 5], antagonist: &MuscleState) -> f64 {
-    let node1 = agonist_kinematics(plant, command, antagonist);
-    let node1_acceleration = node1.activation;
-    let muscle_force1 = node1.tendon_force + plant.node_mass * node1_acceleration;
-    let lengthening1 = -node1.node;
-    let factor = plant.force_length(lengthening1) * plant.force_velocity(node1.node_velocity);
-    (muscle_force1 - plant.passive_force(lengthening1)
-        + plant.muscle_viscosity * node1.node_velocity)
-        / factor.max(MIN_ACTIVE_FACTOR)
+    AgonistKinematics::of(plant, command, antagonist).activation(plant)
 }
 
 /// The smallest force–length × force–velocity factor the inverse divides by (the concentric
