@@ -25,7 +25,7 @@
 //! direction of the saccade, so a saccade of −A is the exact mirror of +A.
 
 use crate::pulse_step::human_step;
-use oculomotor_plant::model::{self, Drives, Parameters, PlantState, TimeConstants};
+use oculomotor_plant::model::{self, Parameters, PlantState, TimeConstants};
 
 /// The coefficients of the burst generator (docs/human-saccades.md, table of coefficients).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -589,13 +589,10 @@ impl BurstGenerator {
         // eq. B8: the plant's S5, S6, S8, S10 for the antagonist, with the eye on the command
         let command = x.command(c).map(|v| agonist.signum() * v);
         let drive = Self::antagonist_drive(c, primary_drive, &command);
-        let muscle = model::derivative(
+        let [node, node_velocity, tendon_force, activation] = model::muscle2_rates(
             &c.nominal_plant(primary_drive),
             &x.antagonist.with_eye(&command),
-            &Drives {
-                muscle1: 0.0,
-                muscle2: drive,
-            },
+            drive,
         );
         BurstState {
             eye_position: c3,
@@ -604,10 +601,10 @@ impl BurstGenerator {
             premotor: [(x.burst - c1) / tau, (c1 - c2) / tau, (c2 - c3) / tau],
             omnipause: burst_loop.omnipause,
             antagonist: MuscleState {
-                node: muscle.node2,
-                node_velocity: muscle.node2_dot,
-                tendon_force: muscle.tendon_force2,
-                activation: muscle.activation2,
+                node,
+                node_velocity,
+                tendon_force,
+                activation,
             },
         }
     }
@@ -846,7 +843,7 @@ impl AgonistKinematics {
         let net_acceleration = inertia * snap + damping * jerk + stiffness * acceleration;
         // muscle 2 (S6, S8 with the eye on its command)
         let model = antagonist.with_eye(command);
-        let (_, muscle_force2) = model::muscle_forces(plant, &model);
+        let muscle_force2 = model::muscle_force2(plant, &model);
         let node2_acceleration = (antagonist.tendon_force - muscle_force2) / plant.node_mass;
         let force2_rate = tendon * (velocity - antagonist.node_velocity);
         let force2_acceleration = tendon * (acceleration - node2_acceleration);
@@ -887,6 +884,7 @@ pub const MIN_ACTIVE_FACTOR: f64 = 1e-3;
 #[cfg(test)]
 mod tests {
     use super::*;
+    use oculomotor_plant::model::Drives;
 
     const C: BurstCoefficients = BurstCoefficients::FITTED;
     const N0: f64 = 20.6;

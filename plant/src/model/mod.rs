@@ -291,21 +291,53 @@ impl PlantState {
 /// pulls the node towards the muscle's origin: active force a·F_l·F_v plus the length–tension /
 /// passive force F_pe, minus passive viscosity B_m times the shortening velocity.
 pub fn muscle_forces(parameters: &Parameters, state: &PlantState) -> (f64, f64) {
+    (
+        muscle_force1(parameters, state),
+        muscle_force2(parameters, state),
+    )
+}
+
+/// Muscle 1's force on its node, `f_m1` of [`muscle_forces`], g.
+pub fn muscle_force1(parameters: &Parameters, state: &PlantState) -> f64 {
     let lengthening1 = -state.node1;
     let shortening_velocity1 = state.node1_dot;
-    let lengthening2 = state.node2;
-    let shortening_velocity2 = -state.node2_dot;
-    let muscle1 = state.activation1
+    state.activation1
         * parameters.force_length(lengthening1)
         * parameters.force_velocity(shortening_velocity1)
         + parameters.passive_force(lengthening1)
-        - parameters.muscle_viscosity * shortening_velocity1;
-    let muscle2 = state.activation2
+        - parameters.muscle_viscosity * shortening_velocity1
+}
+
+/// Muscle 2's force on its node, `f_m2` of [`muscle_forces`], g.
+pub fn muscle_force2(parameters: &Parameters, state: &PlantState) -> f64 {
+    let lengthening2 = state.node2;
+    let shortening_velocity2 = -state.node2_dot;
+    state.activation2
         * parameters.force_length(lengthening2)
         * parameters.force_velocity(shortening_velocity2)
         + parameters.passive_force(lengthening2)
-        - parameters.muscle_viscosity * shortening_velocity2;
-    (muscle1, muscle2)
+        - parameters.muscle_viscosity * shortening_velocity2
+}
+
+/// The rates of muscle 2's states under its drive `drive2` (g): S5, S6, S8, S10 of §2 as
+/// [`derivative`] has them, `[ż5, ż6, ż8, ż10]`. On its own for a model of that muscle alone
+/// (the saccade generator's antagonist, pulled by a commanded eye).
+pub fn muscle2_rates(parameters: &Parameters, state: &PlantState, drive2: f64) -> [f64; 4] {
+    let drive2 = drive2.max(0.0);
+    let tau2 = time_constant(
+        drive2,
+        state.activation2,
+        &parameters.muscle2_time_constants,
+    );
+    [
+        // S5, S6: node 2, pulled by tendon 2 towards +θ and by muscle 2 towards −θ.
+        state.node2_dot,
+        (state.tendon_force2 - muscle_force2(parameters, state)) / parameters.node_mass,
+        // S8: linear tendon 2.
+        parameters.tendon_stiffness * (state.theta_dot - state.node2_dot),
+        // S10: first-order activation.
+        (drive2 - state.activation2) / tau2,
+    ]
 }
 
 /// The right-hand side S1–S10 of §2: the time derivative of `state` under `drives`.
@@ -313,19 +345,15 @@ pub fn muscle_forces(parameters: &Parameters, state: &PlantState) -> (f64, f64) 
 /// Drives below zero are clamped to zero (N⁺ = max(N, 0)); the time constants switch on the
 /// sign of N⁺ − a (§5).
 pub fn derivative(parameters: &Parameters, state: &PlantState, drives: &Drives) -> PlantState {
-    let (muscle_force1, muscle_force2) = muscle_forces(parameters, state);
+    let muscle_force1 = muscle_force1(parameters, state);
     let drive1 = drives.muscle1.max(0.0);
-    let drive2 = drives.muscle2.max(0.0);
     let tau1 = time_constant(
         drive1,
         state.activation1,
         &parameters.muscle1_time_constants,
     );
-    let tau2 = time_constant(
-        drive2,
-        state.activation2,
-        &parameters.muscle2_time_constants,
-    );
+    let [node2, node2_dot, tendon_force2, activation2] =
+        muscle2_rates(parameters, state, drives.muscle2);
     let kt = parameters.tendon_stiffness;
     PlantState {
         // S1, S2: the globe, J θ̈ + B θ̇ + K θ = F_t1 − F_t2.
@@ -338,15 +366,14 @@ pub fn derivative(parameters: &Parameters, state: &PlantState, drives: &Drives) 
         // S3, S4: node 1, pulled by muscle 1 towards +θ and by tendon 1 towards the globe.
         node1: state.node1_dot,
         node1_dot: (muscle_force1 - state.tendon_force1) / parameters.node_mass,
-        // S5, S6: node 2, pulled by tendon 2 towards +θ and by muscle 2 towards −θ.
-        node2: state.node2_dot,
-        node2_dot: (state.tendon_force2 - muscle_force2) / parameters.node_mass,
-        // S7, S8: linear tendons, Ḟ_t = K_t · rate of stretch.
+        node2,
+        node2_dot,
+        // S7: linear tendon 1, Ḟ_t = K_t · rate of stretch.
         tendon_force1: kt * (state.node1_dot - state.theta_dot),
-        tendon_force2: kt * (state.theta_dot - state.node2_dot),
-        // S9, S10: first-order activation, τ ȧ + a = N⁺.
+        tendon_force2,
+        // S9: first-order activation, τ ȧ + a = N⁺.
         activation1: (drive1 - state.activation1) / tau1,
-        activation2: (drive2 - state.activation2) / tau2,
+        activation2,
     }
 }
 
