@@ -288,6 +288,13 @@ impl BurstState {
         }
     }
 
+    /// [`BurstState::command`] in the terms of the agonist `agonist` (+1: muscle 1, -1: muscle
+    /// 2, 0: none yet, taken as muscle 1): negated when muscle 2 pulls.
+    pub fn agonist_command(&self, c: &BurstCoefficients, agonist: f64) -> [f64; 5] {
+        let sign = agonist.signum();
+        self.command(c).map(|v| sign * v)
+    }
+
     /// The eye-position command and its first four time derivatives `[E, Ė, Ë, E⁽³⁾, E⁽⁴⁾]`
     /// (deg, deg/s, ...), from the synapses of eq. B4: `Ė = C_3`, and each further derivative
     /// one synapse up the chain.
@@ -587,7 +594,7 @@ impl BurstGenerator {
         let tau = c.premotor_time_constant;
         let [c1, c2, c3] = x.premotor;
         // eq. B8: the plant's S5, S6, S8, S10 for the antagonist, with the eye on the command
-        let command = x.command(c).map(|v| agonist.signum() * v);
+        let command = x.agonist_command(c, agonist);
         let drive = Self::antagonist_drive(c, primary_drive, &command);
         let [node, node_velocity, tendon_force, activation] = model::muscle2_rates(
             &c.nominal_plant(primary_drive),
@@ -758,10 +765,9 @@ impl BurstGenerator {
         let plant = c.nominal_plant(primary_drive);
         let sign = agonist.signum();
         let activation = |s: &BurstState| {
-            let command = s.command(c).map(|v| sign * v);
-            agonist_activation(&plant, &command, &s.antagonist)
+            agonist_activation(&plant, &s.agonist_command(c, agonist), &s.antagonist)
         };
-        let command = x.command(c).map(|v| sign * v);
+        let command = x.agonist_command(c, agonist);
         let antagonist = Self::antagonist_drive(c, primary_drive, &command);
         let rate = Self::rates(c, primary_drive, x, in_flight, agonist);
         let now = activation(x);
@@ -785,7 +791,7 @@ impl BurstGenerator {
     /// inverse of eq. B6), in the agonist's terms.
     fn agonist_muscle(&self, c: &BurstCoefficients, primary_drive: f64) -> MuscleState {
         let plant = c.nominal_plant(primary_drive);
-        let command = self.state.command(c).map(|v| self.agonist.signum() * v);
+        let command = self.state.agonist_command(c, self.agonist);
         let agonist = AgonistKinematics::of(&plant, &command, &self.state.antagonist);
         MuscleState {
             node: agonist.node,
